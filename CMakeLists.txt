@@ -1,0 +1,86 @@
+cmake_minimum_required(VERSION 3.22)
+project(ltldmp VERSION 0.1.0 LANGUAGES CXX)
+
+# ---------------------------------------------------------------------------
+# Options
+# ---------------------------------------------------------------------------
+option(LTLDMP_WERROR "Treat compiler warnings in our targets as errors (CI)." OFF)
+set(LTLDMP_SANITIZE "" CACHE STRING
+    "Semicolon list of sanitizers for our targets, e.g. 'address;undefined'.")
+option(LTLDMP_BUILD_TESTS "Build the GoogleTest suite." ON)
+option(LTLDMP_BUILD_BENCHMARKS "Build the Google Benchmark binaries." ON)
+option(LTLDMP_BUILD_FUZZERS "Build libFuzzer targets (needs clang)." OFF)
+option(LTLDMP_ONLY_LEARN "Build only learn/ and its tests (sanitizer and fuzz builds)." OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# ---------------------------------------------------------------------------
+# Dependencies: every one from Debian 12; the message names the package.
+# ---------------------------------------------------------------------------
+macro(ltldmp_require_package name debian_package)
+  find_package(${name} ${ARGN} QUIET)
+  if(NOT ${name}_FOUND)
+    message(FATAL_ERROR
+      "ltldmp needs ${name}; on Debian 12 install it with: apt-get install ${debian_package}")
+  endif()
+endmacro()
+
+ltldmp_require_package(Eigen3 libeigen3-dev 3.4 NO_MODULE)
+ltldmp_require_package(Ceres libceres-dev 2.1)
+ltldmp_require_package(CLI11 libcli11-dev)
+if(NOT LTLDMP_ONLY_LEARN)
+  ltldmp_require_package(yaml-cpp libyaml-cpp-dev)
+  ltldmp_require_package(mujoco libmujoco-dev 2.2)
+  ltldmp_require_package(urdfdom liburdfdom-dev)
+  find_package(PkgConfig QUIET)
+  if(NOT PkgConfig_FOUND)
+    message(FATAL_ERROR "ltldmp needs pkg-config; install it with: apt-get install pkg-config")
+  endif()
+  pkg_check_modules(OSMesa QUIET IMPORTED_TARGET osmesa)
+  if(NOT OSMesa_FOUND)
+    message(FATAL_ERROR
+      "ltldmp needs OSMesa; on Debian 12 install it with: apt-get install libosmesa6-dev")
+  endif()
+endif()
+if(LTLDMP_BUILD_TESTS)
+  ltldmp_require_package(GTest libgtest-dev)
+endif()
+if(LTLDMP_BUILD_BENCHMARKS)
+  ltldmp_require_package(benchmark libbenchmark-dev)
+endif()
+
+# ---------------------------------------------------------------------------
+# Warnings and sanitizers, applied to our own targets only.
+# ---------------------------------------------------------------------------
+function(ltldmp_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+  if(LTLDMP_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(LTLDMP_SANITIZE)
+    string(REPLACE ";" "," sanitizers "${LTLDMP_SANITIZE}")
+    target_compile_options(${target} PRIVATE -fsanitize=${sanitizers} -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=all)
+    target_link_options(${target} PRIVATE -fsanitize=${sanitizers})
+  endif()
+  if(LTLDMP_BUILD_FUZZERS)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+add_subdirectory(learn)
+if(NOT LTLDMP_ONLY_LEARN)
+  add_subdirectory(sim)
+  add_subdirectory(render)
+  add_subdirectory(experiments)
+endif()
+
+if(LTLDMP_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,216 @@
+#include "experiments/check_command.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <stdexcept>
+#include <utility>
+
+#include <CLI/CLI.hpp>
+
+#include "experiments/let_constant.h"
+#include "experiments/trace_csv.h"
+#include "learn/ltl/compile.h"
+
+namespace ltldmp::experiments {
+namespace {
+
+namespace ltl = learn::ltl;
+
+// Shortest text that reads back as the same double: exact and readable ("0.5", not
+// "0.50000000000000000").
+std::string Shortest(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string Json17(double value) {
+  if (!std::isfinite(value)) return "null";  // JSON has no NaN or Infinity
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
+  return buffer;
+}
+
+const char* NormalizationName(ltl::SoftNormalization normalization) {
+  return normalization == ltl::SoftNormalization::kSum ? "sum" : "mean";
+}
+
+int Fail(std::ostream& err, const std::string& message, int code) {
+  err << "error: " << message << "\n";
+  return code;
+}
+
+std::string DescribeSignals(const TraceData& data) {
+  std::string text;
+  for (const ltl::Signature::Entry& signal : data.signature.signals()) {
+    text += (text.empty() ? "" : ", ") + signal.name + " (" + std::to_string(signal.dim) + "-D)";
+  }
+  return text;
+}
+
+std::string DescribeConstants(const std::vector<LetConstant>& constants) {
+  if (constants.empty()) return "none";
+  std::string text;
+  for (const LetConstant& constant : constants) {
+    text += (text.empty() ? "" : ", ") + constant.name + " = [";
+    for (size_t k = 0; k < constant.values.size(); ++k) {
+      text += (k == 0 ? "" : ", ") + Shortest(constant.values[k]);
+    }
+    text += "]";
+  }
+  return text;
+}
+
+void PrintText(const CheckArgs& args, const ltl::CompiledFormula& formula, const TraceData& data,
+               const std::vector<LetConstant>& constants, const ltl::Evaluation& evaluation,
+               std::ostream& out) {
+  const ltl::LossOptions& options = args.options;
+  out << "formula     " << args.formula << "\n"
+      << "nnf         " << formula.NnfString() << "\n"
+      << "trace       " << args.trace_path << ": T = " << data.trace.length()
+      << " samples; signals " << DescribeSignals(data) << "\n"
+      << "constants   " << DescribeConstants(constants) << "\n"
+      << "options     at " << args.at << ", gamma " << Shortest(options.gamma) << ", soft "
+      << NormalizationName(options.normalization) << ", zeta " << Shortest(options.zeta)
+      << ", false-loss " << Shortest(options.false_loss) << "\n"
+      << "soft loss   " << Shortest(evaluation.loss) << "\n"
+      << "exact loss  " << Shortest(evaluation.exact_loss) << "\n"
+      << "verdict     " << (evaluation.satisfied ? "satisfied" : "violated") << "\n";
+}
+
+}  // namespace
+
+std::string FormatEvaluationJson(const ltl::Evaluation& evaluation) {
+  return "{\"loss\":" + Json17(evaluation.loss) + ",\"exact_loss\":" +
+         Json17(evaluation.exact_loss) + ",\"satisfied\":" +
+         (evaluation.satisfied ? "true" : "false") + "}";
+}
+
+int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err) {
+  // Problems with the command line itself come first, before any file is read.
+  std::vector<LetConstant> constants;
+  try {
+    args.options.Validate();
+    for (const std::string& let : args.lets) constants.push_back(ParseLetConstant(let));
+  } catch (const std::exception& e) {
+    return Fail(err, e.what(), kExitUsageError);
+  }
+
+  try {
+    TraceData data = ReadTraceCsv(args.trace_path);
+    AddLetConstants(constants, args.trace_path, &data);
+    // ParseError and CompileError messages already hold the column and a caret line.
+    const auto formula = ltl::CompiledFormula::Compile(args.formula, data.signature);
+    const int length = data.trace.length();
+    if (args.at < 0 || args.at >= length) {
+      return Fail(err,
+                  "--at " + std::to_string(args.at) + " is outside the trace: expected 0 <= at < T = " +
+                      std::to_string(length) + " (the number of samples in " + args.trace_path +
+                      "), got " + std::to_string(args.at),
+                  kExitInputError);
+    }
+    ltl::Evaluator evaluator(formula);
+    const ltl::Evaluation evaluation = evaluator.Evaluate(data.trace, args.options, args.at);
+    if (args.json) {
+      out << FormatEvaluationJson(evaluation) << "\n";
+    } else {
+      PrintText(args, *formula, data, constants, evaluation, out);
+    }
+    if (!std::isfinite(evaluation.loss) || !std::isfinite(evaluation.exact_loss)) {
+      // Reported, not hidden: huge trace values can overflow a difference or a square.
+      return Fail(err,
+                  "the loss is not finite (soft " + Shortest(evaluation.loss) + ", exact " +
+                      Shortest(evaluation.exact_loss) +
+                      "): expected finite losses; are the trace values or constants too large?",
+                  kExitInputError);
+    }
+    return kExitSuccess;
+  } catch (const std::exception& e) {
+    return Fail(err, e.what(), kExitInputError);
+  }
+}
+
+void AddCheckCommand(CLI::App& app, CommandRunner* runner) {
+  auto args = std::make_shared<CheckArgs>();
+  const ltl::LossOptions defaults;
+  CLI::App* check = app.add_subcommand(
+      "check",
+      "Evaluate a temporal-logic formula on a trace CSV: print the soft loss (what training "
+      "minimises), the exact loss (0 exactly when the formula holds) and the verdict.");
+
+  check->add_option("--formula", args->formula,
+                    "The formula, e.g. 'G(p[1] >= 0.25 & p[1] <= 0.75)'. Names are the trace's "
+                    "signals and the --let constants; syntax below.")
+      ->required()
+      ->type_name("TEXT");
+  check->add_option("--trace", args->trace_path,
+                    "Trace CSV: a header row, then one row per sample t = 0..T-1. Column 'p' is "
+                    "a scalar signal p; columns 'p.0,p.1,...' make the vector signal p.")
+      ->required()
+      ->type_name("FILE.csv");
+  check->add_option("--let", args->lets,
+                    "A constant the formula may use, of dimension = number of values, e.g. "
+                    "o2=0.5,0.5. Repeat for more constants.")
+      ->type_name("NAME=v1,v2,...")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  check->add_option("--gamma", args->options.gamma,
+                    "Temperature of the soft max/min, >= 0; 0 gives the exact max/min.")
+      ->type_name("G")
+      ->default_str(Shortest(defaults.gamma));
+  check
+      ->add_option_function<std::string>(
+          "--soft",
+          [args](const std::string& name) {
+            args->options.normalization =
+                name == "sum" ? ltl::SoftNormalization::kSum : ltl::SoftNormalization::kMean;
+          },
+          "Soft max normalisation: 'sum' = gamma*ln(sum exp(x/gamma)) (paper eq. 11-12), "
+          "'mean' = gamma*ln(mean exp(x/gamma)) (the authors' code; a soft max of zeros is 0).")
+      ->type_name("sum|mean")
+      ->default_str(NormalizationName(defaults.normalization))
+      ->check(
+          [](const std::string& name) -> std::string {
+            if (name == "sum" || name == "mean") return {};
+            return "expected 'sum' or 'mean', got '" + name + "'";
+          },
+          "");
+  check->add_option("--zeta", args->options.zeta,
+                    "Loss of a violated '!=' and of equality in '<' and '>', > 0.")
+      ->type_name("Z")
+      ->default_str(Shortest(defaults.zeta));
+  check->add_option("--false-loss", args->options.false_loss,
+                    "Loss of 'false' and of a minimum over an empty set (e.g. F over an empty "
+                    "window), > 0.")
+      ->type_name("C")
+      ->default_str(Shortest(defaults.false_loss));
+  check->add_option("--at", args->at, "Sample index the formula is evaluated at, 0 <= I < T.")
+      ->type_name("I")
+      ->default_str("0");
+  check->add_flag("--json", args->json,
+                  "Print one JSON object on one line, {\"loss\":L,\"exact_loss\":E,"
+                  "\"satisfied\":true|false}, numbers with 17 significant digits.");
+
+  check->footer(
+      "Formula syntax: comparisons < <= == != >= > between terms, true, false; ! & | -> "
+      "(also not and or implies); temporal X (next) WX (weak next) G (always) F (eventually) "
+      "U (until) W (weak until) R (release), bounded G[a,b] F[a,b] U[a,b] R[a,b] in samples. "
+      "Terms: numbers, [0.2, 0.3], names, p[1], p[0:2], + - * / ^, norm abs sqrt dot dist, "
+      "d(x) = x_t - x_(t-1).\n"
+      "\n"
+      "Example, the paper's 'avoid' spec with object o2 at (0.5, 0.5):\n"
+      "  ltldmp check --formula 'G(norm(p - o2)^2 >= 0.1)' --let o2=0.5,0.5 \\\n"
+      "      --trace experiments/examples/avoid_demo.csv\n"
+      "\n"
+      "Exit status: 0 evaluated (satisfied or not), 1 bad input (trace file, formula, --at), "
+      "2 bad command line.");
+
+  check->callback([args, runner] {
+    *runner = [args](std::ostream& out, std::ostream& err) { return RunCheck(*args, out, err); };
+  });
+}
+
+}  // namespace ltldmp::experiments

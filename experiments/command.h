@@ -1,0 +1,24 @@
+#pragma once
+// What the subcommands of the `ltldmp` command line share: exit codes and the way a
+// subcommand hands its work to the top level. A subcommand registers itself on the CLI::App
+// with one call (AddCheckCommand, ...); when the command line selects it, its parse callback
+// stores a CommandRunner, which the top level runs after parsing succeeded. Keeping the work out
+// of CLI11's callbacks separates "the command line is wrong" (exit 2) from "the input is
+// wrong" (exit 1), and the streams are parameters so tests can capture the output.
+
+#include <functional>
+#include <ostream>
+
+namespace ltldmp::experiments {
+
+inline constexpr int kExitSuccess = 0;
+// A file, formula or value does not fit the data (unreadable CSV, unknown signal, --at past T).
+inline constexpr int kExitInputError = 1;
+// The command line itself is wrong (unknown option, bad option value, missing option).
+inline constexpr int kExitUsageError = 2;
+
+// Does a subcommand's work; returns its exit code. Writes results to `out` and messages of the
+// form "error: <message>" to `err`.
+using CommandRunner = std::function<int(std::ostream& out, std::ostream& err)>;
+
+}  // namespace ltldmp::experiments

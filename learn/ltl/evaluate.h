@@ -1,0 +1,75 @@
+#pragma once
+// Evaluating a compiled formula on a trace: the Boolean verdict (LTL on finite traces), the
+// exact loss (max/min, zero exactly when the verdict is "satisfied") and the soft loss
+// (soft max/min with temperature gamma) that training minimises, with its gradient with
+// respect to every sample of every signal and every constant (an adjoint pass).
+// The soft loss is also available templated on the scalar (forward.h) for ceres::Jet.
+
+#include <memory>
+#include <vector>
+
+#include "learn/ltl/compile.h"
+
+namespace ltldmp::learn::ltl {
+
+// How a soft max over n values is normalised.
+enum class SoftNormalization {
+  kSum,   // gamma * ln(sum_i exp(x_i / gamma)): the paper's eq. 11-12
+  kMean,  // gamma * ln(mean_i exp(x_i / gamma)): the authors' code; soft max of zeros is 0
+};
+
+struct LossOptions {
+  double gamma = 0.005;  // temperature; 0 gives the exact max/min
+  SoftNormalization normalization = SoftNormalization::kMean;
+  double zeta = 1.0;        // loss of a violated `!=` and of equality in `<` / `>`
+  double false_loss = 1.0;  // loss of `false` and of a minimum over an empty set
+  // Throws std::invalid_argument naming the field: gamma must be finite and >= 0, zeta and
+  // false_loss finite and > 0 (a zero would make violated formulas look satisfied).
+  void Validate() const;
+};
+
+struct Evaluation {
+  double loss = 0;        // soft loss with the options' gamma
+  double exact_loss = 0;  // the same with gamma = 0
+  bool satisfied = false; // Boolean semantics
+};
+
+// Reusable evaluation state for one compiled formula (like mjData for an mjModel): buffers
+// are kept between calls, so repeated evaluation does not allocate. Not thread-safe: use one
+// Evaluator per thread. `at` is the sample index the formula is evaluated at (0 <= at < T).
+// All methods check the trace (CompiledFormula::CheckTrace), the options and `at`, and throw
+// std::invalid_argument on bad input.
+class Evaluator {
+ public:
+  explicit Evaluator(std::shared_ptr<const CompiledFormula> formula);
+  ~Evaluator();
+  Evaluator(Evaluator&&) noexcept;
+  Evaluator& operator=(Evaluator&&) noexcept;
+
+  const CompiledFormula& formula() const { return *formula_; }
+
+  // Soft loss (exact when options.gamma == 0).
+  double Loss(const Trace& trace, const LossOptions& options, int at = 0);
+  // Soft loss and its gradient; `gradient` is reshaped like `trace` and overwritten.
+  double LossAndGradient(const Trace& trace, const LossOptions& options, int at,
+                         Trace* gradient);
+  bool Satisfied(const Trace& trace, int at = 0);
+  Evaluation Evaluate(const Trace& trace, const LossOptions& options, int at = 0);
+
+ private:
+  struct Workspace;
+  std::shared_ptr<const CompiledFormula> formula_;
+  std::unique_ptr<Workspace> workspace_;
+};
+
+// One formula over many traces (e.g. a batch of rollouts), reusing one Evaluator.
+std::vector<Evaluation> EvaluateBatch(std::shared_ptr<const CompiledFormula> formula,
+                                      const std::vector<Trace>& traces,
+                                      const LossOptions& options, int at = 0);
+// Soft losses and gradients of a batch; `gradients` is resized to the batch.
+std::vector<double> LossAndGradientBatch(std::shared_ptr<const CompiledFormula> formula,
+                                         const std::vector<Trace>& traces,
+                                         const LossOptions& options, int at,
+                                         std::vector<Trace>* gradients);
+
+}  // namespace ltldmp::learn::ltl

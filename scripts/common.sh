@@ -1,0 +1,52 @@
+# Shared by the set-up scripts: install what is missing from Debian 12, then build.
+# Sourced, not run.
+
+# Debian packages the project builds and tests with.
+LTLDMP_PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev libceres-dev libyaml-cpp-dev libcli11-dev
+  libmujoco-dev liburdfdom-dev libosmesa6-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+# Only the test script needs these: libFuzzer comes with clang's runtime.
+LTLDMP_TEST_PACKAGES=(clang-14 libclang-rt-14-dev)
+
+ltldmp_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
+
+# Installs those of the named Debian packages that are not installed yet.
+ltldmp_ensure_packages() {
+  local missing=()
+  local package
+  for package in "$@"; do
+    if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$package")
+    fi
+  done
+  if ((${#missing[@]} == 0)); then
+    echo "== all ${#} required Debian packages are installed"
+    return 0
+  fi
+  echo "== installing missing Debian packages: ${missing[*]}"
+  local sudo=()
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || { echo "error: need root or sudo to install ${missing[*]}" >&2; return 1; }
+    sudo=(sudo)
+  fi
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# Configures and builds into $1 with the extra CMake arguments that follow.
+ltldmp_build() {
+  local build_dir=$1
+  shift
+  local root
+  root=$(ltldmp_root)
+  echo "== configuring $build_dir"
+  cmake -S "$root" -B "$build_dir" "$@" >"$build_dir.configure.log" 2>&1 || {
+    cat "$build_dir.configure.log" >&2
+    return 1
+  }
+  echo "== building $build_dir"
+  cmake --build "$build_dir" -j "$(nproc)"
+}

@@ -1,0 +1,11 @@
+# Tests mirror the code folders. Data reach tests through compile definitions.
+add_subdirectory(learn)
+if(NOT LTLDMP_ONLY_LEARN)
+  add_subdirectory(experiments)
+endif()
+if(LTLDMP_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(LTLDMP_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

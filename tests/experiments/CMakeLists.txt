@@ -1,0 +1,34 @@
+# Tests of experiments/: the trace CSV reader, --let constants, the `check` subcommand and the
+# command line, in-process; then a few runs of the real `ltldmp` binary.
+add_executable(ltldmp_experiments_test
+  check_command_test.cc
+  cli_test.cc
+  examples_test.cc
+  let_constant_test.cc
+  trace_csv_test.cc
+)
+target_link_libraries(ltldmp_experiments_test PRIVATE ltldmp::experiments GTest::gmock
+                                                      GTest::gtest_main)
+# The committed example traces (experiments/examples/README.md) reach the tests here.
+target_compile_definitions(ltldmp_experiments_test PRIVATE
+  LTLDMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/experiments/examples")
+ltldmp_target_defaults(ltldmp_experiments_test)
+gtest_discover_tests(ltldmp_experiments_test TEST_PREFIX "experiments.")
+
+# The real binary: help succeeds, bad command lines fail with "error: ..." and exit code 2,
+# and the README's avoid example prints one JSON line.
+add_test(NAME experiments.ltldmp_help COMMAND ltldmp --help)
+set_tests_properties(experiments.ltldmp_help PROPERTIES PASS_REGULAR_EXPRESSION "check")
+add_test(NAME experiments.ltldmp_check_help COMMAND ltldmp check --help)
+set_tests_properties(experiments.ltldmp_check_help PROPERTIES
+  PASS_REGULAR_EXPRESSION "--formula TEXT REQUIRED")
+# PASS_REGULAR_EXPRESSION ignores the exit code, so a shell checks both.
+add_test(NAME experiments.ltldmp_unknown_option
+  COMMAND sh -c "out=$(\"$0\" check --bogus 2>&1); code=$?; echo \"$out\"; \
+test $code -eq 2 && echo \"$out\" | grep -q '^error: .*--bogus'"
+    $<TARGET_FILE:ltldmp>)
+add_test(NAME experiments.ltldmp_avoid_example_json
+  COMMAND ltldmp check --formula "G(norm(p - o2)^2 >= 0.1)" --let o2=0.5,0.5
+    --trace ${PROJECT_SOURCE_DIR}/experiments/examples/avoid_demo.csv --json)
+set_tests_properties(experiments.ltldmp_avoid_example_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "^{\"loss\":[-0-9.e+]+,\"exact_loss\":[-0-9.e+]+,\"satisfied\":false}\n$")

@@ -1,0 +1,59 @@
+#include "experiments/cli.h"
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/experiments/run_cli.h"
+
+namespace ltldmp::experiments {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+using test::CliResult;
+using test::RunCli;
+
+TEST(RunCommandLine, HelpListsTheSubcommands) {
+  for (const char* flag : {"--help", "-h"}) {
+    const CliResult result = RunCli({flag});
+    EXPECT_EQ(result.exit_code, kExitSuccess) << flag;
+    EXPECT_EQ(result.err, "");
+    EXPECT_THAT(result.out, AllOf(HasSubstr("ltldmp"), HasSubstr("check"),
+                                  HasSubstr("Evaluate a temporal-logic formula"),
+                                  HasSubstr("Run 'ltldmp SUBCOMMAND --help'")));
+  }
+}
+
+TEST(RunCommandLine, NoSubcommandIsAUsageError) {
+  const CliResult result = RunCli({});
+  EXPECT_EQ(result.exit_code, kExitUsageError);
+  EXPECT_EQ(result.out, "");
+  EXPECT_THAT(result.err, AllOf(StartsWith("error: "), HasSubstr("subcommand")));
+}
+
+TEST(RunCommandLine, UnknownSubcommandIsAUsageError) {
+  const CliResult result = RunCli({"frobnicate"});
+  EXPECT_EQ(result.exit_code, kExitUsageError);
+  EXPECT_THAT(result.err, AllOf(StartsWith("error: "), HasSubstr("frobnicate")));
+}
+
+TEST(RunCommandLine, UnknownTopLevelOptionIsAUsageError) {
+  const CliResult result = RunCli({"--bogus", "check"});
+  EXPECT_EQ(result.exit_code, kExitUsageError);
+  EXPECT_THAT(result.err, AllOf(StartsWith("error: "), HasSubstr("--bogus"),
+                                HasSubstr("Run 'ltldmp --help' for the usage.")));
+}
+
+TEST(MakeApp, RegistersCheckAndRunsNothingUntilParsed) {
+  CommandRunner runner;
+  const auto app = MakeApp(&runner);
+  EXPECT_NE(app->get_subcommand("check"), nullptr);
+  EXPECT_FALSE(runner);
+}
+
+}  // namespace
+}  // namespace ltldmp::experiments
