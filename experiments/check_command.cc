@@ -1,5 +1,6 @@
 #include "experiments/check_command.h"
 
+#include <CLI/CLI.hpp>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -7,8 +8,6 @@
 #include <memory>
 #include <stdexcept>
 #include <utility>
-
-#include <CLI/CLI.hpp>
 
 #include "experiments/let_constant.h"
 #include "experiments/trace_csv.h"
@@ -36,6 +35,21 @@ std::string Json17(double value) {
 
 const char* NormalizationName(ltl::SoftNormalization normalization) {
   return normalization == ltl::SoftNormalization::kSum ? "sum" : "mean";
+}
+
+// LossOptions::Validate names struct fields ("LossOptions.false_loss: ..."); on the command
+// line the user typed an option, so name that too.
+std::string WithOptionName(const std::string& message) {
+  static const std::pair<const char*, const char*> kOptionOfField[] = {
+      {"LossOptions.gamma", "--gamma"},
+      {"LossOptions.normalization", "--soft"},
+      {"LossOptions.zeta", "--zeta"},
+      {"LossOptions.false_loss", "--false-loss"},
+  };
+  for (const auto& [field, option] : kOptionOfField) {
+    if (message.rfind(field, 0) == 0) return std::string(option) + ": " + message;
+  }
+  return message;
 }
 
 int Fail(std::ostream& err, const std::string& message, int code) {
@@ -84,9 +98,9 @@ void PrintText(const CheckArgs& args, const ltl::CompiledFormula& formula, const
 }  // namespace
 
 std::string FormatEvaluationJson(const ltl::Evaluation& evaluation) {
-  return "{\"loss\":" + Json17(evaluation.loss) + ",\"exact_loss\":" +
-         Json17(evaluation.exact_loss) + ",\"satisfied\":" +
-         (evaluation.satisfied ? "true" : "false") + "}";
+  return "{\"loss\":" + Json17(evaluation.loss) +
+         ",\"exact_loss\":" + Json17(evaluation.exact_loss) +
+         ",\"satisfied\":" + (evaluation.satisfied ? "true" : "false") + "}";
 }
 
 int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err) {
@@ -94,6 +108,10 @@ int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err) {
   std::vector<LetConstant> constants;
   try {
     args.options.Validate();
+  } catch (const std::exception& e) {
+    return Fail(err, WithOptionName(e.what()), kExitUsageError);
+  }
+  try {
     for (const std::string& let : args.lets) constants.push_back(ParseLetConstant(let));
   } catch (const std::exception& e) {
     return Fail(err, e.what(), kExitUsageError);
@@ -107,9 +125,10 @@ int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err) {
     const int length = data.trace.length();
     if (args.at < 0 || args.at >= length) {
       return Fail(err,
-                  "--at " + std::to_string(args.at) + " is outside the trace: expected 0 <= at < T = " +
-                      std::to_string(length) + " (the number of samples in " + args.trace_path +
-                      "), got " + std::to_string(args.at),
+                  "--at " + std::to_string(args.at) +
+                      " is outside the trace: expected 0 <= at < T = " + std::to_string(length) +
+                      " (the number of samples in " + args.trace_path + "), got " +
+                      std::to_string(args.at),
                   kExitInputError);
     }
     ltl::Evaluator evaluator(formula);
@@ -141,24 +160,30 @@ void AddCheckCommand(CLI::App& app, CommandRunner* runner) {
       "Evaluate a temporal-logic formula on a trace CSV: print the soft loss (what training "
       "minimises), the exact loss (0 exactly when the formula holds) and the verdict.");
 
-  check->add_option("--formula", args->formula,
-                    "The formula, e.g. 'G(p[1] >= 0.25 & p[1] <= 0.75)'. Names are the trace's "
-                    "signals and the --let constants; syntax below.")
+  check
+      ->add_option("--formula", args->formula,
+                   "The formula, e.g. 'G(p[1] >= 0.25 & p[1] <= 0.75)'. Names are the trace's "
+                   "signals and the --let constants; syntax below.")
       ->required()
       ->type_name("TEXT");
-  check->add_option("--trace", args->trace_path,
-                    "Trace CSV: a header row, then one row per sample t = 0..T-1. Column 'p' is "
-                    "a scalar signal p; columns 'p.0,p.1,...' make the vector signal p.")
+  check
+      ->add_option("--trace", args->trace_path,
+                   "Trace CSV: a header row, then one row per sample t = 0..T-1. Column 'p' is "
+                   "a scalar signal p; columns 'p.0,p.1,...' make the vector signal p.")
       ->required()
       ->type_name("FILE.csv");
-  check->add_option("--let", args->lets,
-                    "A constant the formula may use, of dimension = number of values, e.g. "
-                    "o2=0.5,0.5. Repeat for more constants.")
+  check
+      ->add_option("--let", args->lets,
+                   "A constant the formula may use, of dimension = number of values, e.g. "
+                   "o2=0.5,0.5. Repeat for more constants.")
       ->type_name("NAME=v1,v2,...")
+      // One value per occurrence: `--let a=1 b=2` must fail on `b=2`, not take it as a let.
       ->expected(1)
+      ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  check->add_option("--gamma", args->options.gamma,
-                    "Temperature of the soft max/min, >= 0; 0 gives the exact max/min.")
+  check
+      ->add_option("--gamma", args->options.gamma,
+                   "Temperature of the soft max/min, >= 0; 0 gives the exact max/min.")
       ->type_name("G")
       ->default_str(Shortest(defaults.gamma));
   check
@@ -178,13 +203,15 @@ void AddCheckCommand(CLI::App& app, CommandRunner* runner) {
             return "expected 'sum' or 'mean', got '" + name + "'";
           },
           "");
-  check->add_option("--zeta", args->options.zeta,
-                    "Loss of a violated '!=' and of equality in '<' and '>', > 0.")
+  check
+      ->add_option("--zeta", args->options.zeta,
+                   "Loss of a violated '!=' and of equality in '<' and '>', > 0.")
       ->type_name("Z")
       ->default_str(Shortest(defaults.zeta));
-  check->add_option("--false-loss", args->options.false_loss,
-                    "Loss of 'false' and of a minimum over an empty set (e.g. F over an empty "
-                    "window), > 0.")
+  check
+      ->add_option("--false-loss", args->options.false_loss,
+                   "Loss of 'false' and of a minimum over an empty set (e.g. F over an empty "
+                   "window), > 0.")
       ->type_name("C")
       ->default_str(Shortest(defaults.false_loss));
   check->add_option("--at", args->at, "Sample index the formula is evaluated at, 0 <= I < T.")

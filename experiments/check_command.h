@@ -19,12 +19,12 @@ class App;
 namespace ltldmp::experiments {
 
 struct CheckArgs {
-  std::string formula;                // formula text (DESIGN.md "LTL loss")
-  std::string trace_path;             // trace CSV (see trace_csv.h)
-  std::vector<std::string> lets;      // "NAME=v1,v2,..." constants (see let_constant.h)
-  learn::ltl::LossOptions options;    // gamma, normalization, zeta, false_loss
-  int at = 0;                         // sample index, 0 <= at < T
-  bool json = false;                  // one JSON object on one line instead of text
+  std::string formula;              // formula text (DESIGN.md "LTL loss")
+  std::string trace_path;           // trace CSV (see trace_csv.h)
+  std::vector<std::string> lets;    // "NAME=v1,v2,..." constants (see let_constant.h)
+  learn::ltl::LossOptions options;  // gamma, normalization, zeta, false_loss
+  int at = 0;                       // sample index, 0 <= at < T
+  bool json = false;                // one JSON object on one line instead of text
 };
 
 // Runs the check. Returns kExitSuccess when the formula was evaluated (satisfied or not),

@@ -1,19 +1,38 @@
 #include "experiments/cli.h"
 
-#include <exception>
-
 #include <CLI/CLI.hpp>
+#include <exception>
 
 #include "experiments/check_command.h"
 
 namespace ltldmp::experiments {
+namespace {
+
+// CLI11 checks required options before unknown ones, so `check --formul x` would only say
+// "--formula is required"; name the misspelt argument too, since that is the real mistake.
+std::string UsageMessage(const CLI::App& app, const CLI::ParseError& error) {
+  std::string message = error.what();
+  if (dynamic_cast<const CLI::RequiredError*>(&error) == nullptr) return message;
+  const std::vector<std::string> unknown = app.remaining(true);
+  if (unknown.empty()) return message;
+  std::string list;
+  for (const std::string& argument : unknown) list += " " + argument;
+  return std::string(unknown.size() > 1 ? "The following arguments were not expected:"
+                                        : "The following argument was not expected:") +
+         list + " (and " + message + ")";
+}
+
+}  // namespace
 
 std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
   auto app = std::make_unique<CLI::App>(
       "ltldmp: learning robot motions (dynamic movement primitives) from demonstrations under "
       "temporal-logic constraints.",
       "ltldmp");
-  app->require_subcommand(1);
+  // At most one subcommand, but none required here: with require_subcommand(1) CLI11 answers a
+  // misspelt subcommand with "A subcommand is required"; this way the stray word is named, and
+  // RunCommandLine reports a missing subcommand itself.
+  app->require_subcommand(0, 1);
   app->footer("Run 'ltldmp SUBCOMMAND --help' for the options of a subcommand.");
   // One registration call per subcommand.
   AddCheckCommand(*app, runner);
@@ -32,11 +51,17 @@ int RunCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
     } catch (const CLI::CallForAllHelp& e) {
       return app->exit(e, out, err);
     } catch (const CLI::ParseError& e) {
-      err << "error: " << e.what() << "\nRun 'ltldmp --help' for the usage.\n";
+      err << "error: " << UsageMessage(*app, e) << "\nRun 'ltldmp --help' for the usage.\n";
       return kExitUsageError;
     }
-    if (!runner) {  // require_subcommand(1) makes this unreachable; be safe anyway
-      err << "error: expected a subcommand, got none\n";
+    if (!runner) {
+      err << "error: expected a subcommand (";
+      const char* separator = "";
+      for (const CLI::App* command : app->get_subcommands({})) {
+        err << separator << command->get_name();
+        separator = ", ";
+      }
+      err << "), got none\nRun 'ltldmp --help' for the usage.\n";
       return kExitUsageError;
     }
     return runner(out, err);

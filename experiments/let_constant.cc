@@ -18,7 +18,8 @@ LetConstant ParseLetConstant(std::string_view argument) {
   if (!internal::IsIdentifier(constant.name)) {
     throw std::invalid_argument(where +
                                 "expected a NAME before '=' (a letter or '_' followed by "
-                                "letters, digits or '_'), got '" + constant.name + "'");
+                                "letters, digits or '_'), got '" +
+                                constant.name + "'");
   }
   std::string_view rest = argument.substr(equals + 1);
   for (int index = 1;; ++index) {
@@ -45,9 +46,10 @@ void AddLetConstants(const std::vector<LetConstant>& constants, const std::strin
   std::unordered_set<std::string> seen;
   for (const LetConstant& constant : constants) {
     if (data->signature.FindSignal(constant.name)) {
-      throw std::invalid_argument("--let " + constant.name + ": expected a name that is not a "
-                                  "signal of the trace, got '" + constant.name +
-                                  "', a signal (column) of " + trace_source);
+      throw std::invalid_argument("--let " + constant.name +
+                                  ": expected a name that is not a "
+                                  "signal of the trace, got '" +
+                                  constant.name + "', a signal (column) of " + trace_source);
     }
     if (data->signature.FindConstant(constant.name)) {
       throw std::invalid_argument("--let " + constant.name + ": expected a new name, got '" +
@@ -61,9 +63,8 @@ void AddLetConstants(const std::vector<LetConstant>& constants, const std::strin
   }
   for (const LetConstant& constant : constants) {
     data->signature.AddConstant(constant.name, static_cast<int>(constant.values.size()));
-    data->trace.constants.emplace_back(
-        Eigen::Map<const Eigen::VectorXd>(constant.values.data(),
-                                          static_cast<Eigen::Index>(constant.values.size())));
+    data->trace.constants.emplace_back(Eigen::Map<const Eigen::VectorXd>(
+        constant.values.data(), static_cast<Eigen::Index>(constant.values.size())));
   }
 }
 

@@ -20,7 +20,8 @@ std::string ParseFiniteNumber(std::string_view text, double* value) {
   const auto [stop, error] = std::from_chars(digits.data(), end, parsed);
   if (error == std::errc::result_out_of_range) {
     return "expected a number within the range of a double (magnitude 2.2e-308 to 1.8e308 "
-           "or 0), got " + quoted;
+           "or 0), got " +
+           quoted;
   }
   if (error != std::errc() || stop != end) return "expected a number, got " + quoted;
   if (!std::isfinite(parsed)) return "expected a finite number (no NaN or Inf), got " + quoted;

@@ -1,6 +1,5 @@
 #include "experiments/trace_csv.h"
 
-#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -33,7 +32,7 @@ struct SignalColumns {
 };
 
 struct HeaderColumns {
-  std::vector<ColumnTarget> columns;  // one per header field
+  std::vector<ColumnTarget> columns;   // one per header field
   std::vector<SignalColumns> signals;  // in order of first appearance
 };
 
@@ -58,7 +57,6 @@ std::vector<std::string_view> SplitFields(std::string_view line) {
     start = comma + 1;
   }
 }
-
 
 // A component index as written after the dot: decimal digits without a leading zero, so that
 // `p.1` and `p.01` cannot both name component 1. Returns -1 when `text` is not one.
@@ -103,7 +101,8 @@ HeaderColumns ParseHeader(std::string_view line, const std::string& source) {
       Fail(where + ColumnLabel(i, field) +
            ": expected a column name NAME (a scalar signal) or NAME.INDEX (component INDEX = 0, "
            "1, ... of a vector signal), NAME a letter or '_' followed by letters, digits or '_', "
-           "got '" + std::string(field) + "'");
+           "got '" +
+           std::string(field) + "'");
     }
     auto [it, inserted] = signal_of_name.try_emplace(name, static_cast<int>(header.signals.size()));
     if (inserted) header.signals.push_back(SignalColumns{name, is_vector, {}});
@@ -111,9 +110,9 @@ HeaderColumns ParseHeader(std::string_view line, const std::string& source) {
     if (signal.is_vector != is_vector) {
       const int other = signal.column_of_component.begin()->second;
       Fail(where + ColumnLabel(i, field) + ": signal '" + name +
-           "' is used both as a scalar and as a vector (" + ColumnLabel(other, header.columns[other].name) +
-           "); expected either one column '" + name + "' or columns '" + name + ".0', '" + name +
-           ".1', ...");
+           "' is used both as a scalar and as a vector (" +
+           ColumnLabel(other, header.columns[other].name) + "); expected either one column '" +
+           name + "' or columns '" + name + ".0', '" + name + ".1', ...");
     }
     const auto [previous, fresh] = signal.column_of_component.try_emplace(component, i);
     if (!fresh) {
@@ -158,7 +157,8 @@ TraceData ParseTraceCsv(std::istream& in, const std::string& source) {
   const int width = static_cast<int>(header.columns.size());
 
   std::vector<double> values;  // row-major, `width` per sample
-  int first_blank_line = 0;    // a blank line is allowed only if nothing follows it
+  int length = 0;
+  int first_blank_line = 0;  // a blank line is allowed only if nothing follows it
   while (std::getline(in, line)) {
     ++line_number;
     const std::string_view text = Trim(line);
@@ -166,27 +166,29 @@ TraceData ParseTraceCsv(std::istream& in, const std::string& source) {
       if (first_blank_line == 0) first_blank_line = line_number;
       continue;
     }
-    const std::string where = Location(source, line_number);
     if (first_blank_line != 0) {
       Fail(Location(source, first_blank_line) +
-           "blank line inside the data: expected a row of " + std::to_string(width) +
-           " fields (blank lines are allowed only at the end), got a blank line followed by "
-           "data on line " + std::to_string(line_number));
+           "blank line inside the data: expected blank lines only after the last row, got one "
+           "before the data on line " +
+           std::to_string(line_number));
     }
     const std::vector<std::string_view> fields = SplitFields(text);
     if (static_cast<int>(fields.size()) != width) {
-      Fail(where + "expected " + std::to_string(width) + " fields as in the header, got " +
-           std::to_string(fields.size()));
+      Fail(Location(source, line_number) + "expected " + std::to_string(width) +
+           " fields as in the header, got " + std::to_string(fields.size()));
     }
     for (int i = 0; i < width; ++i) {
       double value = 0;
       const std::string problem = internal::ParseFiniteNumber(fields[i], &value);
-      if (!problem.empty()) Fail(where + ColumnLabel(i, header.columns[i].name) + ": " + problem);
+      if (!problem.empty()) {
+        Fail(Location(source, line_number) + ColumnLabel(i, header.columns[i].name) + ": " +
+             problem);
+      }
       values.push_back(value);
     }
+    ++length;
   }
   if (in.bad()) Fail(source + ": read error after line " + std::to_string(line_number));
-  const int length = static_cast<int>(values.size()) / std::max(width, 1);
   if (length == 0) {
     Fail(source + ": empty trace: expected at least one data row after the header, got none");
   }
@@ -199,7 +201,8 @@ TraceData ParseTraceCsv(std::istream& in, const std::string& source) {
   for (int t = 0; t < length; ++t) {
     for (int i = 0; i < width; ++i) {
       const ColumnTarget& column = header.columns[i];
-      data.trace.signals[column.signal](t, column.component) = values[t * width + i];
+      data.trace.signals[column.signal](t, column.component) =
+          values[static_cast<size_t>(t) * width + i];
     }
   }
   return data;

@@ -1,5 +1,8 @@
 # Tests mirror the code folders. Data reach tests through compile definitions.
 add_subdirectory(learn)
+add_subdirectory(learn/dmp)
+add_subdirectory(learn/nn)
+add_subdirectory(learn/demos)
 if(NOT LTLDMP_ONLY_LEARN)
   add_subdirectory(experiments)
 endif()

@@ -40,13 +40,13 @@ inline void Add(Values<double>* bar, int t, int c, double v) {
 }
 
 void AtomBackward(NodeKind kind, const Values<double>& a, const Values<double>& b, int t,
-                  double bar, Values<double>* bar_a, Values<double>* bar_b) {
+                  double margin, double bar, Values<double>* bar_a, Values<double>* bar_b) {
   const int dim = static_cast<int>(std::max(a.cols(), b.cols()));
   switch (kind) {
     case NodeKind::kLessEqual:
     case NodeKind::kLess:
       for (int c = 0; c < dim; ++c) {
-        if (At(a, t, c) - At(b, t, c) > 0) {
+        if (At(a, t, c) - At(b, t, c) + margin > 0) {
           Add(bar_a, t, c, bar);
           Add(bar_b, t, c, -bar);
         }
@@ -55,7 +55,7 @@ void AtomBackward(NodeKind kind, const Values<double>& a, const Values<double>& 
     case NodeKind::kGreaterEqual:
     case NodeKind::kGreater:
       for (int c = 0; c < dim; ++c) {
-        if (At(b, t, c) - At(a, t, c) > 0) {
+        if (At(b, t, c) - At(a, t, c) + margin > 0) {
           Add(bar_a, t, c, -bar);
           Add(bar_b, t, c, bar);
         }
@@ -235,7 +235,8 @@ void Backward(const Program& program, const LossOptions& options,
       case NodeKind::kGreater:
         for (int t = range.lo; t <= range.hi; ++t) {
           if (bar[t] == 0) continue;
-          AtomBackward(node.kind, forward.terms[node.lhs], forward.terms[node.rhs], t, bar[t],
+          AtomBackward(node.kind, forward.terms[node.lhs], forward.terms[node.rhs], t,
+                       options.margin, bar[t],
                        &state->terms[node.lhs], &state->terms[node.rhs]);
         }
         break;

@@ -1,6 +1,7 @@
 #include "learn/ltl/evaluate.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "learn/ltl/adjoint.h"
@@ -10,10 +11,18 @@
 namespace ltldmp::learn::ltl {
 
 void LossOptions::Validate() const {
-  auto number = [](double v) { return std::to_string(v); };
+  auto number = [](double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof(buffer), "%g", v);
+    return std::string(buffer);
+  };
   if (!std::isfinite(gamma) || gamma < 0) {
     throw std::invalid_argument("LossOptions.gamma: expected a finite number >= 0, got " +
                                 number(gamma));
+  }
+  if (!std::isfinite(margin) || margin < 0) {
+    throw std::invalid_argument("LossOptions.margin: expected a finite number >= 0, got " +
+                                number(margin));
   }
   if (!std::isfinite(zeta) || zeta <= 0) {
     throw std::invalid_argument("LossOptions.zeta: expected a finite number > 0, got " +
@@ -70,7 +79,7 @@ double Evaluator::Loss(const Trace& trace, const LossOptions& options, int at) {
   formula_->CheckTrace(trace);
   CheckIndex(at, trace.length());
   const double loss = internal::ForwardLoss(formula_->program(), trace, options, options.gamma,
-                                            at, &workspace_->forward);
+                                            options.margin, at, &workspace_->forward);
   CheckTerms(formula_->program(), workspace_->forward.terms);
   return loss;
 }
@@ -105,7 +114,7 @@ bool Evaluator::Satisfied(const Trace& trace, int at) {
 Evaluation Evaluator::Evaluate(const Trace& trace, const LossOptions& options, int at) {
   Evaluation result;
   result.loss = Loss(trace, options, at);
-  result.exact_loss = internal::ForwardLoss(formula_->program(), trace, options, 0.0, at,
+  result.exact_loss = internal::ForwardLoss(formula_->program(), trace, options, 0.0, 0.0, at,
                                             &workspace_->forward);
   // The forward pass left the term values in the workspace: reuse them for the verdict.
   result.satisfied = internal::Holds(formula_->program(), workspace_->forward.terms,

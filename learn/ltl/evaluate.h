@@ -23,14 +23,19 @@ struct LossOptions {
   SoftNormalization normalization = SoftNormalization::kMean;
   double zeta = 1.0;        // loss of a violated `!=` and of equality in `<` / `>`
   double false_loss = 1.0;  // loss of `false` and of a minimum over an empty set
-  // Throws std::invalid_argument naming the field: gamma must be finite and >= 0, zeta and
-  // false_loss finite and > 0 (a zero would make violated formulas look satisfied).
+  // Robustness margin for the soft loss (the one training and refinement minimise): the
+  // orders `<=`, `<`, `>=`, `>` count as violated until they hold by `margin`, e.g.
+  // max(a - b + margin, 0) for a <= b, so minimising pushes motions strictly inside the
+  // constraint. 0 is DESIGN.md's loss. The exact loss and the verdict never use it.
+  double margin = 0.0;
+  // Throws std::invalid_argument naming the field: gamma and margin must be finite and >= 0,
+  // zeta and false_loss finite and > 0 (a zero would make violated formulas look satisfied).
   void Validate() const;
 };
 
 struct Evaluation {
   double loss = 0;        // soft loss with the options' gamma
-  double exact_loss = 0;  // the same with gamma = 0
+  double exact_loss = 0;  // the same with gamma = 0 (and margin 0)
   bool satisfied = false; // Boolean semantics
 };
 

@@ -48,8 +48,8 @@ void ComputeRanges(const NodeList& list, int length, int at, std::vector<Range>*
 }
 
 template void EvaluateTerms<double>(const Program&, const Trace&, int, std::vector<Values<double>>*);
-template double ForwardLoss<double>(const Program&, const Trace&, const LossOptions&, double, int,
-                                    ForwardState<double>*);
+template double ForwardLoss<double>(const Program&, const Trace&, const LossOptions&, double,
+                                    double, int, ForwardState<double>*);
 
 }  // namespace internal
 

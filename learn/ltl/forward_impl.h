@@ -202,16 +202,16 @@ inline S Positive(const S& x) {
 // Loss of a comparison node at sample t (DESIGN.md "Loss ... Atoms").
 template <typename S>
 S AtomLoss(NodeKind kind, const Values<S>& a, const Values<S>& b, int t,
-           const LossOptions& options) {
+           const LossOptions& options, double margin) {
   using std::abs;
   const int dim = static_cast<int>(std::max(a.cols(), b.cols()));
   S loss(0.0);
   switch (kind) {
     case NodeKind::kLessEqual:
-      for (int c = 0; c < dim; ++c) loss += Positive<S>(At(a, t, c) - At(b, t, c));
+      for (int c = 0; c < dim; ++c) loss += Positive<S>(At(a, t, c) - At(b, t, c) + margin);
       return loss;
     case NodeKind::kGreaterEqual:
-      for (int c = 0; c < dim; ++c) loss += Positive<S>(At(b, t, c) - At(a, t, c));
+      for (int c = 0; c < dim; ++c) loss += Positive<S>(At(b, t, c) - At(a, t, c) + margin);
       return loss;
     case NodeKind::kLess:
     case NodeKind::kGreater: {
@@ -219,7 +219,7 @@ S AtomLoss(NodeKind kind, const Values<S>& a, const Values<S>& b, int t,
       for (int c = 0; c < dim; ++c) {
         const S& x = At(a, t, c);
         const S& y = At(b, t, c);
-        loss += less ? Positive<S>(x - y) : Positive<S>(y - x);
+        loss += less ? Positive<S>(x - y + margin) : Positive<S>(y - x + margin);
         if (x == y) loss += S(options.zeta);
       }
       return loss;
@@ -238,11 +238,11 @@ S AtomLoss(NodeKind kind, const Values<S>& a, const Values<S>& b, int t,
   }
 }
 
-// Forward pass over the negation normal form; returns the loss at `at`. `gamma` overrides
-// options.gamma (the exact loss is the same pass with gamma 0).
+// Forward pass over the negation normal form; returns the loss at `at`. `gamma` and `margin`
+// override the options' (the exact loss is the same pass with both 0).
 template <typename S>
 S ForwardLoss(const Program& program, const TraceT<S>& trace, const LossOptions& options,
-              double gamma, int at, ForwardState<S>* state) {
+              double gamma, double margin, int at, ForwardState<S>* state) {
   const int length = trace.length();
   state->length = length;
   EvaluateTerms(program, trace, length, &state->terms);
@@ -279,7 +279,7 @@ S ForwardLoss(const Program& program, const TraceT<S>& trace, const LossOptions&
       case NodeKind::kGreater: {
         const Values<S>& a = state->terms[node.lhs];
         const Values<S>& b = state->terms[node.rhs];
-        for (int t = range.lo; t <= range.hi; ++t) out[t] = AtomLoss(node.kind, a, b, t, options);
+        for (int t = range.lo; t <= range.hi; ++t) out[t] = AtomLoss(node.kind, a, b, t, options, margin);
         break;
       }
       case NodeKind::kAnd:
@@ -369,7 +369,8 @@ template <typename Scalar>
 Scalar SoftLoss(const CompiledFormula& formula, const TraceT<Scalar>& trace,
                 const LossOptions& options, int at) {
   internal::ForwardState<Scalar> state;
-  return internal::ForwardLoss(formula.program(), trace, options, options.gamma, at, &state);
+  return internal::ForwardLoss(formula.program(), trace, options, options.gamma, options.margin,
+                               at, &state);
 }
 
 }  // namespace ltldmp::learn::ltl

@@ -576,7 +576,7 @@ std::string DisplayLine(std::string_view text) {
 
 std::string FormatSourceError(std::string_view text, int column, const std::string& message) {
   std::string out = "column " + std::to_string(column + 1) + ": " + message;
-  if (!text.empty()) {
+  {
     const std::string line = DisplayLine(text);
     std::string caret;
     for (int i = 0; i < column && i < static_cast<int>(line.size()); ++i) {

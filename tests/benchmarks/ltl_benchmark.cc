@@ -119,8 +119,9 @@ const std::vector<Trace>& CachedTraces(bool plane, int length) {
   auto it = cache.find({plane, length});
   if (it == cache.end()) {
     constexpr int kMaxBatch = 32;
-    it = cache.emplace(std::make_pair(plane, length),
-                       plane ? PlaneTraces(length, kMaxBatch) : ScalarTraces(length, kMaxBatch))
+    it = cache
+             .emplace(std::make_pair(plane, length),
+                      plane ? PlaneTraces(length, kMaxBatch) : ScalarTraces(length, kMaxBatch))
              .first;
   }
   return it->second;
@@ -192,15 +193,15 @@ void Run(benchmark::State& state, const Case& c) {
   state.SetItemsProcessed(state.iterations() * c.batch);
   state.counters["per_traj"] = benchmark::Counter(
       items, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["per_sample"] =
-      benchmark::Counter(items * length, benchmark::Counter::kIsIterationInvariantRate |
-                                             benchmark::Counter::kInvert);
+  state.counters["per_sample"] = benchmark::Counter(
+      items * length, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   if (c.complexity) state.SetComplexityN(length);
 }
 
 void Register(const std::string& name, const Case& c) {
-  benchmark::RegisterBenchmark(name.c_str(), [c](benchmark::State& state) { Run(state, c); })
-      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark(name.c_str(), [c](benchmark::State& state) {
+    Run(state, c);
+  })->Unit(benchmark::kMicrosecond);
 }
 
 void RegisterAll() {
@@ -235,9 +236,9 @@ void RegisterAll() {
       c.mode = Mode::kLossAndGradientBatch;
       c.batch = 32;
       c.length = length;
-      Register(std::string(ModeName(c.mode)) + "/" + spec + "/T:" + std::to_string(length) +
-                   "/batch:32",
-               c);
+      Register(
+          std::string(ModeName(c.mode)) + "/" + spec + "/T:" + std::to_string(length) + "/batch:32",
+          c);
     }
   }
   // Linear cost in T: a nested formula and a top-level strong until.

@@ -13,7 +13,8 @@ target_link_libraries(ltldmp_experiments_test PRIVATE ltldmp::experiments GTest:
 target_compile_definitions(ltldmp_experiments_test PRIVATE
   LTLDMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/experiments/examples")
 ltldmp_target_defaults(ltldmp_experiments_test)
-gtest_discover_tests(ltldmp_experiments_test TEST_PREFIX "experiments.")
+# Generous discovery timeout: sanitizer builds start slowly.
+gtest_discover_tests(ltldmp_experiments_test TEST_PREFIX "experiments." DISCOVERY_TIMEOUT 60)
 
 # The real binary: help succeeds, bad command lines fail with "error: ..." and exit code 2,
 # and the README's avoid example prints one JSON line.

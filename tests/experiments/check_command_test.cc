@@ -1,5 +1,8 @@
 #include "experiments/check_command.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -7,9 +10,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "experiments/trace_csv.h"
 #include "learn/ltl/compile.h"
@@ -20,13 +20,13 @@
 namespace ltldmp::experiments {
 namespace {
 
+using test::CliResult;
+using test::RunCli;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
 using ::testing::Not;
 using ::testing::StartsWith;
-using test::CliResult;
-using test::RunCli;
 
 // A JSON number as the JSON grammar defines it.
 constexpr char kJsonNumber[] = R"(-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?)";
@@ -100,8 +100,10 @@ TEST_F(CheckCommandTest, JsonOutputIsOneObjectWithExactKeysThatRoundTrips) {
 TEST_F(CheckCommandTest, FormatsJsonWith17SignificantDigitsAndNullForNonFinite) {
   EXPECT_EQ(FormatEvaluationJson({0.1, 0, true}),
             R"({"loss":0.10000000000000001,"exact_loss":0,"satisfied":true})");
-  EXPECT_EQ(FormatEvaluationJson({1e-300, 12345.5, false}),
-            R"({"loss":1.0000000000000001e-300,"exact_loss":12345.5,"satisfied":false})");
+  EXPECT_EQ(FormatEvaluationJson({1e-5, 12345.5, false}),
+            R"({"loss":1.0000000000000001e-05,"exact_loss":12345.5,"satisfied":false})");
+  EXPECT_EQ(FormatEvaluationJson({-1e300, 0.5, false}),
+            R"({"loss":-1.0000000000000001e+300,"exact_loss":0.5,"satisfied":false})");
   EXPECT_EQ(FormatEvaluationJson({std::numeric_limits<double>::infinity(),
                                   std::numeric_limits<double>::quiet_NaN(), false}),
             R"({"loss":null,"exact_loss":null,"satisfied":false})");
@@ -145,8 +147,8 @@ TEST_F(CheckCommandTest, LetConstantsReachTheFormula) {
   const CliResult hit = Check("G(norm(p - o2)^2 >= 0.1)", trace, {"--let", "o2=0.5,0.5", "--json"});
   ASSERT_EQ(hit.exit_code, kExitSuccess) << hit.err;
   EXPECT_NEAR(ParseJsonLine(hit.out).exact_loss, 0.1, 1e-15);
-  const CliResult two = Check("F(p == o2) & F(p == o3)", trace,
-                              {"--let", "o2=0.5,0.5", "--let", "o3=1,1", "--json"});
+  const CliResult two =
+      Check("F(p == o2) & F(p == o3)", trace, {"--let", "o2=0.5,0.5", "--let", "o3=1,1", "--json"});
   ASSERT_EQ(two.exit_code, kExitSuccess) << two.err;
   EXPECT_TRUE(ParseJsonLine(two.out).satisfied);
   EXPECT_EQ(ParseJsonLine(two.out).exact_loss, 0);
@@ -170,9 +172,9 @@ TEST_F(CheckCommandTest, OptionsChangeTheSoftLoss) {
 
 TEST_F(CheckCommandTest, TextOutputEchoesFormulaNnfTraceOptionsAndResults) {
   const std::string trace = ScalarTrace();
-  const CliResult result = Check("!G(p <= 1)", trace,
-                                 {"--soft", "sum", "--gamma", "0.01", "--zeta", "2",
-                                  "--false-loss", "3", "--at", "1"});
+  const CliResult result =
+      Check("!G(p <= 1)", trace,
+            {"--soft", "sum", "--gamma", "0.01", "--zeta", "2", "--false-loss", "3", "--at", "1"});
   ASSERT_EQ(result.exit_code, kExitSuccess) << result.err;
   EXPECT_EQ(result.err, "");
   EXPECT_THAT(result.out, HasSubstr("formula     !G(p <= 1)\n"));
@@ -217,8 +219,10 @@ TEST_F(CheckCommandTest, AtOutsideTheTraceIsAnInputError) {
     const CliResult result = Check("G(p <= 1)", trace, {"--at", at});
     EXPECT_EQ(result.exit_code, kExitInputError) << at;
     EXPECT_EQ(result.out, "");
-    EXPECT_EQ(result.err, "error: --at " + at + " is outside the trace: expected 0 <= at < T = 3 "
-                          "(the number of samples in " + trace + "), got " + at + "\n");
+    EXPECT_EQ(result.err, "error: --at " + at +
+                              " is outside the trace: expected 0 <= at < T = 3 "
+                              "(the number of samples in " +
+                              trace + "), got " + at + "\n");
   }
 }
 
@@ -273,7 +277,7 @@ TEST_F(CheckCommandTest, SyntaxErrorShowsColumnAndCaret) {
   const CliResult result = Check("G(p <= 1", ScalarTrace());
   EXPECT_EQ(result.exit_code, kExitInputError);
   EXPECT_EQ(result.out, "");
-  EXPECT_THAT(result.err, StartsWith("error: column 9: expected"));
+  EXPECT_THAT(result.err, StartsWith("error: column 9: expected ')'"));
   ExpectCaretAt(result.err, "G(p <= 1", 9);
   const CliResult junk = Check("G(p <= 1) )", ScalarTrace());
   EXPECT_EQ(junk.exit_code, kExitInputError);
@@ -283,7 +287,7 @@ TEST_F(CheckCommandTest, SyntaxErrorShowsColumnAndCaret) {
 TEST_F(CheckCommandTest, UnknownSignalIsAnInputError) {
   const CliResult result = Check("G(q <= 1)", ScalarTrace());
   EXPECT_EQ(result.exit_code, kExitInputError);
-  EXPECT_THAT(result.err, AllOf(StartsWith("error: column 3:"), HasSubstr("'q'")));
+  EXPECT_THAT(result.err, AllOf(StartsWith("error: column 3:"), HasSubstr("unknown name 'q'")));
   ExpectCaretAt(result.err, "G(q <= 1)", 3);
 }
 
@@ -291,7 +295,7 @@ TEST_F(CheckCommandTest, LetConstantIsKnownToTheFormulaOnlyWhenGiven) {
   const std::string trace = Trace("p.0,p.1\n0,0\n");
   const CliResult result = Check("G(dist(p, o2) >= 0.1)", trace);
   EXPECT_EQ(result.exit_code, kExitInputError);
-  EXPECT_THAT(result.err, HasSubstr("'o2'"));
+  EXPECT_THAT(result.err, HasSubstr("unknown name 'o2'"));
   ExpectCaretAt(result.err, "G(dist(p, o2) >= 0.1)", 11);
 }
 
@@ -300,7 +304,8 @@ TEST_F(CheckCommandTest, DimensionMismatchIsAnInputError) {
   const CliResult result = Check("p <= [1,2,3]", trace);
   EXPECT_EQ(result.exit_code, kExitInputError);
   EXPECT_EQ(result.out, "");
-  EXPECT_THAT(result.err, AllOf(StartsWith("error: column "), HasSubstr("2"), HasSubstr("3")));
+  EXPECT_THAT(result.err, AllOf(StartsWith("error: column "), HasSubstr("dimension"),
+                                HasSubstr("2-D"), HasSubstr("3-D")));
   EXPECT_THAT(result.err, HasSubstr("\n  p <= [1,2,3]\n"));
   EXPECT_THAT(result.err, MatchesRegex("(.|\n)*\n +\\^\n?$"));
 }
@@ -309,8 +314,10 @@ TEST_F(CheckCommandTest, LetNameOfASignalIsAnInputError) {
   const std::string trace = ScalarTrace();
   const CliResult result = Check("true", trace, {"--let", "p=1"});
   EXPECT_EQ(result.exit_code, kExitInputError);
-  EXPECT_EQ(result.err, "error: --let p: expected a name that is not a signal of the trace, "
-                        "got 'p', a signal (column) of " + trace + "\n");
+  EXPECT_EQ(result.err,
+            "error: --let p: expected a name that is not a signal of the trace, "
+            "got 'p', a signal (column) of " +
+                trace + "\n");
 }
 
 // ------------------------------------------------------------------------------------------
@@ -328,24 +335,28 @@ TEST_F(CheckCommandTest, UnknownOptionIsAUsageError) {
 TEST_F(CheckCommandTest, BadSoftValueIsAUsageError) {
   const CliResult result = Check("true", ScalarTrace(), {"--soft", "max"});
   EXPECT_EQ(result.exit_code, kExitUsageError);
-  EXPECT_THAT(result.err, AllOf(StartsWith("error: --soft"),
-                                HasSubstr("expected 'sum' or 'mean', got 'max'")));
+  EXPECT_THAT(result.err,
+              AllOf(StartsWith("error: --soft"), HasSubstr("expected 'sum' or 'mean', got 'max'")));
 }
 
 TEST_F(CheckCommandTest, NegativeGammaIsAUsageError) {
   const CliResult result = Check("true", ScalarTrace(), {"--gamma", "-1"});
   EXPECT_EQ(result.exit_code, kExitUsageError);
   EXPECT_EQ(result.out, "");
-  EXPECT_THAT(result.err, AllOf(StartsWith("error: "), HasSubstr("gamma"), HasSubstr("-1")));
+  EXPECT_THAT(result.err, AllOf(StartsWith("error: --gamma: "), HasSubstr("gamma"),
+                                HasSubstr("expected a finite number >= 0"), HasSubstr("-1")));
 }
 
 TEST_F(CheckCommandTest, NonPositiveZetaOrFalseLossIsAUsageError) {
   const CliResult zeta = Check("true", ScalarTrace(), {"--zeta", "0"});
   EXPECT_EQ(zeta.exit_code, kExitUsageError);
-  EXPECT_THAT(zeta.err, AllOf(StartsWith("error: "), HasSubstr("zeta")));
+  EXPECT_THAT(zeta.err, AllOf(StartsWith("error: --zeta: "), HasSubstr("> 0")));
   const CliResult false_loss = Check("true", ScalarTrace(), {"--false-loss", "-2"});
   EXPECT_EQ(false_loss.exit_code, kExitUsageError);
-  EXPECT_THAT(false_loss.err, AllOf(StartsWith("error: "), HasSubstr("false_loss")));
+  EXPECT_THAT(false_loss.err, AllOf(StartsWith("error: --false-loss: "), HasSubstr("> 0")));
+  const CliResult nan_gamma = Check("true", ScalarTrace(), {"--gamma", "nan"});
+  EXPECT_EQ(nan_gamma.exit_code, kExitUsageError);
+  EXPECT_THAT(nan_gamma.err, AllOf(StartsWith("error: --gamma: "), HasSubstr("finite")));
 }
 
 TEST_F(CheckCommandTest, NonNumericOptionValueIsAUsageError) {

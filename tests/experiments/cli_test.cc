@@ -1,21 +1,21 @@
 #include "experiments/cli.h"
 
-#include <string>
-
-#include <CLI/CLI.hpp>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <CLI/CLI.hpp>
+#include <string>
 
 #include "tests/experiments/run_cli.h"
 
 namespace ltldmp::experiments {
 namespace {
 
+using test::CliResult;
+using test::RunCli;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using test::CliResult;
-using test::RunCli;
 
 TEST(RunCommandLine, HelpListsTheSubcommands) {
   for (const char* flag : {"--help", "-h"}) {
@@ -32,7 +32,8 @@ TEST(RunCommandLine, NoSubcommandIsAUsageError) {
   const CliResult result = RunCli({});
   EXPECT_EQ(result.exit_code, kExitUsageError);
   EXPECT_EQ(result.out, "");
-  EXPECT_THAT(result.err, AllOf(StartsWith("error: "), HasSubstr("subcommand")));
+  EXPECT_EQ(result.err,
+            "error: expected a subcommand (check), got none\nRun 'ltldmp --help' for the usage.\n");
 }
 
 TEST(RunCommandLine, UnknownSubcommandIsAUsageError) {
@@ -42,10 +43,18 @@ TEST(RunCommandLine, UnknownSubcommandIsAUsageError) {
 }
 
 TEST(RunCommandLine, UnknownTopLevelOptionIsAUsageError) {
-  const CliResult result = RunCli({"--bogus", "check"});
+  const CliResult result = RunCli({"--bogus"});
   EXPECT_EQ(result.exit_code, kExitUsageError);
   EXPECT_THAT(result.err, AllOf(StartsWith("error: "), HasSubstr("--bogus"),
                                 HasSubstr("Run 'ltldmp --help' for the usage.")));
+}
+
+TEST(RunCommandLine, MisspeltOptionIsNamedEvenWhenARequiredOneIsMissing) {
+  const CliResult result = RunCli({"check", "--formul", "true", "--trace", "t.csv"});
+  EXPECT_EQ(result.exit_code, kExitUsageError);
+  EXPECT_EQ(result.err,
+            "error: The following arguments were not expected: --formul true (and --formula is "
+            "required)\nRun 'ltldmp --help' for the usage.\n");
 }
 
 TEST(MakeApp, RegistersCheckAndRunsNothingUntilParsed) {

@@ -1,13 +1,13 @@
 // The command lines of experiments/examples/README.md, run on the committed example traces:
 // each must give the verdict the README states.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <regex>
 #include <string>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "experiments/trace_csv.h"
 #include "tests/experiments/run_cli.h"
@@ -33,8 +33,8 @@ struct Outcome {
 
 Outcome CheckExample(const std::string& formula, const std::string& file,
                      const std::vector<std::string>& lets = {}) {
-  std::vector<std::string> args = {"check", "--formula", formula, "--trace",
-                                   (kExamples / file).string(), "--json"};
+  std::vector<std::string> args = {
+      "check", "--formula", formula, "--trace", (kExamples / file).string(), "--json"};
   for (const std::string& let : lets) {
     args.push_back("--let");
     args.push_back(let);
@@ -72,8 +72,8 @@ TEST(Examples, EveryTraceIsA2dCurveFrom00To11With100Samples) {
 TEST(Examples, AvoidDemoPassesTooCloseToTheObject) {
   const Outcome outcome = CheckExample(kAvoid, "avoid_demo.csv", {"o2=0.5,0.5"});
   EXPECT_FALSE(outcome.satisfied);
-  // Closest sample: squared distance 0.0106412 (generator output), so 0.1 - 0.0106412.
-  EXPECT_NEAR(outcome.exact_loss, 0.0893588, 1e-6);
+  // The closest sample is (0.424242, 0.570014), squared distance 0.01064123476 (README).
+  EXPECT_NEAR(outcome.exact_loss, 0.1 - 0.01064123476, 1e-12);
 }
 
 TEST(Examples, AvoidDetourKeepsItsDistance) {

@@ -1,11 +1,11 @@
 #include "experiments/let_constant.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 namespace ltldmp::experiments {
 namespace {

@@ -3,14 +3,13 @@
 // the test ends. The name holds the process id and the test's name, so tests that ctest runs
 // in parallel never share files.
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <system_error>
-
-#include <gtest/gtest.h>
 
 namespace ltldmp::experiments::test {
 
@@ -19,12 +18,11 @@ class ScratchDir {
   ScratchDir() {
     static int counter = 0;
     const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const std::string test = info != nullptr ? std::string(info->test_suite_name()) + "." +
-                                                   info->name()
-                                             : "no_test";
+    const std::string test =
+        info != nullptr ? std::string(info->test_suite_name()) + "." + info->name() : "no_test";
     path_ = std::filesystem::temp_directory_path() /
-            ("ltldmp_experiments_" + std::to_string(::getpid()) + "_" +
-             std::to_string(counter++) + "_" + test);
+            ("ltldmp_experiments_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
+             "_" + test);
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

@@ -1,11 +1,11 @@
 #include "experiments/trace_csv.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <sstream>
 #include <stdexcept>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "tests/experiments/scratch_dir.h"
 
@@ -20,7 +20,7 @@ using ::testing::StartsWith;
 class TraceCsvTest : public ::testing::Test {
  protected:
   TraceData Read(const std::string& content) {
-    path_ = scratch_.Write("trace.csv", content).string();
+    scratch_.Write("trace.csv", content);
     return ReadTraceCsv(path_);
   }
   // The message of the std::invalid_argument that reading `content` throws ("" if none).
@@ -37,7 +37,7 @@ class TraceCsvTest : public ::testing::Test {
 
  private:
   test::ScratchDir scratch_;
-  std::string path_;
+  const std::string path_ = (scratch_.path() / "trace.csv").string();
 };
 
 TEST_F(TraceCsvTest, ReadsScalarAndVectorSignalsInHeaderOrder) {
@@ -127,15 +127,17 @@ TEST_F(TraceCsvTest, WrongFieldCountIsAnError) {
 
 TEST_F(TraceCsvTest, MissingVectorComponentIsAnError) {
   EXPECT_EQ(ErrorOf("p.0,p.2\n1,2\n"),
-            path() + ":1: vector signal 'p' has no column 'p.1': expected components "
-                     "contiguous from 0 (p.0 to p.2), got p.0, p.2");
+            path() +
+                ":1: vector signal 'p' has no column 'p.1': expected components "
+                "contiguous from 0 (p.0 to p.2), got p.0, p.2");
   EXPECT_THAT(ErrorOf("q.1\n1\n"), HasSubstr("vector signal 'q' has no column 'q.0'"));
 }
 
 TEST_F(TraceCsvTest, DuplicateColumnIsAnError) {
   EXPECT_EQ(ErrorOf("p.0,p.1,p.0\n1,2,3\n"),
-            path() + ":1: column 3 ('p.0'): duplicate column, expected each name once, got "
-                     "'p.0' again after column 1 ('p.0')");
+            path() +
+                ":1: column 3 ('p.0'): duplicate column, expected each name once, got "
+                "'p.0' again after column 1 ('p.0')");
   EXPECT_THAT(ErrorOf("t,t\n1,2\n"),
               HasSubstr(":1: column 2 ('t'): duplicate column, expected each name once"));
 }
@@ -150,8 +152,9 @@ TEST_F(TraceCsvTest, ScalarAndVectorWithOneNameIsAnError) {
 TEST_F(TraceCsvTest, BadColumnNameIsAnError) {
   for (const std::string name : {"1p", "p.x", "p.01", "p.-1", "p.0.1", "my signal", "p."}) {
     EXPECT_THAT(ErrorOf("a," + name + "\n1,2\n"),
-                AllOf(StartsWith(path() + ":1: column 2 ('" + name + "'): expected a column name "
-                                                                   "NAME"),
+                AllOf(StartsWith(path() + ":1: column 2 ('" + name +
+                                 "'): expected a column name "
+                                 "NAME"),
                       HasSubstr("got '" + name + "'")))
         << name;
   }
@@ -160,8 +163,9 @@ TEST_F(TraceCsvTest, BadColumnNameIsAnError) {
 }
 
 TEST_F(TraceCsvTest, EmptyFileIsAnError) {
-  EXPECT_EQ(ErrorOf(""), path() + ": empty file: expected a header row naming the columns (e.g. "
-                                  "'p.0,p.1')");
+  EXPECT_EQ(ErrorOf(""), path() +
+                             ": empty file: expected a header row naming the columns (e.g. "
+                             "'p.0,p.1')");
   EXPECT_THAT(ErrorOf("\n\n"), HasSubstr(":1: expected a header row naming the columns"));
 }
 
@@ -175,14 +179,14 @@ TEST_F(TraceCsvTest, HeaderWithoutDataIsAnEmptyTrace) {
 
 TEST_F(TraceCsvTest, BlankLineInsideTheDataIsAnError) {
   EXPECT_THAT(ErrorOf("p\n1\n\n2\n"),
-              AllOf(HasSubstr(":3: blank line inside the data: expected a row of 1 fields"),
-                    HasSubstr("followed by data on line 4")));
+              HasSubstr(":3: blank line inside the data: expected blank lines only after the "
+                        "last row, got one before the data on line 4"));
 }
 
 TEST_F(TraceCsvTest, UnreadableFileIsAnError) {
-  const std::string missing = (std::filesystem::temp_directory_path() /
-                               "ltldmp_no_such_dir_for_tests" / "missing.csv")
-                                  .string();
+  const std::string missing =
+      (std::filesystem::temp_directory_path() / "ltldmp_no_such_dir_for_tests" / "missing.csv")
+          .string();
   try {
     ReadTraceCsv(missing);
     FAIL() << "no error";

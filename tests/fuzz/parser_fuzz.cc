@@ -131,7 +131,8 @@ double MagnitudeBound(const Term& term, double dim) {
 }
 
 void LongestLiteral(const Term& term, double* dim) {
-  if (term.kind == TermKind::kVector) *dim = std::fmax(*dim, static_cast<double>(term.numbers.size()));
+  if (term.kind == TermKind::kVector)
+    *dim = std::fmax(*dim, static_cast<double>(term.numbers.size()));
   for (const TermPtr& a : term.args) LongestLiteral(*a, dim);
 }
 
@@ -153,7 +154,9 @@ bool TermsProvablyFinite(const Formula& formula, double dim) {
   return true;
 }
 
-bool Close(double a, double b) { return std::fabs(a - b) <= 1e-8 * (1 + std::fabs(a) + std::fabs(b)); }
+bool Close(double a, double b) {
+  return std::fabs(a - b) <= 1e-8 * (1 + std::fabs(a) + std::fabs(b));
+}
 
 void CheckRoundTrip(std::string_view input, const Formula& tree) {
   const std::string text = ToString(tree);
@@ -168,7 +171,8 @@ void CheckRoundTrip(std::string_view input, const Formula& tree) {
          "printed: " + text + "\n  reprinted: " + ToString(*again));
   }
   const std::string text2 = ToString(*again);
-  if (text2 != text) Fail("ToString is stable", input, "printed: " + text + "\n  reprinted: " + text2);
+  if (text2 != text)
+    Fail("ToString is stable", input, "printed: " + text + "\n  reprinted: " + text2);
 }
 
 void CheckEvaluation(std::string_view input, const FormulaPtr& tree,
@@ -198,8 +202,8 @@ void CheckEvaluation(std::string_view input, const FormulaPtr& tree,
       const Evaluation e = evaluator.Evaluate(trace, options, at);
       const double grad_loss = evaluator.LossAndGradient(trace, options, at, &gradient);
       if (!finite) continue;
-      const std::string where = "at " + std::to_string(at) + ", tree " + ToString(*tree) +
-                                ", nnf " + nnf_text;
+      const std::string where =
+          "at " + std::to_string(at) + ", tree " + ToString(*tree) + ", nnf " + nnf_text;
       if (e.satisfied != satisfied) Fail("Evaluate().satisfied == Satisfied()", input, where);
       if ((e.exact_loss == 0) != satisfied) {
         Fail("exact loss == 0 iff satisfied", input,

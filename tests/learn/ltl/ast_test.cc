@@ -4,11 +4,11 @@
 
 #include "learn/ltl/ast.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "learn/ltl/parser.h"
 
@@ -146,8 +146,8 @@ TEST(Ast, ToStringParenthesisesNestedChainsOfOneConnective) {
   ExpectPrintsBack(MakeFormula(K::kRelease, {a, MakeFormula(K::kWeakUntil, {b, c})}, Window{1, 2}));
   ExpectPrintsBack(MakeFormula(K::kNot, {MakeFormula(K::kAnd, {a, b})}));
   ExpectPrintsBack(MakeFormula(K::kAlways, {MakeFormula(K::kUntil, {a, b})}, Window{0, 3}));
-  ExpectPrintsBack(MakeFormula(K::kUntil, {MakeFormula(K::kImplies, {a, b}),
-                                           MakeFormula(K::kOr, {b, c})}));
+  ExpectPrintsBack(
+      MakeFormula(K::kUntil, {MakeFormula(K::kImplies, {a, b}), MakeFormula(K::kOr, {b, c})}));
   ExpectPrintsBack(MakeFormula(K::kNot, {MakeFormula(K::kNot, {a})}));
   ExpectPrintsBack(MakeFormula(K::kWeakNext, {MakeConstant(false)}));
 }
@@ -185,9 +185,11 @@ TEST(Ast, ToStringPrintsNumbersSoThatTheyParseBackExactly) {
 }
 
 TEST(Ast, ToStringUsesSymbolicOperators) {
-  const std::string text = ToString(*Parse("not q <= 1 and q >= 0 or c == 2 implies "
-                                           "next always eventually (q <= 1 until q >= 0)"));
-  for (const char* word : {"not", "and", "or ", "implies", "next", "always", "eventually", "until"}) {
+  const std::string text =
+      ToString(*Parse("not q <= 1 and q >= 0 or c == 2 implies "
+                      "next always eventually (q <= 1 until q >= 0)"));
+  for (const char* word :
+       {"not", "and", "or ", "implies", "next", "always", "eventually", "until"}) {
     EXPECT_EQ(text.find(word), std::string::npos) << word << " in " << text;
   }
   for (const char* symbol : {"!", "&", "|", "->", "X", "G", "F", "U"}) {

@@ -135,9 +135,9 @@ TermPtr RandomFormulaGenerator::SafeDenominator(int dim, int depth) {
     return MakeNumber(kValues[UniformInt(0, 2)]);
   }
   const int arg_dim = (dim == 2 && Chance(0.5)) ? 2 : 1;
-  return MakeTerm(TermKind::kAdd,
-                  {MakeTerm(TermKind::kAbs, {TermImpl(arg_dim, depth - 1, false, false)}),
-                   MakeNumber(0.5)});
+  return MakeTerm(
+      TermKind::kAdd,
+      {MakeTerm(TermKind::kAbs, {TermImpl(arg_dim, depth - 1, false, false)}), MakeNumber(0.5)});
 }
 
 TermPtr RandomFormulaGenerator::OtherThan(const TermPtr& avoid, int dim, int depth,
@@ -149,20 +149,20 @@ TermPtr RandomFormulaGenerator::OtherThan(const TermPtr& avoid, int dim, int dep
   }
 }
 
-TermPtr RandomFormulaGenerator::Term(int dim, int depth) { return TermImpl(dim, depth, false, true); }
+TermPtr RandomFormulaGenerator::Term(int dim, int depth) {
+  return TermImpl(dim, depth, false, true);
+}
 
-TermPtr RandomFormulaGenerator::TermImpl(int dim, int depth, bool under_nonsmooth,
-                                         bool allow_pow) {
+TermPtr RandomFormulaGenerator::TermImpl(int dim, int depth, bool under_nonsmooth, bool allow_pow) {
   if (dim != 1 && dim != 2) Die("Term: dim must be 1 or 2");
   if (depth <= 0 || Chance(0.35)) return Leaf(dim);
-  std::vector<TermKind> kinds = {TermKind::kAdd, TermKind::kSub, TermKind::kMul,
-                                 TermKind::kDiv, TermKind::kNeg, TermKind::kAbs,
-                                 TermKind::kSqrt};
+  std::vector<TermKind> kinds = {TermKind::kAdd, TermKind::kSub, TermKind::kMul, TermKind::kDiv,
+                                 TermKind::kNeg, TermKind::kAbs, TermKind::kSqrt};
   if (allow_pow) kinds.push_back(TermKind::kPow);
   if (!(options_.smooth && under_nonsmooth)) kinds.push_back(TermKind::kDiff);
   if (dim == 1) {
-    kinds.insert(kinds.end(), {TermKind::kNorm, TermKind::kDot, TermKind::kDist,
-                               TermKind::kIndex, TermKind::kSlice});
+    kinds.insert(kinds.end(), {TermKind::kNorm, TermKind::kDot, TermKind::kDist, TermKind::kIndex,
+                               TermKind::kSlice});
   } else if (!options_.smooth) {
     kinds.push_back(TermKind::kSlice);  // the full slice x[0:2] (can equal x: not smooth)
   }
@@ -265,10 +265,9 @@ FormulaPtr RandomFormulaGenerator::FormulaAt(int depth_left) {
   if (depth_left <= 1 || Chance(options_.leaf_probability)) return Atom();
   const int sub = depth_left - 1;
   static constexpr FormulaKind kKinds[] = {
-      FormulaKind::kNot,      FormulaKind::kAnd,        FormulaKind::kOr,
-      FormulaKind::kImplies,  FormulaKind::kNext,       FormulaKind::kWeakNext,
-      FormulaKind::kAlways,   FormulaKind::kEventually, FormulaKind::kUntil,
-      FormulaKind::kWeakUntil, FormulaKind::kRelease};
+      FormulaKind::kNot,   FormulaKind::kAnd,       FormulaKind::kOr,     FormulaKind::kImplies,
+      FormulaKind::kNext,  FormulaKind::kWeakNext,  FormulaKind::kAlways, FormulaKind::kEventually,
+      FormulaKind::kUntil, FormulaKind::kWeakUntil, FormulaKind::kRelease};
   const FormulaKind kind = kKinds[UniformInt(0, 10)];
   switch (kind) {
     case FormulaKind::kNot:
@@ -338,7 +337,8 @@ struct EntryRef {
 EntryRef Locate(const Trace& trace, int k) {
   for (int s = 0; s < static_cast<int>(trace.signals.size()); ++s) {
     const auto& m = trace.signals[s];
-    if (k < m.size()) return {true, s, static_cast<int>(k / m.cols()), static_cast<int>(k % m.cols())};
+    if (k < m.size())
+      return {true, s, static_cast<int>(k / m.cols()), static_cast<int>(k % m.cols())};
     k -= static_cast<int>(m.size());
   }
   for (int s = 0; s < static_cast<int>(trace.constants.size()); ++s) {
@@ -367,8 +367,8 @@ std::string TraceEntryName(const Signature& signature, const Trace& trace, int k
   const EntryRef ref = Locate(trace, k);
   std::ostringstream out;
   if (ref.is_signal) {
-    out << "signal " << signature.signals()[ref.slot].name << " sample " << ref.row
-        << " component " << ref.col;
+    out << "signal " << signature.signals()[ref.slot].name << " sample " << ref.row << " component "
+        << ref.col;
   } else {
     out << "constant " << signature.constants()[ref.slot].name << " component " << ref.row;
   }
@@ -383,13 +383,15 @@ std::string TraceToString(const Trace& trace) {
         << "): ";
     for (int t = 0; t < trace.signals[s].rows(); ++t) {
       out << (t ? " | " : "");
-      for (int c = 0; c < trace.signals[s].cols(); ++c) out << (c ? "," : "") << trace.signals[s](t, c);
+      for (int c = 0; c < trace.signals[s].cols(); ++c)
+        out << (c ? "," : "") << trace.signals[s](t, c);
     }
     out << "\n";
   }
   for (size_t s = 0; s < trace.constants.size(); ++s) {
     out << "constant " << s << ": ";
-    for (int c = 0; c < trace.constants[s].size(); ++c) out << (c ? "," : "") << trace.constants[s](c);
+    for (int c = 0; c < trace.constants[s].size(); ++c)
+      out << (c ? "," : "") << trace.constants[s](c);
     out << "\n";
   }
   return out.str();

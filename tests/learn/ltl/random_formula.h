@@ -72,7 +72,7 @@ class RandomFormulaGenerator {
   TermPtr SafeDenominator(int dim, int depth);
   TermPtr TermImpl(int dim, int depth, bool under_nonsmooth, bool allow_pow);
   TermPtr OtherThan(const TermPtr& avoid, int dim, int depth, bool under_nonsmooth);
-  double GridValue();  // a multiple of 0.25 in [-1, 1]
+  double GridValue();      // a multiple of 0.25 in [-1, 1]
   double LiteralNumber();  // a non-negative literal
   Window RandomWindow();
 

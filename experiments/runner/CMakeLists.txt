@@ -1,0 +1,39 @@
+# ltldmp::runner: the generic YAML experiment runner behind `ltldmp run` (README.md): experiment
+# kinds, the experiment file, grid expansion, the results folder, table.md, progress and the
+# subcommand. Knows no experiment: kinds are handed to AddRunCommand.
+find_package(yaml-cpp QUIET)
+if(NOT yaml-cpp_FOUND)
+  message(FATAL_ERROR
+    "ltldmp_runner needs yaml-cpp; on Debian 12 install it with: apt-get install libyaml-cpp-dev")
+endif()
+find_package(CLI11 QUIET)
+if(NOT CLI11_FOUND)
+  message(FATAL_ERROR
+    "ltldmp_runner needs CLI11; on Debian 12 install it with: apt-get install libcli11-dev")
+endif()
+find_package(Threads REQUIRED)
+
+add_library(ltldmp_runner STATIC
+  atomic_file.cc
+  config.cc
+  config_error.cc
+  csv.cc
+  demo_kind.cc
+  experiment_kind.cc
+  grid.cc
+  parallel_for.cc
+  progress.cc
+  result_store.cc
+  run_command.cc
+  settings.cc
+  sweep.cc
+  table.cc
+)
+add_library(ltldmp::runner ALIAS ltldmp_runner)
+# The repository root, so includes read "experiments/runner/...". Computed from this folder,
+# not PROJECT_SOURCE_DIR, so the library also builds inside another top-level project.
+get_filename_component(LTLDMP_RUNNER_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+target_include_directories(ltldmp_runner PUBLIC ${LTLDMP_RUNNER_ROOT})
+# CLI11 PUBLIC: run_command.h takes a CLI::App. yaml-cpp PRIVATE: only config.cc sees it.
+target_link_libraries(ltldmp_runner PUBLIC CLI11::CLI11 Threads::Threads PRIVATE yaml-cpp)
+ltldmp_target_defaults(ltldmp_runner)

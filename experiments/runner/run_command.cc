@@ -1,0 +1,257 @@
+#include "experiments/runner/run_command.h"
+
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include "experiments/runner/config.h"
+#include "experiments/runner/grid.h"
+#include "experiments/runner/result_store.h"
+#include "experiments/runner/sweep.h"
+
+namespace ltldmp::experiments::runner {
+namespace {
+
+int DefaultJobs() {
+  const unsigned cores = std::thread::hardware_concurrency();  // 0 when unknown
+  return cores == 0 ? 1 : static_cast<int>(cores);
+}
+
+int TerminalWidth() {
+  winsize size{};
+  if (ioctl(STDERR_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0) return size.ws_col;
+  return 0;
+}
+
+bool ParsePositive(const std::string& text, int* value) {
+  if (text.empty() || text.size() > 9) return false;
+  int parsed = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return false;
+    parsed = parsed * 10 + (c - '0');
+  }
+  *value = parsed;
+  return parsed >= 1;
+}
+
+// `--list`: one line per run of the shard with its state in the folder.
+void ListRuns(const ExperimentConfig& config, const Shard& shard, const std::string& out_dir,
+              std::ostream& out) {
+  const std::vector<RunSpec> runs = ExpandGrid(config);
+  const ResultStore store(out_dir);
+  int done = 0, failed = 0, pending = 0;
+  for (const RunSpec& run : runs) {
+    if (run.index % shard.count != shard.index - 1) continue;
+    const std::optional<RunRecord> record = store.Read(run);
+    const char* state = "pending";
+    if (!record) {
+      ++pending;
+    } else if (record->status == RunStatus::kOk) {
+      state = "done";
+      ++done;
+    } else {
+      state = "failed";
+      ++failed;
+    }
+    char index[16];
+    std::snprintf(index, sizeof(index), "%5d", run.index);
+    out << index << "  " << state << std::string(8 - std::string(state).size(), ' ') << run.id
+        << "\n";
+  }
+  out << done + failed + pending << " runs";
+  if (shard.count > 1) out << " in shard " << shard.index << "/" << shard.count;
+  out << " of " << runs.size() << ": " << done << " done, " << failed << " failed, " << pending
+      << " pending (in " << out_dir << ")\n";
+}
+
+}  // namespace
+
+Shard ParseShard(const std::string& text) {
+  const size_t slash = text.find('/');
+  Shard shard;
+  if (slash == std::string::npos || !ParsePositive(text.substr(0, slash), &shard.index) ||
+      !ParsePositive(text.substr(slash + 1), &shard.count) || shard.index > shard.count) {
+    throw std::invalid_argument("--shard: expected K/N with 1 <= K <= N, e.g. 2/8, got '" + text +
+                                "'");
+  }
+  return shard;
+}
+
+int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds,
+                  std::ostream& out, std::ostream& err,
+                  const ProgressReporter::Options& progress) {
+  Shard shard;
+  try {
+    if (!args.shard.empty()) shard = ParseShard(args.shard);
+    if (args.jobs < 1) {
+      throw std::invalid_argument("--jobs: expected an integer >= 1, got " +
+                                  std::to_string(args.jobs));
+    }
+  } catch (const std::invalid_argument& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitUsageError;
+  }
+  try {
+    const ExperimentConfig config = LoadExperimentConfig(args.experiment_file, kinds);
+    const std::string out_dir = args.out_dir.empty() ? "results/" + config.name : args.out_dir;
+    if (args.list) {
+      ListRuns(config, shard, out_dir, out);
+      return kExitSuccess;
+    }
+    SweepOptions options;
+    options.out_dir = out_dir;
+    options.jobs = args.jobs;
+    options.shard_index = shard.index;
+    options.shard_count = shard.count;
+    options.retry_failed = args.retry_failed;
+    options.merge_only = args.merge_only;
+    options.progress = progress;
+    RunSweep(config, options, out, err);
+    return kExitSuccess;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitInputError;
+  }
+}
+
+std::string DescribeKinds(const std::vector<ExperimentKind>& kinds) {
+  if (kinds.empty()) return "Experiment kinds: none are registered in this build.\n";
+  std::string text = "Experiment kinds ('kind: NAME' in the file) and their settings:\n";
+  for (const ExperimentKind& kind : kinds) {
+    text += "\n  " + kind.name + (kind.help.empty() ? "" : ": " + kind.help) + "\n";
+    for (const SettingSpec& spec : kind.settings) {
+      char head[128];
+      std::snprintf(head, sizeof(head), "    %-22s %-7s default %-10s ", spec.name.c_str(),
+                    SettingTypeName(spec.type), spec.default_value.c_str());
+      text += head + spec.help;
+      if (!spec.choices.empty()) {
+        text += " (one of";
+        for (size_t i = 0; i < spec.choices.size(); ++i) {
+          text += (i == 0 ? " " : ", ") + spec.choices[i];
+        }
+        text += ")";
+      }
+      text += "\n";
+    }
+    if (!kind.metrics.empty()) {
+      text += "    metrics:";
+      for (const std::string& metric : kind.metrics) text += " " + metric;
+      text += "\n";
+    }
+  }
+  return text;
+}
+
+void AddRunCommand(CLI::App& app, CommandRunner* runner,
+                   const std::vector<ExperimentKind>* kinds) {
+  auto args = std::make_shared<RunArgs>();
+  args->jobs = DefaultJobs();
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run an experiment file, a sweep over settings and seeds, into a results folder: one CSV "
+      "row per run, results.csv and a Markdown table. Parallel, resumable, shardable.");
+
+  run->add_option("experiment", args->experiment_file,
+                  "The experiment file (YAML): kind, settings, grid, table; format below.")
+      ->required()
+      ->type_name("FILE.yaml");
+  run->add_option("--out,-o", args->out_dir,
+                  "Results folder; created. Rerunning with the same folder resumes.")
+      ->type_name("DIR")
+      ->default_str("results/<name>");
+  CLI::Option* jobs =
+      run->add_option("--jobs,-j", args->jobs,
+                      "Runs in parallel, each on one thread.")
+          ->type_name("N")
+          ->default_str(std::to_string(args->jobs))
+          ->check(
+              [](const std::string& text) -> std::string {
+                int value = 0;
+                if (ParsePositive(text, &value)) return {};
+                return "expected an integer >= 1, got '" + text + "'";
+              },
+              "");
+  CLI::Option* shard =
+      run->add_option("--shard", args->shard,
+                      "Run only the runs with grid index % N == K-1 (K from 1), so N cluster jobs "
+                      "split the sweep; merge their folders with --merge-only.")
+          ->type_name("K/N")
+          ->check(
+              [](const std::string& text) -> std::string {
+                try {
+                  ParseShard(text);
+                  return {};
+                } catch (const std::invalid_argument& e) {
+                  return std::string(e.what()).substr(std::string("--shard: ").size());
+                }
+              },
+              "");
+  CLI::Option* retry = run->add_flag("--retry-failed", args->retry_failed,
+                                     "Also recompute runs recorded as failed (by default a "
+                                     "failed run counts as done: failures are results).");
+  CLI::Option* merge =
+      run->add_flag("--merge-only", args->merge_only,
+                    "Run nothing: merge DIR/runs/*.csv (e.g. shard folders copied together) into "
+                    "DIR/results.csv and DIR/table.md.");
+  merge->excludes(jobs)->excludes(shard)->excludes(retry);
+  run->add_flag("--list", args->list,
+                "Run nothing: print each run's index, state (done, failed, pending) and id.")
+      ->excludes(merge)
+      ->excludes(retry)
+      ->excludes(jobs);
+
+  run->footer(
+      "The experiment file:\n"
+      "  name: avoid_sweep          # names the default results folder results/<name>\n"
+      "  description: Table 1, avoid rows\n"
+      "  kind: train                # one of the kinds below\n"
+      "  settings: {epochs: 200}    # fixed values; settings not given take their defaults\n"
+      "  grid:                      # runs = cartesian product, first key varies slowest\n"
+      "    mode: [train, adversarial]\n"
+      "    seed: {from: 1, count: 5}   # ints only: 1, 2, 3, 4, 5\n"
+      "  table:                     # how table.md aggregates (optional)\n"
+      "    group_by: [mode]         # default: the grid settings\n"
+      "    columns: [test_loss]     # metrics, mean ± std over a group; default: all\n"
+      "    reference:               # published numbers, printed beside ours\n"
+      "      - {mode: train, test_loss: 0.0272}\n"
+      "Unknown keys and settings, wrong types and empty grids are errors (file:line:col).\n"
+      "\n"
+      "The results folder: DIR/runs/<run>.csv (one row per finished run: run id, every "
+      "setting, the metrics, seconds, status ok|failed, failure reason), DIR/logs/<run>.csv "
+      "(per-epoch log), DIR/files/<run>/ (extra files), DIR/results.csv (all rows in grid "
+      "order), DIR/table.md (also printed), DIR/experiment.yaml (a copy of the file). A run is "
+      "done when its DIR/runs file exists; files are written atomically, so after an "
+      "interruption (even kill -9) the same command finishes the rest and loses or duplicates "
+      "nothing.\n"
+      "\n"
+      "A Slurm job array of 8 shards into one shared folder, then the merge:\n"
+      "  sbatch --array=1-8 --cpus-per-task=16 --wrap \\\n"
+      "    'ltldmp run sweep.yaml --out results/sweep --jobs 16 --shard $SLURM_ARRAY_TASK_ID/8'\n"
+      "  sbatch --dependency=afterany:<array job id> --wrap \\\n"
+      "    'ltldmp run sweep.yaml --out results/sweep --merge-only'\n"
+      "\n"
+      "Exit status: 0 done (failed runs are recorded, not errors), 1 bad experiment file or "
+      "results folder, 2 bad command line.\n"
+      "\n" +
+      DescribeKinds(*kinds));
+
+  run->callback([args, runner, kinds] {
+    *runner = [args, kinds](std::ostream& out, std::ostream& err) {
+      ProgressReporter::Options progress;
+      // Redrawing with '\r' only makes sense on a terminal; a log file gets one line per run.
+      progress.terminal = &err == &std::cerr && isatty(STDERR_FILENO) == 1;
+      progress.width = progress.terminal ? TerminalWidth() : 0;
+      return RunExperiment(*args, *kinds, out, err, progress);
+    };
+  });
+}
+
+}  // namespace ltldmp::experiments::runner

@@ -1,0 +1,171 @@
+#include "experiments/runner/sweep.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+
+#include "experiments/runner/atomic_file.h"
+#include "experiments/runner/grid.h"
+#include "experiments/runner/parallel_for.h"
+#include "experiments/runner/result_store.h"
+#include "experiments/runner/table.h"
+
+namespace ltldmp::experiments::runner {
+namespace {
+
+double Seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string Fixed(double value, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, value);
+  return buffer;
+}
+
+// Performs one run; exceptions of the kind become the failure reason.
+RunOutput Perform(const ExperimentKind& kind, const RunSpec& run, const RunContext& context) {
+  try {
+    RunOutput output = kind.run(run.settings, context);
+    return output;
+  } catch (const std::exception& e) {
+    RunOutput output;
+    output.failure = std::string("exception: ") + (e.what()[0] != '\0' ? e.what() : "(no message)");
+    return output;
+  } catch (...) {
+    RunOutput output;
+    output.failure = "exception of a type that is not std::exception";
+    return output;
+  }
+}
+
+void PrintTiming(const SweepSummary& summary, int jobs, std::ostream& err) {
+  if (summary.ran == 0) {
+    err << "timing: nothing to run, " << summary.skipped << " of " << summary.shard_runs
+        << " runs had results already";
+    if (summary.skipped > 0) err << " (--retry-failed recomputes failed ones)";
+    err << "; merge took " << Fixed(summary.wall_seconds, 2) << " s\n";
+    return;
+  }
+  const double wall = summary.wall_seconds > 0 ? summary.wall_seconds : 1e-9;
+  err << "timing: " << summary.ran << " runs in " << Fixed(summary.wall_seconds, 2)
+      << " s wall on " << jobs << (jobs == 1 ? " thread" : " threads") << ", "
+      << Fixed(summary.run_seconds, 2) << " s summed over runs (" << Fixed(summary.run_seconds / wall, 1)
+      << "x parallel), " << Fixed(summary.ran / wall, 2) << " runs/s";
+  if (summary.failed > 0) err << "; " << summary.failed << " failed";
+  err << "\n";
+}
+
+}  // namespace
+
+void SweepOptions::Validate() const {
+  if (out_dir.empty()) throw std::invalid_argument("SweepOptions.out_dir: expected a folder, got ''");
+  if (jobs < 1) {
+    throw std::invalid_argument("SweepOptions.jobs: expected >= 1, got " + std::to_string(jobs));
+  }
+  if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
+    throw std::invalid_argument("SweepOptions.shard_index/shard_count: expected 1 <= K <= N, got " +
+                                std::to_string(shard_index) + "/" + std::to_string(shard_count));
+  }
+}
+
+SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& options,
+                      std::ostream& out, std::ostream& err) {
+  options.Validate();
+  const double start = Seconds();
+  const ExperimentKind& kind = *config.kind;
+  const std::vector<RunSpec> runs = ExpandGrid(config);
+  const ResultStore store(options.out_dir);
+  SweepSummary summary;
+  summary.grid_runs = static_cast<int>(runs.size());
+
+  if (!options.merge_only) {
+    std::vector<const RunSpec*> shard;
+    for (const RunSpec& run : runs) {
+      if (run.index % options.shard_count == options.shard_index - 1) shard.push_back(&run);
+    }
+    summary.shard_runs = static_cast<int>(shard.size());
+    summary.removed_temporaries = store.RemoveTemporaryFiles(shard);
+    std::vector<const RunSpec*> pending;
+    for (const RunSpec* run : shard) {
+      const std::optional<RunRecord> record = store.Read(*run);
+      if (!record || (options.retry_failed && record->status == RunStatus::kFailed)) {
+        pending.push_back(run);
+      }
+    }
+    summary.skipped = summary.shard_runs - static_cast<int>(pending.size());
+    // Only now: Read() has refused a folder holding another experiment's runs, whose
+    // experiment.yaml must then stay as it is.
+    WriteFileAtomically(store.ExperimentYaml(), config.text);
+    const int jobs = std::max(1, std::min(options.jobs, static_cast<int>(pending.size())));
+    err << "run " << config.name << ": " << summary.grid_runs << " runs";
+    if (options.shard_count > 1) {
+      err << ", shard " << options.shard_index << "/" << options.shard_count << " has "
+          << summary.shard_runs;
+    }
+    err << "; " << summary.skipped << " done before, " << pending.size() << " to run on " << jobs
+        << (jobs == 1 ? " thread" : " threads") << " into " << options.out_dir.string();
+    if (summary.removed_temporaries > 0) {
+      err << " (removed " << summary.removed_temporaries << " partial files of interrupted runs)";
+    }
+    err << "\n" << std::flush;
+
+    ProgressReporter progress(err, options.progress, summary.shard_runs, summary.skipped);
+    std::mutex mutex;  // guards the summary's counters
+    ParallelFor(pending.size(), jobs, [&](size_t i) {
+      const RunSpec& run = *pending[i];
+      store.ClearFiles(run);
+      progress.Started(run.index, run.id);
+      const RunContext context(run.id, run.index, store.FilesDir(run),
+                               [&progress, &run](double fraction, const std::string& text) {
+                                 progress.Progress(run.index, fraction, text);
+                               });
+      const double run_start = Seconds();
+      const RunOutput output = Perform(kind, run, context);
+      const double seconds = Seconds() - run_start;
+      const RunRecord record = MakeRunRecord(run, output, seconds);
+      store.Write(run, record, output);
+      progress.Finished(run.index, run.id, record.status, record.failure, seconds);
+      std::lock_guard<std::mutex> lock(mutex);
+      ++summary.ran;
+      summary.run_seconds += seconds;
+      if (record.status == RunStatus::kFailed) ++summary.failed;
+    });
+    progress.Close();
+  }
+
+  const MergedResults merged = store.Merge(runs);
+  if (options.merge_only) WriteFileAtomically(store.ExperimentYaml(), config.text);
+  summary.merged = static_cast<int>(merged.rows.size());
+  summary.missing = static_cast<int>(merged.missing.size());
+  store.WriteResultsCsv(merged);
+  if (!merged.missing.empty()) {
+    err << "note: " << merged.missing.size() << " of " << runs.size()
+        << " runs have no result in " << options.out_dir.string() << " yet (first: "
+        << merged.missing.front()->id << "); results.csv and table.md hold the other "
+        << merged.rows.size() << "\n";
+  }
+  if (!merged.stray_files.empty()) {
+    err << "warning: " << merged.stray_files.size() << " files in "
+        << (options.out_dir / "runs").string() << " belong to no run of " << config.file
+        << " and were not merged (first: " << merged.stray_files.front() << ")\n";
+  }
+  const std::string table = FormatTable(config, merged);
+  WriteFileAtomically(store.TableMd(), table);
+  out << table << std::flush;
+  summary.wall_seconds = Seconds() - start;
+  if (!options.merge_only) {
+    PrintTiming(summary, std::max(1, std::min(options.jobs, summary.ran)), err);
+  } else {
+    err << "merged " << summary.merged << " of " << summary.grid_runs << " runs into "
+        << store.ResultsCsv().string() << " and " << store.TableMd().string() << "\n";
+  }
+  return summary;
+}
+
+}  // namespace ltldmp::experiments::runner

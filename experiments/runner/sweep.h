@@ -1,0 +1,50 @@
+#pragma once
+// Runs an experiment into a results folder: expands the grid, keeps the runs of this shard,
+// skips those that already have a result (resume), runs the rest on a thread pool, records
+// every run (failed ones with their reason), then merges all results in the folder into
+// results.csv and table.md. Interrupting it at any moment loses at most the runs in progress;
+// running it again finishes the rest without duplicating anything.
+
+#include <filesystem>
+#include <ostream>
+
+#include "experiments/runner/config.h"
+#include "experiments/runner/progress.h"
+
+namespace ltldmp::experiments::runner {
+
+struct SweepOptions {
+  std::filesystem::path out_dir;  // the results folder (created)
+  int jobs = 1;                   // runs in parallel, >= 1
+  int shard_index = 1;            // K of --shard K/N: runs with index % N == K - 1
+  int shard_count = 1;            // N, >= 1
+  bool retry_failed = false;      // recompute runs recorded as failed
+  bool merge_only = false;        // run nothing; only merge what the folder holds
+  ProgressReporter::Options progress;
+
+  // Throws std::invalid_argument naming the bad field.
+  void Validate() const;
+};
+
+struct SweepSummary {
+  int grid_runs = 0;      // runs in the whole grid
+  int shard_runs = 0;     // runs of this shard
+  int skipped = 0;        // of those, already recorded
+  int ran = 0;            // computed now
+  int failed = 0;         // of those computed now, recorded as failed
+  int merged = 0;         // rows in results.csv
+  int missing = 0;        // grid runs without a result in the folder
+  int removed_temporaries = 0;  // leftovers of interrupted writes
+  double wall_seconds = 0;
+  double run_seconds = 0;  // summed over the runs computed now
+};
+
+// Does the sweep (or, with merge_only, only the merge). Writes the table to `out` and progress,
+// warnings and the timing summary to `err`. Throws ConfigError for bad input (including a
+// results folder that holds another experiment's runs), std::invalid_argument for bad options,
+// std::filesystem::filesystem_error when the folder cannot be written. Exceptions thrown by
+// runs do not escape: they are recorded as failed runs.
+SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& options,
+                      std::ostream& out, std::ostream& err);
+
+}  // namespace ltldmp::experiments::runner

@@ -1,0 +1,200 @@
+#include "experiments/runner/table.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+
+#include "experiments/runner/config_error.h"
+
+namespace ltldmp::experiments::runner {
+namespace {
+
+struct Group {
+  std::vector<std::string> key;  // values of group_by
+  std::vector<size_t> rows;      // indices into results.rows
+  int ok = 0;
+  int failed = 0;
+  const ReferenceRow* reference = nullptr;
+};
+
+std::string Number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.4g", value);
+  return buffer;
+}
+
+bool ParseNumber(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  *value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size();
+}
+
+// Markdown cells end at '|'.
+std::string Cell(const std::string& text) {
+  std::string cell;
+  for (const char c : text) {
+    if (c == '|') cell += '\\';
+    cell += c == '\n' ? ' ' : c;
+  }
+  return cell;
+}
+
+std::string Row(const std::vector<std::string>& cells) {
+  std::string row = "|";
+  for (const std::string& cell : cells) row += " " + Cell(cell) + " |";
+  return row + "\n";
+}
+
+// "mean ± std" over the ok runs of `group` that have a number in `column`.
+std::string Statistic(const MergedResults& results, const Group& group, int column) {
+  std::vector<double> values;
+  int not_numbers = 0;
+  for (const size_t row : group.rows) {
+    if (results.statuses[row] != RunStatus::kOk || column < 0) continue;
+    const std::string& text = results.rows[row][column];
+    double value = 0;
+    if (ParseNumber(text, &value)) {
+      values.push_back(value);
+    } else if (!text.empty()) {
+      ++not_numbers;
+    }
+  }
+  std::string cell;
+  if (values.empty()) {
+    cell = "–";
+  } else {
+    double mean = 0;
+    for (const double value : values) mean += value;
+    mean /= static_cast<double>(values.size());
+    cell = Number(mean);
+    if (values.size() > 1) {
+      double squares = 0;
+      for (const double value : values) squares += (value - mean) * (value - mean);
+      cell += " ± " + Number(std::sqrt(squares / static_cast<double>(values.size() - 1)));
+    }
+  }
+  // Say so when fewer runs stand behind the number than the group's n.
+  if (!values.empty() && static_cast<int>(values.size()) < group.ok) {
+    cell += " (n=" + std::to_string(values.size()) + ")";
+  }
+  if (not_numbers > 0) cell += " (" + std::to_string(not_numbers) + " not numbers)";
+  return cell;
+}
+
+}  // namespace
+
+std::string FormatTable(const ExperimentConfig& config, const MergedResults& results) {
+  const TableSpec& table = config.table;
+  const ExperimentKind& kind = *config.kind;
+
+  // The metric columns in results.csv: neither run, setting nor the runner's trailing columns.
+  std::set<std::string> settings;
+  for (const SettingSpec& spec : kind.settings) settings.insert(spec.name);
+  std::vector<std::string> metrics;
+  for (const std::string& column : results.columns) {
+    if (settings.count(column) == 0 && !IsReservedColumn(column)) metrics.push_back(column);
+  }
+  std::vector<std::string> columns = table.columns;
+  if (columns.empty()) {
+    // By default every metric that has numbers: a mean of labels means nothing.
+    for (const std::string& metric : metrics) {
+      const int column = results.ColumnIndex(metric);
+      bool numeric = false;
+      for (const std::vector<std::string>& row : results.rows) {
+        double value = 0;
+        numeric = numeric || ParseNumber(row[column], &value);
+      }
+      if (numeric) columns.push_back(metric);
+    }
+  }
+  bool any_ok = false;
+  for (const RunStatus status : results.statuses) any_ok = any_ok || status == RunStatus::kOk;
+  for (size_t c = 0; c < table.columns.size(); ++c) {
+    if (any_ok && results.ColumnIndex(table.columns[c]) < 0) {
+      std::string returned;
+      for (const std::string& metric : metrics) returned += (returned.empty() ? "" : ", ") + metric;
+      ThrowConfigError(table.column_locations[c], "table column",
+                       "a metric the runs return (" + returned + ") or 'seconds'",
+                       Quote(table.columns[c]) + "; results.csv is complete, so fix the name " +
+                           "and rerun with --merge-only");
+    }
+  }
+
+  std::vector<int> group_columns;
+  for (const std::string& name : table.group_by) group_columns.push_back(results.ColumnIndex(name));
+  std::vector<Group> groups;
+  for (size_t r = 0; r < results.rows.size(); ++r) {
+    std::vector<std::string> key;
+    for (const int column : group_columns) key.push_back(column >= 0 ? results.rows[r][column] : "");
+    size_t g = 0;
+    while (g < groups.size() && groups[g].key != key) ++g;
+    if (g == groups.size()) groups.push_back(Group{key, {}, 0, 0, nullptr});
+    groups[g].rows.push_back(r);
+    (results.statuses[r] == RunStatus::kOk ? groups[g].ok : groups[g].failed) += 1;
+  }
+  for (const ReferenceRow& reference : table.reference) {
+    size_t g = 0;
+    while (g < groups.size() && groups[g].key != reference.group_values) ++g;
+    if (g == groups.size()) groups.push_back(Group{reference.group_values, {}, 0, 0, nullptr});
+    groups[g].reference = &reference;
+  }
+  std::vector<bool> has_reference(columns.size(), false);
+  for (size_t c = 0; c < columns.size(); ++c) {
+    for (const ReferenceRow& reference : table.reference) {
+      for (const auto& [name, value] : reference.values) {
+        has_reference[c] = has_reference[c] || name == columns[c];
+      }
+    }
+  }
+
+  std::vector<std::string> header = table.group_by;
+  std::vector<std::string> rule(table.group_by.size(), "---");
+  header.insert(header.end(), {"n", "failed"});
+  rule.insert(rule.end(), {"---:", "---:"});
+  for (size_t c = 0; c < columns.size(); ++c) {
+    header.push_back(columns[c]);
+    rule.push_back("---:");
+    if (has_reference[c]) {
+      header.push_back(columns[c] + " (reference)");
+      rule.push_back("---:");
+    }
+  }
+  std::string text = "# " + config.name + "\n\n";
+  if (!config.description.empty()) text += config.description + "\n\n";
+  text += Row(header);
+  std::string rule_row = "|";
+  for (const std::string& cell : rule) rule_row += cell + "|";
+  text += rule_row + "\n";
+  for (const Group& group : groups) {
+    std::vector<std::string> cells = group.key;
+    cells.push_back(std::to_string(group.ok));
+    cells.push_back(std::to_string(group.failed));
+    for (size_t c = 0; c < columns.size(); ++c) {
+      cells.push_back(Statistic(results, group, results.ColumnIndex(columns[c])));
+      if (!has_reference[c]) continue;
+      std::string value = "";
+      if (group.reference != nullptr) {
+        for (const auto& [name, text_value] : group.reference->values) {
+          if (name == columns[c]) value = text_value;
+        }
+      }
+      cells.push_back(value);
+    }
+    text += Row(cells);
+  }
+  int ok = 0;
+  for (const RunStatus status : results.statuses) ok += status == RunStatus::kOk ? 1 : 0;
+  const size_t total = results.runs.size() + results.missing.size();
+  text += "\nKind `" + kind.name + "`; " + std::to_string(results.runs.size()) + " of " +
+          std::to_string(total) + " runs finished (" + std::to_string(ok) + " ok, " +
+          std::to_string(results.runs.size() - ok) + " failed" +
+          (results.missing.empty() ? "" : ", " + std::to_string(results.missing.size()) +
+                                              " not run yet") +
+          "). Cells: mean ± sample standard deviation over the group's n successful runs "
+          "(with (n=k) when only k of them have the value).\n";
+  return text;
+}
+
+}  // namespace ltldmp::experiments::runner

@@ -1,0 +1,126 @@
+#include "experiments/two_d/two_d_run.h"
+
+#include <chrono>
+#include <random>
+#include <stdexcept>
+
+namespace ltldmp::experiments {
+
+namespace demos = learn::demos;
+namespace train = learn::train;
+
+std::string_view TwoDModeName(TwoDMode mode) {
+  switch (mode) {
+    case TwoDMode::kUnconstrained: return "unconstrained";
+    case TwoDMode::kTrain: return "train";
+    case TwoDMode::kAdversarial: return "adversarial";
+    case TwoDMode::kRefine: return "refine";
+  }
+  return "?";
+}
+
+TwoDMode ParseTwoDMode(std::string_view name) {
+  for (TwoDMode mode : {TwoDMode::kUnconstrained, TwoDMode::kTrain, TwoDMode::kAdversarial,
+                        TwoDMode::kRefine}) {
+    if (name == TwoDModeName(mode)) return mode;
+  }
+  throw std::invalid_argument("unknown mode '" + std::string(name) +
+                              "' (expected unconstrained, train, adversarial or refine)");
+}
+
+train::InputLayout TwoDLayout() {
+  std::vector<train::InputSlice> slices;
+  for (size_t i = 0; i < demos::kSceneConstantNames.size(); ++i) {
+    slices.push_back({std::string(demos::kSceneConstantNames[i]), static_cast<int>(2 * i), 2});
+  }
+  return train::InputLayout(std::move(slices), "start", "goal");
+}
+
+namespace {
+std::vector<train::Example> ToExamples(const std::vector<demos::Demonstration>& demonstrations) {
+  std::vector<train::Example> examples;
+  for (const demos::Demonstration& demonstration : demonstrations) {
+    examples.push_back({demonstration.scene.Inputs(), demonstration.trajectory});
+  }
+  return examples;
+}
+
+// Replaces each scene's rollout by its Ceres refinement and re-measures the set.
+train::SetMetrics RefineSet(const train::Model& model, const std::string& spec,
+                            const std::vector<train::Example>& examples,
+                            const train::TrainOptions& options, train::RefineOptions refine,
+                            int* satisfied) {
+  train::SetMetrics metrics;
+  metrics.count = static_cast<int>(examples.size());
+  if (examples.empty()) return metrics;
+  refine.imitation = options.imitation;
+  refine.ltl = options.ltl;
+  for (const train::Example& example : examples) {
+    Eigen::MatrixXd weights = model.Weights(example.inputs);
+    const train::RefineReport report = train::Refine(model.dmp(), model.layout(), spec,
+                                                     example.inputs, example.demonstration,
+                                                     refine, &weights);
+    metrics.imitation += report.imitation_after;
+    metrics.constraint_soft += report.constraint_after;
+    metrics.constraint_exact += report.exact_after;
+    metrics.satisfied += report.satisfied_after ? 1 : 0;
+    *satisfied += report.satisfied_after ? 1 : 0;
+  }
+  const double n = static_cast<double>(examples.size());
+  metrics.imitation /= n;
+  metrics.constraint_soft /= n;
+  metrics.constraint_exact /= n;
+  metrics.satisfied /= n;
+  return metrics;
+}
+}  // namespace
+
+TwoDResult RunTwoD(const TwoDConfig& config, const TwoDProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  if (config.train_count < 1) throw std::invalid_argument("train_count: expected >= 1");
+  if (config.test_count < 0) throw std::invalid_argument("test_count: expected >= 0");
+  TwoDResult result;
+  result.spec = std::string(demos::SpecText(config.task, config.variant));
+
+  // Independent streams for the data, the initialisation and the training, all from the seed.
+  std::mt19937_64 data_rng(config.seed);
+  const std::vector<train::Example> train_set = ToExamples(
+      demos::GenerateDemonstrations(config.task, config.train_count, config.dmp.samples, data_rng));
+  const std::vector<train::Example> test_set = ToExamples(
+      demos::GenerateDemonstrations(config.task, config.test_count, config.dmp.samples, data_rng));
+  std::mt19937_64 init_rng(config.seed ^ 0x9e3779b97f4a7c15ULL);
+  train::Model model(TwoDLayout(), config.dmp, config.hidden, init_rng);
+
+  train::TrainOptions options = config.train;
+  options.seed = config.seed + 1;
+  switch (config.mode) {
+    case TwoDMode::kUnconstrained: options.mode = train::TrainMode::kUnconstrained; break;
+    case TwoDMode::kAdversarial: options.mode = train::TrainMode::kAdversarial; break;
+    default: options.mode = train::TrainMode::kTrain; break;
+  }
+  const double refine_share = config.mode == TwoDMode::kRefine ? 0.2 : 0.0;
+  result.training = train::Train(&model, result.spec, train_set, test_set, options,
+                                 [&](int epoch, int epochs) {
+                                   if (progress) {
+                                     progress((1 - refine_share) * epoch / epochs,
+                                              "epoch " + std::to_string(epoch) + "/" +
+                                                  std::to_string(epochs));
+                                   }
+                                 });
+  result.train = result.training.train;
+  result.test = result.training.test;
+  if (config.mode == TwoDMode::kRefine && result.training.failure.empty()) {
+    if (progress) progress(1 - refine_share, "refining");
+    const auto refine_start = std::chrono::steady_clock::now();
+    result.train = RefineSet(model, result.spec, train_set, options, config.refine,
+                             &result.refined_satisfied);
+    result.test = RefineSet(model, result.spec, test_set, options, config.refine,
+                            &result.refined_satisfied);
+    result.refine_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - refine_start).count();
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace ltldmp::experiments

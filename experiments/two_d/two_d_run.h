@@ -1,0 +1,61 @@
+#pragma once
+// One run of the paper's 2-D experiments (section IV-A, Tables I and II): generate the
+// task's demonstrations from a seed, train the network in a mode, optionally refine each
+// scene's weights with Ceres, and measure imitation and constraint losses on the training
+// and test scenes.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "learn/demos/tasks.h"
+#include "learn/dmp/dmp.h"
+#include "learn/train/refine.h"
+#include "learn/train/trainer.h"
+
+namespace ltldmp::experiments {
+
+enum class TwoDMode {
+  kUnconstrained,  // imitation only
+  kTrain,          // imitation + eta * constraint on the training inputs ("constrained")
+  kAdversarial,    // + adversarial inputs (Algorithm 1)
+  kRefine,         // kTrain, then Ceres refinement of every scene's weights
+};
+
+std::string_view TwoDModeName(TwoDMode mode);
+// Throws std::invalid_argument listing the valid names.
+TwoDMode ParseTwoDMode(std::string_view name);
+
+struct TwoDConfig {
+  learn::demos::Task task = learn::demos::Task::kAvoid;
+  learn::demos::SpecVariant variant = learn::demos::SpecVariant::kPaper;
+  TwoDMode mode = TwoDMode::kTrain;
+  int train_count = 1;  // demonstrations to train on (1: one-shot)
+  int test_count = 0;   // unseen scenes to test on
+  std::uint64_t seed = 0;
+  std::vector<int> hidden = {256, 256};
+  learn::dmp::DmpOptions dmp;
+  learn::train::TrainOptions train;    // its `mode` is set from `mode`
+  learn::train::RefineOptions refine;  // eta, gamma, imitation taken from `train`
+};
+
+struct TwoDResult {
+  std::string spec;
+  learn::train::TrainResult training;
+  // After training, and after refinement in the refine mode.
+  learn::train::SetMetrics train, test;
+  int refined_satisfied = 0;  // refine mode: scenes whose refined motion satisfies the spec
+  double refine_seconds = 0;
+  double seconds = 0;
+};
+
+// Progress: (fraction done in [0, 1], short text).
+using TwoDProgress = std::function<void(double, const std::string&)>;
+
+TwoDResult RunTwoD(const TwoDConfig& config, const TwoDProgress& progress = {});
+
+// The scene layout of the 2-D tasks: start, goal, o1, o2, o3 (2 values each).
+learn::train::InputLayout TwoDLayout();
+
+}  // namespace ltldmp::experiments

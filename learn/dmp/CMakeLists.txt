@@ -1,0 +1,3 @@
+target_sources(ltldmp_learn PRIVATE
+  dmp.cc
+)

@@ -1,0 +1,9 @@
+target_sources(ltldmp_learn PRIVATE
+  ast.cc
+  parser.cc
+  compile.cc
+  boolean.cc
+  forward.cc
+  adjoint.cc
+  evaluate.cc
+)

@@ -1,0 +1,7 @@
+target_sources(ltldmp_learn PRIVATE
+  input_layout.cc
+  model.cc
+  motion_loss.cc
+  refine.cc
+  trainer.cc
+)

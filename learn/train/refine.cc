@@ -1,0 +1,211 @@
+#include "learn/train/refine.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <ceres/ceres.h>
+
+#include "learn/ltl/forward_impl.h"
+#include "learn/train/motion_loss.h"
+
+namespace ltldmp::learn::train {
+namespace {
+
+using Jet = ceres::Jet<double, kRefineJetWidth>;
+
+// imitation + eta * constraint as a function of the flat weights (column-major N x D).
+class RefineObjective : public ceres::FirstOrderFunction {
+ public:
+  RefineObjective(const dmp::Dmp& dmp, const InputLayout& layout,
+                  const ltl::CompiledFormula& formula, const Eigen::VectorXd& inputs,
+                  const Eigen::MatrixXd& demonstration, const RefineOptions& options, double eta)
+      : dmp_(dmp), layout_(layout), formula_(formula), inputs_(inputs),
+        demonstration_(demonstration), options_(options), eta_(eta),
+        y0_(inputs.segment(layout.start().offset, layout.dims())),
+        g_(inputs.segment(layout.goal().offset, layout.dims())) {}
+
+  int NumParameters() const override { return dmp_.basis() * layout_.dims(); }
+
+  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
+    const int n = NumParameters();
+    if (gradient == nullptr) {
+      const Eigen::Map<const Eigen::MatrixXd> weights(parameters, dmp_.basis(), layout_.dims());
+      *cost = Loss<double>(weights);
+      return std::isfinite(*cost);
+    }
+    // One forward pass per chunk of kRefineJetWidth weights.
+    for (int chunk = 0; chunk < n; chunk += kRefineJetWidth) {
+      Eigen::Matrix<Jet, Eigen::Dynamic, Eigen::Dynamic> weights(dmp_.basis(), layout_.dims());
+      for (int i = 0; i < n; ++i) {
+        weights.data()[i] = Jet(parameters[i]);
+        if (i >= chunk && i < chunk + kRefineJetWidth) weights.data()[i].v[i - chunk] = 1.0;
+      }
+      const Jet loss = Loss<Jet>(weights);
+      *cost = loss.a;
+      for (int k = 0; k < kRefineJetWidth && chunk + k < n; ++k) gradient[chunk + k] = loss.v[k];
+    }
+    return std::isfinite(*cost);
+  }
+
+  template <typename T, typename Weights>
+  T Loss(const Weights& weights) const {
+    using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+    using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+    const Matrix w = weights.template cast<T>();
+    const Matrix rollout = dmp_.Rollout<T>(y0_.cast<T>(), g_.cast<T>(), w);
+    ltl::TraceT<T> trace;
+    trace.signals.push_back(rollout);
+    for (const InputSlice& slice : layout_.slices()) {
+      trace.constants.push_back(Vector(inputs_.segment(slice.offset, slice.size).template cast<T>()));
+    }
+    return Imitation<T>(rollout, demonstration_, options_.imitation) +
+           eta_ * ltl::SoftLoss<T>(formula_, trace, options_.ltl, 0);
+  }
+
+ private:
+  const dmp::Dmp& dmp_;
+  const InputLayout& layout_;
+  const ltl::CompiledFormula& formula_;
+  const Eigen::VectorXd& inputs_;
+  const Eigen::MatrixXd& demonstration_;
+  const RefineOptions& options_;
+  double eta_;
+  Eigen::VectorXd y0_, g_;
+};
+
+// The same objective with the analytic gradient of MotionLoss.
+class AdjointObjective : public ceres::FirstOrderFunction {
+ public:
+  AdjointObjective(const dmp::Dmp& dmp, const InputLayout& layout,
+                   std::shared_ptr<const ltl::CompiledFormula> formula,
+                   const Eigen::VectorXd& inputs, const Eigen::MatrixXd& demonstration,
+                   const RefineOptions& options, double eta)
+      : loss_(dmp, layout, std::move(formula), options.ltl, options.imitation),
+        rows_(dmp.basis()), cols_(layout.dims()), inputs_(inputs),
+        demonstration_(demonstration), eta_(eta) {}
+
+  int NumParameters() const override { return rows_ * cols_; }
+
+  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
+    const Eigen::MatrixXd weights = Eigen::Map<const Eigen::MatrixXd>(parameters, rows_, cols_);
+    *cost = loss_.Evaluate(inputs_, weights, &demonstration_, 1.0, eta_,
+                           gradient ? &d_weights_ : nullptr, nullptr).total;
+    if (gradient != nullptr) {
+      Eigen::Map<Eigen::MatrixXd>(gradient, rows_, cols_) = d_weights_;
+    }
+    return std::isfinite(*cost);
+  }
+
+ private:
+  // Evaluation state (the LTL evaluator's buffers); Ceres calls Evaluate from one thread.
+  mutable MotionLoss loss_;
+  mutable Eigen::MatrixXd d_weights_;
+  int rows_, cols_;
+  const Eigen::VectorXd& inputs_;
+  const Eigen::MatrixXd& demonstration_;
+  double eta_;
+};
+
+}  // namespace
+
+void RefineOptions::Validate() const {
+  auto fail = [](const std::string& field, const std::string& expected) {
+    throw std::invalid_argument("RefineOptions." + field + ": expected " + expected);
+  };
+  if (!std::isfinite(eta) || eta < 0) fail("eta", "a finite number >= 0");
+  if (max_iterations < 1) fail("max_iterations", ">= 1");
+  if (!std::isfinite(function_tolerance) || function_tolerance <= 0) {
+    fail("function_tolerance", "a finite number > 0");
+  }
+  if (rounds < 1) fail("rounds", ">= 1");
+  if (!std::isfinite(eta_growth) || eta_growth < 1) fail("eta_growth", "a finite number >= 1");
+  if (!std::isfinite(margin) || margin < 0) fail("margin", "a finite number >= 0");
+  if (!std::isfinite(exact_tolerance) || exact_tolerance < 0) {
+    fail("exact_tolerance", "a finite number >= 0");
+  }
+  ltl.Validate();
+}
+
+RefineReport Refine(const dmp::Dmp& dmp, const InputLayout& layout, const std::string& spec,
+                    const Eigen::VectorXd& inputs, const Eigen::MatrixXd& demonstration,
+                    const RefineOptions& options, Eigen::MatrixXd* weights) {
+  options.Validate();
+  if (weights == nullptr) throw std::invalid_argument("Refine: null weights");
+  if (weights->rows() != dmp.basis() || weights->cols() != layout.dims()) {
+    throw std::invalid_argument("Refine: expected weights " + std::to_string(dmp.basis()) + " x " +
+                                std::to_string(layout.dims()) + ", got " +
+                                std::to_string(weights->rows()) + " x " +
+                                std::to_string(weights->cols()));
+  }
+  if (inputs.size() != layout.size()) {
+    throw std::invalid_argument("Refine: expected " + std::to_string(layout.size()) +
+                                " inputs, got " + std::to_string(inputs.size()));
+  }
+  if (demonstration.rows() != dmp.samples() || demonstration.cols() != layout.dims()) {
+    throw std::invalid_argument("Refine: expected a demonstration of " +
+                                std::to_string(dmp.samples()) + " x " +
+                                std::to_string(layout.dims()));
+  }
+  const auto start_time = std::chrono::steady_clock::now();
+  RefineOptions solve_options = options;  // what the solver minimises: with the margin
+  solve_options.ltl.margin = options.margin;
+  ltl::LossOptions report_options = options.ltl;  // what the report measures: without
+  report_options.margin = 0;
+  auto formula = ltl::CompiledFormula::Compile(spec, layout.MakeSignature());
+  ltl::Evaluator evaluator(formula);
+  ltl::Trace trace;
+  auto measure = [&](const Eigen::MatrixXd& w, double* imitation, ltl::Evaluation* evaluation) {
+    const Eigen::MatrixXd rollout =
+        dmp.Rollout<double>(inputs.segment(layout.start().offset, layout.dims()),
+                            inputs.segment(layout.goal().offset, layout.dims()), w);
+    *imitation = Imitation<double>(rollout, demonstration, options.imitation);
+    layout.Bind(rollout, inputs, &trace);
+    *evaluation = evaluator.Evaluate(trace, report_options, 0);
+  };
+
+  RefineReport report;
+  ltl::Evaluation evaluation;
+  measure(*weights, &report.imitation_before, &evaluation);
+  report.constraint_before = evaluation.loss;
+  report.exact_before = evaluation.exact_loss;
+  report.satisfied_before = evaluation.satisfied;
+
+  Eigen::VectorXd parameters = Eigen::Map<const Eigen::VectorXd>(weights->data(), weights->size());
+  double eta = options.eta;
+  for (int round = 0; round < options.rounds; ++round, eta *= options.eta_growth) {
+    ceres::FirstOrderFunction* objective =
+        options.gradient == RefineGradient::kAutodiff
+            ? static_cast<ceres::FirstOrderFunction*>(new RefineObjective(
+                  dmp, layout, *formula, inputs, demonstration, solve_options, eta))
+            : new AdjointObjective(dmp, layout, formula, inputs, demonstration, solve_options,
+                                   eta);
+    ceres::GradientProblem problem(objective);  // takes ownership
+    ceres::GradientProblemSolver::Options solver_options;
+    solver_options.line_search_direction_type = ceres::LBFGS;
+    solver_options.max_num_iterations = options.max_iterations;
+    solver_options.logging_type = ceres::SILENT;
+    solver_options.minimizer_progress_to_stdout = false;
+    solver_options.function_tolerance = options.function_tolerance;
+    solver_options.gradient_tolerance = 1e-12;
+    solver_options.parameter_tolerance = 1e-12;
+    ceres::GradientProblemSolver::Summary summary;
+    ceres::Solve(solver_options, problem, parameters.data(), &summary);
+    report.rounds = round + 1;
+    report.eta_used = eta;
+    report.iterations += static_cast<int>(summary.iterations.size());
+    report.evaluations += summary.num_gradient_evaluations;
+    report.termination = summary.message;
+    const Eigen::Map<const Eigen::MatrixXd> refined(parameters.data(), weights->rows(), weights->cols());
+    measure(refined, &report.imitation_after, &evaluation);
+    if (evaluation.satisfied || evaluation.exact_loss <= options.exact_tolerance) break;
+  }
+  *weights = Eigen::Map<const Eigen::MatrixXd>(parameters.data(), weights->rows(), weights->cols());
+  report.constraint_after = evaluation.loss;
+  report.exact_after = evaluation.exact_loss;
+  report.satisfied_after = evaluation.satisfied;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return report;
+}
+
+}  // namespace ltldmp::learn::train

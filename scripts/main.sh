@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The main job, from a fresh clone: installs missing Debian packages, builds ltldmp (Release)
+# and checks the paper's four 2-D specifications (avoid, patrol, steady, slow) on the example
+# traces of experiments/examples/, printing soft loss, exact loss and verdict as a table.
+#   bash scripts/main.sh
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+root=$(ltldmp_root)
+cd "$root"
+ltldmp_ensure_packages "${LTLDMP_PACKAGES[@]}"
+ltldmp_build build -DCMAKE_BUILD_TYPE=Release
+ltldmp=build/experiments/ltldmp
+examples=experiments/examples
+
+# name | formula | constants | trace
+checks=(
+  "avoid|G(norm(p - o2)^2 >= 0.1)|--let o2=0.5,0.5|avoid_demo.csv"
+  "avoid|G(norm(p - o2)^2 >= 0.1)|--let o2=0.5,0.5|avoid_detour.csv"
+  "patrol|F(p == o2) & F(p == o3)|--let o2=0.252525,0.552487 --let o3=0.747475,0.447513|patrol_demo.csv"
+  "steady|G(p[1] >= 0.25 & p[1] <= 0.75)||steady_demo.csv"
+  "steady|G(p[1] >= 0.25 & p[1] <= 0.75)||slow_demo.csv"
+  "slow|G(norm(d(p)) <= 0.015)||slow_demo.csv"
+  "slow|G(norm(d(p)) <= 0.015)||avoid_demo.csv"
+)
+
+echo
+echo "## The paper's 2-D specifications on example traces (gamma 0.005, soft mean)"
+echo
+echo "| spec | formula | trace | soft loss | exact loss | satisfied |"
+echo "|---|---|---|---|---|---|"
+for entry in "${checks[@]}"; do
+  IFS='|' read -r name formula constants trace <<<"$entry"
+  # shellcheck disable=SC2086  # $constants holds zero or more --let options
+  json=$("$ltldmp" check --formula "$formula" $constants --trace "$examples/$trace" --json)
+  loss=$(sed -E 's/.*"loss":([^,]*).*/\1/' <<<"$json")
+  exact=$(sed -E 's/.*"exact_loss":([^,]*).*/\1/' <<<"$json")
+  satisfied=$(sed -E 's/.*"satisfied":(true|false).*/\1/' <<<"$json")
+  printf '| %s | `%s` | %s | %.4f | %.4f | %s |\n' "$name" "$formula" "$trace" "$loss" "$exact" "$satisfied"
+done
+echo
+echo "One full report (the formula, its negation normal form, the options):"
+echo
+"$ltldmp" check --formula 'G(norm(p - o2)^2 >= 0.1)' --let o2=0.5,0.5 --trace "$examples/avoid_demo.csv"

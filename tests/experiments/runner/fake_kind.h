@@ -1,0 +1,51 @@
+#pragma once
+// A fake experiment kind for the runner's tests: its metrics are simple functions of its
+// settings (so expected values are known), and chosen seeds sleep, throw or fail, so resume,
+// failure recording and parallelism can be observed. A probe counts the calls.
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "experiments/runner/experiment_kind.h"
+#include "tests/experiments/scratch_dir.h"
+
+namespace ltldmp::experiments::runner::test {
+
+// The shared fixture folder of tests/experiments/, under the name these tests use.
+using ::ltldmp::experiments::test::ScratchDir;
+
+// What the fake kind observed; shared by all its runs (thread-safe).
+struct FakeProbe {
+  std::mutex mutex;
+  std::vector<std::string> calls;  // run ids, in call order
+  std::atomic<int> running{0};
+  std::atomic<int> max_running{0};
+
+  std::vector<std::string> Calls() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return calls;
+  }
+};
+
+// Kind "fake". Settings: task (avoid|patrol|slow, default avoid), mode (train|adversarial,
+// default train), seed (int, 0), epochs (int, 3), lr (double, 0.5), verbose (bool, false),
+// throw_seed (int, -1: the run with this seed throws), fail_seed (int, -1: returns a failure),
+// sleep_ms (int, 0). With verbose, writes note.txt (the run id) into its output folder. Metrics: score = seed * lr + epochs (%.6g), label = task/mode, epochs_run.
+// Log: epoch,loss for epochs rows. `validate` rejects epochs < 1.
+ExperimentKind FakeKind(std::shared_ptr<FakeProbe> probe);
+
+// The whole file as text ("" when it cannot be read).
+inline std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace ltldmp::experiments::runner::test

@@ -1,0 +1,222 @@
+#include "experiments/runner/run_command.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "experiments/runner/csv.h"
+#include "experiments/runner/demo_kind.h"
+#include "tests/experiments/runner/fake_kind.h"
+
+namespace ltldmp::experiments::runner {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+constexpr char kSweep[] = R"(name: cli_sweep
+kind: fake
+grid:
+  task: [avoid, slow]
+  seed: {from: 1, count: 3}
+table:
+  group_by: [task]
+  columns: [score]
+  reference:
+    - {task: slow, score: 4.5}
+)";
+
+class RunCommandTest : public ::testing::Test {
+ protected:
+  // The real command line of `ltldmp run`, registered on an app the way experiments/cli.cc
+  // registers its subcommands, and handled the way RunCommandLine handles them.
+  CliResult Cli(std::vector<std::string> args) {
+    args.insert(args.begin(), "run");
+    CommandRunner runner;
+    CLI::App app("ltldmp", "ltldmp");
+    app.require_subcommand(0, 1);
+    AddRunCommand(app, &runner, &kinds_);
+    std::ostringstream out, err;
+    CliResult result;
+    try {
+      std::vector<std::string> reversed(args.rbegin(), args.rend());
+      app.parse(reversed);
+    } catch (const CLI::CallForHelp& e) {
+      result.exit_code = app.exit(e, out, err);
+      result.out = out.str();
+      return result;
+    } catch (const CLI::ParseError& e) {
+      result.exit_code = kExitUsageError;
+      result.err = std::string("error: ") + e.what();
+      return result;
+    }
+    if (!runner) throw std::logic_error("the run subcommand did not set the runner");
+    result.exit_code = runner(out, err);
+    result.out = out.str();
+    result.err = err.str();
+    return result;
+  }
+
+  std::string Yaml(const std::string& text = kSweep) {
+    return scratch_.Write("exp.yaml", text).string();
+  }
+  std::string Dir(const std::string& name) const { return (scratch_.path() / name).string(); }
+
+  static std::vector<std::vector<std::string>> ResultsWithoutSeconds(const std::string& dir) {
+    auto rows = ParseCsv(test::ReadFile(fs::path(dir) / "results.csv"), "results.csv");
+    size_t seconds = 0;
+    while (seconds < rows[0].size() && rows[0][seconds] != "seconds") ++seconds;
+    for (auto& row : rows) row.erase(row.begin() + static_cast<long>(seconds));
+    return rows;
+  }
+
+  test::ScratchDir scratch_;
+  std::shared_ptr<test::FakeProbe> probe_ = std::make_shared<test::FakeProbe>();
+  const std::vector<ExperimentKind> kinds_ = {test::FakeKind(probe_), DemoKind()};
+};
+
+TEST_F(RunCommandTest, HelpDescribesTheFileTheFolderShardsAndTheKinds) {
+  const CliResult result = Cli({"--help"});
+  EXPECT_EQ(result.exit_code, kExitSuccess);
+  EXPECT_THAT(result.out,
+              AllOf(HasSubstr("FILE.yaml REQUIRED"), HasSubstr("--out"), HasSubstr("--jobs"),
+                    HasSubstr("--shard K/N"), HasSubstr("--retry-failed"), HasSubstr("--merge-only"),
+                    HasSubstr("--list"), HasSubstr("seed: {from: 1, count: 5}"),
+                    HasSubstr("reference:"), HasSubstr("$SLURM_ARRAY_TASK_ID/8"),
+                    HasSubstr("kill -9"), HasSubstr("Exit status: 0 done")));
+  EXPECT_THAT(result.out, HasSubstr("  fake: a fake kind for tests\n"));
+  EXPECT_THAT(result.out, HasSubstr("    task                   string  default avoid      the task "
+                                    "(one of avoid, patrol, slow)\n"));
+  EXPECT_THAT(result.out, HasSubstr("    metrics: final_loss slope_error intercept_error\n"));
+}
+
+TEST_F(RunCommandTest, RunsASweepEndToEnd) {
+  const CliResult result = Cli({Yaml(), "--out", Dir("out"), "--jobs", "2"});
+  ASSERT_EQ(result.exit_code, kExitSuccess) << result.err;
+  EXPECT_EQ(probe_->Calls().size(), 6u);
+  EXPECT_EQ(result.out, test::ReadFile(fs::path(Dir("out")) / "table.md"));
+  EXPECT_THAT(result.out, HasSubstr("| task | n | failed | score | score (reference) |\n"));
+  EXPECT_THAT(result.out, HasSubstr("| avoid | 3 | 0 | 4 ± 0.5 |  |\n"));
+  EXPECT_THAT(result.out, HasSubstr("| slow | 3 | 0 | 4 ± 0.5 | 4.5 |\n"));
+  EXPECT_THAT(result.err, HasSubstr("[6/6] ok"));
+  EXPECT_THAT(result.err, HasSubstr("timing: 6 runs in"));
+  EXPECT_EQ(ResultsWithoutSeconds(Dir("out")).size(), 7u);
+
+  // The same command again resumes: nothing left to run.
+  probe_->calls.clear();
+  const CliResult again = Cli({Yaml(), "--out", Dir("out")});
+  EXPECT_EQ(again.exit_code, kExitSuccess);
+  EXPECT_TRUE(probe_->Calls().empty());
+  EXPECT_EQ(again.out, result.out);
+}
+
+TEST_F(RunCommandTest, ShardsThenMergeOnlyEqualAnUnshardedRun) {
+  const std::string yaml = Yaml();
+  ASSERT_EQ(Cli({yaml, "--out", Dir("all")}).exit_code, kExitSuccess);
+  for (const char* shard : {"1/3", "2/3", "3/3"}) {
+    const CliResult result = Cli({yaml, "--out", Dir("shards"), "--shard", shard, "-j", "1"});
+    ASSERT_EQ(result.exit_code, kExitSuccess) << result.err;
+    EXPECT_THAT(result.err, HasSubstr(std::string("shard ") + shard + " has 2"));
+  }
+  const CliResult merged = Cli({yaml, "--merge-only", "--out", Dir("shards")});
+  ASSERT_EQ(merged.exit_code, kExitSuccess) << merged.err;
+  EXPECT_THAT(merged.err, HasSubstr("merged 6 of 6 runs into"));
+  EXPECT_EQ(ResultsWithoutSeconds(Dir("shards")), ResultsWithoutSeconds(Dir("all")));
+}
+
+TEST_F(RunCommandTest, ListShowsEachRunsState) {
+  const std::string yaml = Yaml();
+  ASSERT_EQ(Cli({yaml, "--out", Dir("out"), "--shard", "1/2"}).exit_code, kExitSuccess);
+  probe_->calls.clear();
+  const CliResult result = Cli({yaml, "--out", Dir("out"), "--list"});
+  EXPECT_EQ(result.exit_code, kExitSuccess);
+  EXPECT_TRUE(probe_->Calls().empty());
+  EXPECT_EQ(result.out,
+            "    0  done    task=avoid,seed=1\n"
+            "    1  pending task=avoid,seed=2\n"
+            "    2  done    task=avoid,seed=3\n"
+            "    3  pending task=slow,seed=1\n"
+            "    4  done    task=slow,seed=2\n"
+            "    5  pending task=slow,seed=3\n"
+            "6 runs of 6: 3 done, 0 failed, 3 pending (in " + Dir("out") + ")\n");
+  const CliResult shard = Cli({yaml, "--out", Dir("out"), "--list", "--shard", "2/2"});
+  EXPECT_THAT(shard.out, HasSubstr("3 runs in shard 2/2 of 6: 0 done, 0 failed, 3 pending"));
+}
+
+TEST_F(RunCommandTest, DefaultFolderIsResultsSlashName) {
+  const std::string yaml = Yaml();
+  const fs::path previous = fs::current_path();
+  fs::current_path(scratch_.path());
+  const CliResult result = Cli({yaml, "-j", "1"});
+  fs::current_path(previous);
+  EXPECT_EQ(result.exit_code, kExitSuccess) << result.err;
+  EXPECT_TRUE(fs::exists(scratch_.path() / "results" / "cli_sweep" / "results.csv"));
+}
+
+TEST_F(RunCommandTest, BadCommandLinesExitWithUsageError) {
+  const std::string yaml = Yaml();
+  for (const char* shard : {"0/3", "4/3", "3", "a/b", "1/0", "-1/2", "1/3/4"}) {
+    const CliResult result = Cli({yaml, "--shard", shard});
+    EXPECT_EQ(result.exit_code, kExitUsageError) << shard;
+    EXPECT_THAT(result.err, HasSubstr("expected K/N with 1 <= K <= N")) << shard;
+  }
+  const CliResult jobs = Cli({yaml, "--jobs", "0"});
+  EXPECT_EQ(jobs.exit_code, kExitUsageError);
+  EXPECT_THAT(jobs.err, HasSubstr("expected an integer >= 1, got '0'"));
+  EXPECT_EQ(Cli({yaml, "--merge-only", "--jobs", "2"}).exit_code, kExitUsageError);
+  EXPECT_EQ(Cli({yaml, "--merge-only", "--shard", "1/2"}).exit_code, kExitUsageError);
+  EXPECT_EQ(Cli({}).exit_code, kExitUsageError);
+  EXPECT_TRUE(probe_->Calls().empty());
+}
+
+TEST_F(RunCommandTest, BadInputExitsWithInputErrorAndTheMessage) {
+  const CliResult yaml =
+      Cli({Yaml("name: x\nkind: fake\ngrid:\n  sed: [1]\n"), "--out", Dir("out")});
+  EXPECT_EQ(yaml.exit_code, kExitInputError);
+  EXPECT_THAT(yaml.err, StartsWith("error: " + (scratch_.path() / "exp.yaml").string() +
+                                   ":4:3: unknown setting of kind 'fake' in grid: expected one of "));
+  const CliResult missing = Cli({Dir("nothere.yaml")});
+  EXPECT_EQ(missing.exit_code, kExitInputError);
+  EXPECT_THAT(missing.err, HasSubstr("cannot read the experiment file"));
+  EXPECT_TRUE(probe_->Calls().empty());
+}
+
+TEST_F(RunCommandTest, FailedRunsStillExitZero) {
+  const CliResult result = Cli({Yaml("name: f\nkind: fake\nsettings: {fail_seed: 1}\ngrid:\n"
+                                     "  seed: [1, 2]\n"),
+                                "--out", Dir("out")});
+  EXPECT_EQ(result.exit_code, kExitSuccess);
+  EXPECT_THAT(result.out, HasSubstr("| 1 | 0 | 1 | – | – |\n| 2 | 1 | 0 | 4 | 3 |\n"));
+  EXPECT_THAT(result.err, HasSubstr("failed 0.0 s  seed=1: fake divergence"));
+}
+
+TEST(ParseShard, AcceptsKOfNFromOne) {
+  EXPECT_EQ(ParseShard("1/1").index, 1);
+  EXPECT_EQ(ParseShard("3/10").index, 3);
+  EXPECT_EQ(ParseShard("3/10").count, 10);
+  try {
+    ParseShard("11/10");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--shard: expected K/N with 1 <= K <= N, e.g. 2/8, got '11/10'");
+  }
+}
+
+}  // namespace
+}  // namespace ltldmp::experiments::runner

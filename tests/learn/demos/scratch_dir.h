@@ -1,0 +1,52 @@
+#pragma once
+// A fresh directory under the system temp directory for one test's files, removed when the
+// test ends. The name holds the process id and the test's name, so tests that ctest runs in
+// parallel never share files.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <system_error>
+
+namespace ltldmp::learn::demos::test {
+
+class ScratchDir {
+ public:
+  ScratchDir() {
+    static int counter = 0;
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const std::string test =
+        info != nullptr ? std::string(info->test_suite_name()) + "." + info->name() : "no_test";
+    path_ = std::filesystem::temp_directory_path() /
+            ("ltldmp_demos_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
+             "_" + test);
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;  // a leftover temp file must not fail the test
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+
+  // Writes `content` byte for byte to `name` in the directory and returns its path.
+  std::filesystem::path Write(const std::string& name, const std::string& content) const {
+    const std::filesystem::path file = path_ / name;
+    std::ofstream out(file, std::ios::binary);
+    out << content;
+    out.close();
+    EXPECT_TRUE(out) << "could not write fixture " << file;
+    return file;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace ltldmp::learn::demos::test
