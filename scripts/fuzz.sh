@@ -46,7 +46,7 @@ CC=clang-14 CXX=clang++-14 cmake -S "${root}" -B "${build}" \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DLTLDMP_ONLY_LEARN=ON \
   -DLTLDMP_BUILD_FUZZERS=ON \
-  -DLTLDMP_BUILD_TESTS=ON \
+  -DLTLDMP_BUILD_TESTS=OFF \
   -DLTLDMP_BUILD_BENCHMARKS=OFF
 
 echo "==> building ltl_parser_fuzz (-j${jobs})"

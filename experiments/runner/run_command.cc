@@ -167,9 +167,7 @@ void AddRunCommand(CLI::App& app, CommandRunner* runner,
                   "Results folder; created. Rerunning with the same folder resumes.")
       ->type_name("DIR")
       ->default_str("results/<name>");
-  CLI::Option* jobs =
-      run->add_option("--jobs,-j", args->jobs,
-                      "Runs in parallel, each on one thread.")
+  run->add_option("--jobs,-j", args->jobs, "Runs in parallel, each on one thread.")
           ->type_name("N")
           ->default_str(std::to_string(args->jobs))
           ->check(
@@ -201,12 +199,13 @@ void AddRunCommand(CLI::App& app, CommandRunner* runner,
       run->add_flag("--merge-only", args->merge_only,
                     "Run nothing: merge DIR/runs/*.csv (e.g. shard folders copied together) into "
                     "DIR/results.csv and DIR/table.md.");
-  merge->excludes(jobs)->excludes(shard)->excludes(retry);
+  // --jobs is harmless with --merge-only and --list (an edited command line keeps it), but a
+  // shard or a retry would be silently ignored, so those are refused.
+  merge->excludes(shard)->excludes(retry);
   run->add_flag("--list", args->list,
                 "Run nothing: print each run's index, state (done, failed, pending) and id.")
       ->excludes(merge)
-      ->excludes(retry)
-      ->excludes(jobs);
+      ->excludes(retry);
 
   run->footer(
       "The experiment file:\n"

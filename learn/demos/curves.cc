@@ -18,6 +18,7 @@ std::string Num(double value) {
 }
 
 void CheckFinite(const Eigen::MatrixXd& m, const std::string& where, const char* what) {
+  if (m.allFinite()) return;
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     for (Eigen::Index c = 0; c < m.cols(); ++c) {
       if (!std::isfinite(m(r, c))) {
@@ -188,10 +189,17 @@ Eigen::VectorXd CumulativeLength(const Eigen::MatrixXd& polyline) {
                                 std::to_string(polyline.cols()));
   }
   CheckFinite(polyline, "CumulativeLength", "polyline entry");
-  Eigen::VectorXd length(polyline.rows());
+  // Plain loops: this runs over 10,000-row dense curves, also in unoptimised builds.
+  const Eigen::Index rows = polyline.rows();
+  Eigen::VectorXd length(rows);
   length(0) = 0.0;
-  for (Eigen::Index t = 1; t < polyline.rows(); ++t) {
-    length(t) = length(t - 1) + (polyline.row(t) - polyline.row(t - 1)).norm();
+  for (Eigen::Index t = 1; t < rows; ++t) {
+    double squared = 0.0;
+    for (Eigen::Index d = 0; d < polyline.cols(); ++d) {
+      const double delta = polyline(t, d) - polyline(t - 1, d);
+      squared += delta * delta;
+    }
+    length(t) = length(t - 1) + std::sqrt(squared);
   }
   return length;
 }

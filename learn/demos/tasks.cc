@@ -52,7 +52,13 @@ void ValidateBox(const Box2d& box, const char* field) {
 }
 
 double MinDistance(const Eigen::MatrixXd& points, const Eigen::Vector2d& target) {
-  return std::sqrt((points.rowwise() - target.transpose()).rowwise().squaredNorm().minCoeff());
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index t = 0; t < points.rows(); ++t) {
+    const double dx = points(t, 0) - target.x();
+    const double dy = points(t, 1) - target.y();
+    best = std::min(best, dx * dx + dy * dy);
+  }
+  return std::sqrt(best);
 }
 
 Eigen::MatrixXd DenseCurve(const Eigen::Vector2d& start, const Eigen::Vector2d& attractor,

@@ -143,6 +143,12 @@ void Print(const Term& term, std::string* out) {
     }
     case TermKind::kNeg:
       out->push_back('-');
+      // `- -x`, not `-(-x)`: a chain of negations stays as shallow for the parser as it was.
+      if (term.args[0]->kind == TermKind::kNeg) {
+        out->push_back(' ');
+        Print(*term.args[0], out);
+        return;
+      }
       // `-(2)` keeps a negated literal apart from the literal -2; `-(-x)` avoids `--x`.
       if (term.args[0]->kind == TermKind::kNumber || Level(*term.args[0]) < kPower) {
         out->push_back('(');

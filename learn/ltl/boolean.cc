@@ -31,11 +31,58 @@ class Checker {
 
   bool At(int id, int t) {
     int8_t& cached = (*memo_)[id][t];
-    if (cached < 0) cached = Compute(id, t) ? 1 : 0;
-    return cached == 1;
+    if (cached < 0) {
+      if (IsUnboundedTemporal(list_.nodes[id])) {
+        FillUnbounded(id);
+      } else {
+        cached = Compute(id, t) ? 1 : 0;
+      }
+    }
+    return (*memo_)[id][t] == 1;
   }
 
  private:
+  static bool IsUnboundedTemporal(const FormulaNode& node) {
+    switch (node.kind) {
+      case NodeKind::kAlways:
+      case NodeKind::kEventually:
+      case NodeKind::kUntil:
+      case NodeKind::kRelease:
+        return !node.window.bounded();
+      case NodeKind::kWeakUntil:
+        return true;
+      default:
+        return false;
+    }
+  }
+
+  // Unbounded operators at every sample in one backward sweep, O(T) instead of O(T^2), by
+  // the finite-trace expansion laws that follow from the definitions in Compute:
+  //   G f = f & WX G f,  F f = f | X F f,  f U g = g | (f & X(f U g)),
+  //   f W g = g | (f & WX(f W g)),  f R g = g & (f | WX(f R g)).
+  // Bounded windows go through Compute, which spells the definitions out; the tests check
+  // both against an independent evaluator.
+  void FillUnbounded(int id) {
+    const FormulaNode& node = list_.nodes[id];
+    std::vector<int8_t>& out = (*memo_)[id];
+    const int f = node.children[0];
+    const int g = node.children.size() > 1 ? node.children[1] : -1;
+    bool next = false;  // the value at t + 1; past the end: true for weak, false for strong
+    for (int t = length_ - 1; t >= 0; --t) {
+      const bool last = t == length_ - 1;
+      bool value = false;
+      switch (node.kind) {
+        case NodeKind::kAlways: value = At(f, t) && (last || next); break;
+        case NodeKind::kEventually: value = At(f, t) || (!last && next); break;
+        case NodeKind::kUntil: value = At(g, t) || (At(f, t) && !last && next); break;
+        case NodeKind::kWeakUntil: value = At(g, t) || (At(f, t) && (last || next)); break;
+        default: value = At(g, t) && (At(f, t) || last || next); break;  // kRelease
+      }
+      out[t] = value ? 1 : 0;
+      next = value;
+    }
+  }
+
   bool Compute(int id, int t) {
     const FormulaNode& node = list_.nodes[id];
     const auto& kids = node.children;

@@ -176,7 +176,9 @@ class Parser {
   }
 
  private:
-  // Counts nesting so that deep input ends in an error rather than a stack overflow.
+  // Counts nesting levels (an operator applied, a parenthesis or call opened) so that deep
+  // input ends in an error rather than a stack overflow; each level costs a bounded number of
+  // stack frames.
   class DepthGuard {
    public:
     explicit DepthGuard(Parser* parser) : parser_(parser) {
@@ -226,11 +228,11 @@ class Parser {
   // --------------------------------------------------------------------------------------
 
   FormulaPtr ParseImplication() {
-    DepthGuard guard(this);
     const int column = Peek().column;
     FormulaPtr lhs = ParseDisjunction();
     if (PeekIs(Tok::kArrow) || PeekWord("implies")) {
       Take();
+      DepthGuard guard(this);
       FormulaPtr rhs = ParseImplication();
       return MakeFormula(FormulaKind::kImplies, {std::move(lhs), std::move(rhs)}, {}, column);
     }
@@ -260,7 +262,6 @@ class Parser {
   }
 
   FormulaPtr ParseBinaryTemporal() {
-    DepthGuard guard(this);
     const int column = Peek().column;
     FormulaPtr lhs = ParseUnary();
     FormulaKind kind;
@@ -279,12 +280,12 @@ class Parser {
       if (kind == FormulaKind::kWeakUntil) Fail("W takes no window; expected a formula");
       window = ParseWindow();
     }
+    DepthGuard guard(this);
     FormulaPtr rhs = ParseBinaryTemporal();
     return MakeFormula(kind, {std::move(lhs), std::move(rhs)}, window, column);
   }
 
   FormulaPtr ParseUnary() {
-    DepthGuard guard(this);
     const int column = Peek().column;
     FormulaKind kind;
     if (PeekIs(Tok::kBang) || PeekWord("not")) {
@@ -301,6 +302,7 @@ class Parser {
       return ParsePrimary();
     }
     Take();
+    DepthGuard guard(this);
     Window window;
     if ((kind == FormulaKind::kAlways || kind == FormulaKind::kEventually) &&
         PeekIs(Tok::kLBracket)) {
@@ -311,7 +313,6 @@ class Parser {
   }
 
   FormulaPtr ParsePrimary() {
-    DepthGuard guard(this);
     const Token& token = Peek();
     if (PeekWord("true") || PeekWord("false")) {
       Take();
@@ -321,6 +322,7 @@ class Parser {
       // `(` opens either a term, as in `(p - o)[0] <= 1`, or a formula, as in `(p <= 1)`.
       // Try the comparison first; if it fails, re-read as a parenthesised formula and report
       // whichever attempt got further into the text.
+      DepthGuard guard(this);
       const size_t start = pos_;
       try {
         return ParseComparison();
@@ -398,7 +400,6 @@ class Parser {
   // --------------------------------------------------------------------------------------
 
   TermPtr ParseSum() {
-    DepthGuard guard(this);
     TermPtr lhs = ParseProduct();
     while (PeekIs(Tok::kPlus) || PeekIs(Tok::kMinus)) {
       const Token& op = Take();
@@ -421,9 +422,9 @@ class Parser {
   }
 
   TermPtr ParseNegation() {
-    DepthGuard guard(this);
     if (!PeekIs(Tok::kMinus)) return ParsePower();
     const int column = Take().column;
+    DepthGuard guard(this);
     const bool bare_number = PeekIs(Tok::kNumber);
     TermPtr arg = ParseNegation();
     // `-2` is the literal -2; `-(2)` and `-2^2` stay negations, as printed by ToString.
@@ -472,7 +473,6 @@ class Parser {
   }
 
   TermPtr ParsePrimaryTerm() {
-    DepthGuard guard(this);
     const Token& token = Peek();
     switch (token.kind) {
       case Tok::kNumber:
@@ -489,6 +489,7 @@ class Parser {
       }
       case Tok::kLParen: {
         Take();
+        DepthGuard guard(this);
         TermPtr inner = ParseSum();
         Expect(Tok::kRParen, ")");
         return inner;
@@ -507,6 +508,7 @@ class Parser {
 
   TermPtr ParseCall() {
     const Token& name = Take();
+    DepthGuard guard(this);
     struct Function {
       const char* name;
       TermKind kind;

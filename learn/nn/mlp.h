@@ -198,7 +198,7 @@ class Mlp {
   //   if its shape differs); with kAccumulate the result is added and the shape must match.
   //   May be null when only the input gradient is wanted.
   // - `d_inputs`: if not null, overwritten with dLoss/d(inputs) (inputs x batch), e.g. for
-  //   adversarial perturbation of the inputs.
+  //   adversarial perturbation of the inputs. It must not be the matrix d_outputs refers to.
   // ReLU'(0) is taken as 0, as in PyTorch. Throws std::invalid_argument if workspace is null
   // or holds no Forward of this shape, if both outputs are null, if d_outputs has the wrong
   // size, or if kAccumulate is asked for with gradients of another shape. Allocates only to

@@ -179,8 +179,10 @@ TEST_F(RunCommandTest, BadCommandLinesExitWithUsageError) {
   const CliResult jobs = Cli({yaml, "--jobs", "0"});
   EXPECT_EQ(jobs.exit_code, kExitUsageError);
   EXPECT_THAT(jobs.err, HasSubstr("expected an integer >= 1, got '0'"));
-  EXPECT_EQ(Cli({yaml, "--merge-only", "--jobs", "2"}).exit_code, kExitUsageError);
-  EXPECT_EQ(Cli({yaml, "--merge-only", "--shard", "1/2"}).exit_code, kExitUsageError);
+  const CliResult merge_shard = Cli({yaml, "--merge-only", "--shard", "1/2"});
+  EXPECT_EQ(merge_shard.exit_code, kExitUsageError);
+  EXPECT_THAT(merge_shard.err, HasSubstr("--merge-only excludes --shard"));
+  EXPECT_EQ(Cli({yaml, "--list", "--retry-failed"}).exit_code, kExitUsageError);
   EXPECT_EQ(Cli({}).exit_code, kExitUsageError);
   EXPECT_TRUE(probe_->Calls().empty());
 }

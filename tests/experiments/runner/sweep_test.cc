@@ -206,7 +206,11 @@ TEST_F(SweepTest, Kill9LosesAndDuplicatesNothing) {
   waitpid(child, &status, 0);
   const size_t done = CountFiles(dir / "runs");  // may include temporaries of the killed runs
   size_t finished = 0;
-  for (const RunSpec& run : ExpandGrid(config)) finished += fs::exists(dir / "runs" / (run.name + ".csv"));
+  for (const RunSpec& run : ExpandGrid(config)) {
+    finished += fs::exists(dir / "runs" / (run.name + ".csv")) ? 1 : 0;
+  }
+  // 24 runs of 15 ms on 2 threads need at least 180 ms: the kill came in the middle.
+  EXPECT_LT(finished, 24u);
 
   const SweepSummary summary = Sweep(config, dir, 2);
   EXPECT_EQ(summary.skipped, static_cast<int>(finished));

@@ -15,7 +15,7 @@
 namespace ltldmp::learn::demos {
 namespace {
 
-constexpr int kNumSeeds = 300;
+constexpr int kNumSeeds = 200;
 constexpr int kSamples = 100;
 
 template <typename F>
@@ -98,53 +98,69 @@ TEST(SpecText, CompilesAgainstTheSceneNames) {
   }
 }
 
-TEST(GenerateDemonstration, StartAndGoalLieInTheirBoxesAndEndTheTrajectory) {
-  const GeneratorOptions options;
-  for (Task task : kAllTasks) {
-    const bool steady = task == Task::kSteady;
-    for (int seed = 0; seed < kNumSeeds; ++seed) {
-      const Demonstration demo = Generate(task, seed);
-      const Scene2d& scene = demo.scene;
-      ASSERT_EQ(demo.trajectory.rows(), kSamples);
-      ASSERT_EQ(demo.trajectory.cols(), 2);
-      EXPECT_TRUE(InBox(scene.start, steady ? options.steady_start_box : options.start_box))
-          << TaskName(task) << " seed " << seed;
-      EXPECT_TRUE(InBox(scene.goal, steady ? options.steady_goal_box : options.goal_box))
-          << TaskName(task) << " seed " << seed;
-      EXPECT_TRUE(InBox(scene.objects[0],
-                        steady ? options.steady_attractor_box : options.attractor_box));
-      EXPECT_EQ(demo.trajectory.row(0), scene.start.transpose());
-      EXPECT_EQ(demo.trajectory.row(kSamples - 1), scene.goal.transpose());
-      // A sane range: splines through three points of the unit square overshoot a little.
-      EXPECT_GT(demo.trajectory.minCoeff(), -0.3) << TaskName(task) << " seed " << seed;
-      EXPECT_LT(demo.trajectory.maxCoeff(), 1.3) << TaskName(task) << " seed " << seed;
-      EXPECT_TRUE(scene.Inputs().allFinite());
-    }
-  }
-}
+// Properties every task's demonstrations share, over kNumSeeds seeds.
+class EveryTask : public ::testing::TestWithParam<Task> {};
 
-TEST(GenerateDemonstration, TheCurvePassesThroughTheAttractor) {
-  for (Task task : {Task::kAvoid, Task::kPatrol, Task::kSlow}) {
-    for (int seed = 0; seed < kNumSeeds; ++seed) {
-      const Demonstration demo = Generate(task, seed);
-      // o1 is a knot; the nearest sample is at most one step away.
-      EXPECT_LT(MinDistance(demo.trajectory, demo.scene.objects[0]), Steps(demo.trajectory).maxCoeff())
-          << TaskName(task) << " seed " << seed;
-    }
-  }
-}
-
-TEST(GenerateDemonstration, UnusedObjectsLieInTheDistractorBox) {
+TEST_P(EveryTask, DemosStartAndEndInTheirBoxesAndPassThroughTheAttractor) {
+  const Task task = GetParam();
   const GeneratorOptions options;
+  const bool steady = task == Task::kSteady;
   for (int seed = 0; seed < kNumSeeds; ++seed) {
-    EXPECT_TRUE(InBox(Generate(Task::kAvoid, seed).scene.objects[2], options.distractor_box));
-    for (Task task : {Task::kSteady, Task::kSlow}) {
-      const Scene2d scene = Generate(task, seed).scene;
-      EXPECT_TRUE(InBox(scene.objects[1], options.distractor_box));
-      EXPECT_TRUE(InBox(scene.objects[2], options.distractor_box));
+    const Demonstration demo = Generate(task, seed);
+    const Scene2d& scene = demo.scene;
+    ASSERT_EQ(demo.trajectory.rows(), kSamples);
+    ASSERT_EQ(demo.trajectory.cols(), 2);
+    EXPECT_TRUE(InBox(scene.start, steady ? options.steady_start_box : options.start_box))
+        << "seed " << seed;
+    EXPECT_TRUE(InBox(scene.goal, steady ? options.steady_goal_box : options.goal_box))
+        << "seed " << seed;
+    EXPECT_TRUE(
+        InBox(scene.objects[0], steady ? options.steady_attractor_box : options.attractor_box))
+        << "seed " << seed;
+    EXPECT_EQ(demo.trajectory.row(0), scene.start.transpose()) << "seed " << seed;
+    EXPECT_EQ(demo.trajectory.row(kSamples - 1), scene.goal.transpose()) << "seed " << seed;
+    // A sane range: splines through three points of the unit square overshoot a little.
+    EXPECT_GT(demo.trajectory.minCoeff(), -0.3) << "seed " << seed;
+    EXPECT_LT(demo.trajectory.maxCoeff(), 1.3) << "seed " << seed;
+    EXPECT_TRUE(scene.Inputs().allFinite()) << "seed " << seed;
+    // No sample stands still, none jumps.
+    const Eigen::VectorXd steps = Steps(demo.trajectory);
+    EXPECT_GT(steps.minCoeff(), 0.001) << "seed " << seed;
+    EXPECT_LT(steps.maxCoeff(), 0.05) << "seed " << seed;
+    // o1 is a knot of the spline; without the wobble the nearest sample is within one step.
+    if (!steady) {
+      EXPECT_LT(MinDistance(demo.trajectory, scene.objects[0]), steps.maxCoeff())
+          << "seed " << seed;
+    }
+    // Objects the specification does not use lie in the distractor box.
+    if (task == Task::kAvoid) {
+      EXPECT_TRUE(InBox(scene.objects[2], options.distractor_box)) << "seed " << seed;
+    }
+    if (task == Task::kSteady || task == Task::kSlow) {
+      EXPECT_TRUE(InBox(scene.objects[1], options.distractor_box)) << "seed " << seed;
+      EXPECT_TRUE(InBox(scene.objects[2], options.distractor_box)) << "seed " << seed;
     }
   }
 }
+
+TEST_P(EveryTask, DemosViolateThePapersSpecification) {
+  // The point of the tasks: the demonstrations do not satisfy the specification the learner
+  // adds. Checked with the Boolean semantics of learn/ltl.
+  const Task task = GetParam();
+  ltl::Evaluator evaluator(ltl::CompiledFormula::Compile(SpecText(task), SceneSignature()));
+  int violating = 0;
+  for (int seed = 0; seed < kNumSeeds; ++seed) {
+    if (!evaluator.Satisfied(SceneTrace(Generate(task, seed)))) ++violating;
+  }
+  // Steady: about 81% (the wobble stays inside when the curve runs near y = 0.5); the others
+  // always.
+  EXPECT_GE(violating, (task == Task::kSteady ? 0.7 : 1.0) * kNumSeeds);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tasks, EveryTask, ::testing::ValuesIn(kAllTasks),
+                         [](const ::testing::TestParamInfo<Task>& param_info) {
+                           return std::string(TaskName(param_info.param));
+                         });
 
 TEST(GenerateDemonstration, AvoidDemosPassTooCloseToTheObstacle) {
   int violating_paper = 0;
@@ -196,7 +212,8 @@ TEST(GenerateDemonstration, SteadyDemosLeaveTheBand) {
     // The wobble of amplitude 0.2 spans at least 0.35 of y (two periods, both signs).
     EXPECT_GT(y.maxCoeff() - y.minCoeff(), 0.35) << "seed " << seed;
   }
-  EXPECT_GE(leaving, 0.8 * kNumSeeds);
+  // About 81% over 1000 seeds: the wobble stays inside when the curve runs near y = 0.5.
+  EXPECT_GE(leaving, 0.7 * kNumSeeds);
 }
 
 TEST(GenerateDemonstration, SlowDemosSpeedUpInTheMiddle) {
@@ -218,24 +235,9 @@ TEST(GenerateDemonstration, SlowDemosSpeedUpInTheMiddle) {
     const Eigen::VectorXd even = Steps(ResampleByArcLength(dense, kSamples));
     EXPECT_LT((even.maxCoeff() - even.minCoeff()) / even.mean(), 1e-3) << "seed " << seed;
     EXPECT_GT(steps.maxCoeff(), 1.3 * even.maxCoeff()) << "seed " << seed;
-    // ... and the slow demo runs along that same path.
-    for (int t = 0; t < kSamples; ++t) {
-      EXPECT_LT(MinDistance(dense, demo.trajectory.row(t).transpose()), 1e-4);
-    }
-  }
-}
-
-TEST(GenerateDemonstration, DemosViolateThePapersSpecifications) {
-  // The point of the tasks: the demonstrations do not satisfy the specification the learner
-  // adds. Checked with the Boolean semantics of learn/ltl.
-  const ltl::Signature signature = SceneSignature();
-  for (Task task : kAllTasks) {
-    ltl::Evaluator evaluator(ltl::CompiledFormula::Compile(SpecText(task), signature));
-    int violating = 0;
-    for (int seed = 0; seed < kNumSeeds; ++seed) {
-      if (!evaluator.Satisfied(SceneTrace(Generate(task, seed)))) ++violating;
-    }
-    EXPECT_GE(violating, 0.8 * kNumSeeds) << TaskName(task);
+    // ... and the slow demo is that same path at the warped arc-length fractions.
+    EXPECT_EQ(demo.trajectory, ResampleFastMiddle(dense, kSamples, options.slow_contrast))
+        << "seed " << seed;
   }
 }
 

@@ -617,13 +617,21 @@ std::string Repeat(const std::string& s, int n) {
 }
 
 TEST(Parser, NestingWellBelowTheLimitParses) {
-  constexpr int kDepth = 100;
-  static_assert(kDepth < kMaxParseDepth);
-  ExpectParsesTo(Repeat("(", kDepth) + "q <= 1" + Repeat(")", kDepth), A());
-  FormulaPtr nots = Parse(Repeat("!", kDepth) + "q <= 1");
-  EXPECT_EQ(FormulaDepth(*nots), kDepth + 1);
-  EXPECT_NO_THROW(Parse("q <= " + Repeat("-", kDepth) + "1"));
-  EXPECT_NO_THROW(Parse(Repeat("G ", kDepth) + "q <= 1"));
+  // kMaxParseDepth bounds how deep parentheses and operators nest: every kind of nesting up
+  // to well below it parses.
+  for (int depth : {50, 63, 100, 200}) {
+    ASSERT_LT(depth, kMaxParseDepth);
+    SCOPED_TRACE("nesting depth " + std::to_string(depth));
+    ExpectParsesTo(Repeat("(", depth) + "q <= 1" + Repeat(")", depth), A());
+    EXPECT_NO_THROW(Parse("q <= " + Repeat("(", depth) + "1" + Repeat(")", depth)));
+    EXPECT_NO_THROW(Parse("q <= " + Repeat("abs(", depth) + "1" + Repeat(")", depth)));
+    FormulaPtr nots;
+    ASSERT_NO_THROW(nots = Parse(Repeat("!", depth) + "q <= 1"));
+    EXPECT_EQ(FormulaDepth(*nots), depth + 1);
+    EXPECT_NO_THROW(Parse("q <= " + Repeat("-", depth) + "1"));
+    EXPECT_NO_THROW(Parse(Repeat("G ", depth) + "q <= 1"));
+    EXPECT_NO_THROW(Parse(Repeat("q <= 1 U ", depth) + "q <= 1"));
+  }
 }
 
 TEST(Parser, NestingDeeperThanTheLimitIsAParseErrorNotACrash) {
