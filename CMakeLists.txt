@@ -10,6 +10,7 @@ set(LTLDMP_SANITIZE "" CACHE STRING
 option(LTLDMP_BUILD_TESTS "Build the GoogleTest suite." ON)
 option(LTLDMP_BUILD_BENCHMARKS "Build the Google Benchmark binaries." ON)
 option(LTLDMP_BUILD_FUZZERS "Build libFuzzer targets (needs clang)." OFF)
+option(LTLDMP_NATIVE "Compile our targets for this machine's CPU (-march=native): 2-3x faster training." ON)
 option(LTLDMP_ONLY_LEARN "Build only learn/ and its tests (sanitizer and fuzz builds)." OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -59,6 +60,13 @@ function(ltldmp_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
   if(LTLDMP_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(LTLDMP_NATIVE)
+    # PUBLIC: Eigen's vectorisation and alignment must agree in every translation unit that
+    # shares Eigen objects, so users of a target compile with the same flag. AVX-512 is left
+    # out: GCC 12's AVX-512 intrinsics trip -Wuninitialized inside Eigen (a compiler bug),
+    # and AVX2 with FMA already carries most of the gain.
+    target_compile_options(${target} PUBLIC -march=native -mno-avx512f)
   endif()
   if(LTLDMP_SANITIZE)
     string(REPLACE ";" "," sanitizers "${LTLDMP_SANITIZE}")

@@ -1,17 +1,21 @@
 # ltldmp::experiments: wires learn/ (and later sim/, render/) into runs and the `ltldmp`
 # command line. The only place that reads YAML (once configs arrive).
+add_subdirectory(runner)
+
 add_library(ltldmp_experiments
   check_command.cc
   cli.cc
   let_constant.cc
   parse_text.cc
   trace_csv.cc
+  two_d/two_d_kind.cc
+  two_d/two_d_run.cc
 )
 add_library(ltldmp::experiments ALIAS ltldmp_experiments)
 target_include_directories(ltldmp_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 # Both PUBLIC: the headers expose ltl::Signature, ltl::Trace and ltl::LossOptions, and the
 # command registration API takes a CLI::App.
-target_link_libraries(ltldmp_experiments PUBLIC ltldmp::learn CLI11::CLI11)
+target_link_libraries(ltldmp_experiments PUBLIC ltldmp::learn ltldmp::runner CLI11::CLI11)
 ltldmp_target_defaults(ltldmp_experiments)
 
 add_executable(ltldmp main.cc)

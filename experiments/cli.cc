@@ -4,6 +4,8 @@
 #include <exception>
 
 #include "experiments/check_command.h"
+#include "experiments/runner/run_command.h"
+#include "experiments/two_d/two_d_kind.h"
 
 namespace ltldmp::experiments {
 namespace {
@@ -22,6 +24,12 @@ std::string UsageMessage(const CLI::App& app, const CLI::ParseError& error) {
          list + " (and " + message + ")";
 }
 
+// Every experiment kind `ltldmp run` knows, in the order --help lists them.
+const std::vector<runner::ExperimentKind>& ExperimentKinds() {
+  static const std::vector<runner::ExperimentKind> kinds = {TwoDKind()};
+  return kinds;
+}
+
 }  // namespace
 
 std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
@@ -36,6 +44,7 @@ std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
   app->footer("Run 'ltldmp SUBCOMMAND --help' for the options of a subcommand.");
   // One registration call per subcommand.
   AddCheckCommand(*app, runner);
+  runner::AddRunCommand(*app, runner, &ExperimentKinds());
   return app;
 }
 

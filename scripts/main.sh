@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The main job, from a fresh clone: installs missing Debian packages, builds ltldmp (Release)
-# and checks the paper's four 2-D specifications (avoid, patrol, steady, slow) on the example
-# traces of experiments/examples/, printing soft loss, exact loss and verdict as a table.
+# The main job, from a fresh clone: installs missing Debian packages, builds ltldmp (Release),
+# checks the paper's four 2-D specifications (avoid, patrol, steady, slow) on the example
+# traces of experiments/examples/, then runs a short one-shot elaboration (Table I's setting,
+# 2 repeats: train a network on one demonstration per task, unconstrained, constrained, and
+# constrained + Ceres refinement) and prints its table. Results: results/quick_one_shot/.
 #   bash scripts/main.sh
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
@@ -41,3 +43,9 @@ echo
 echo "One full report (the formula, its negation normal form, the options):"
 echo
 "$ltldmp" check --formula 'G(norm(p - o2)^2 >= 0.1)' --let o2=0.5,0.5 --trace "$examples/avoid_demo.csv"
+
+echo
+echo "## One-shot elaboration (paper Table I setting, 2 repeats): results/quick_one_shot/"
+echo
+rm -rf results/quick_one_shot
+"$ltldmp" run experiments/paper/quick_one_shot.yaml --out results/quick_one_shot

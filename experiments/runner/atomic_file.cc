@@ -27,7 +27,8 @@ std::string HostName() {
 }
 
 [[noreturn]] void ThrowErrno(const std::string& what, const std::filesystem::path& path) {
-  throw std::filesystem::filesystem_error(what, path, std::error_code(errno, std::generic_category()));
+  throw std::filesystem::filesystem_error(what, path,
+                                          std::error_code(errno, std::generic_category()));
 }
 
 }  // namespace

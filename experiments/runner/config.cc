@@ -97,8 +97,7 @@ class Parser {
 };
 
 std::vector<Entry> Parser::MapEntries(const YAML::Node& node, const SourceLocation& where,
-                                      const std::string& what,
-                                      const std::string& expected) const {
+                                      const std::string& what, const std::string& expected) const {
   if (!node.IsMap()) ThrowConfigError(where, what, expected, Describe(node));
   std::vector<Entry> entries;
   std::map<std::string, SourceLocation> seen;
@@ -132,7 +131,8 @@ void Parser::CheckKeys(const std::vector<Entry>& entries, const std::vector<std:
 
 std::string Parser::ScalarOf(const Entry& entry, const std::string& what,
                              const std::string& expected) const {
-  if (!entry.value.IsScalar()) ThrowConfigError(entry.value_at, what, expected, Describe(entry.value));
+  if (!entry.value.IsScalar())
+    ThrowConfigError(entry.value_at, what, expected, Describe(entry.value));
   return entry.value.Scalar();
 }
 
@@ -163,7 +163,8 @@ const ExperimentKind& Parser::ParseKind(const Entry& entry) const {
       names.empty() ? "a registered kind (none are registered)" : "one of " + Join(names);
   const std::string name = ScalarOf(entry, "kind", expected);
   const ExperimentKind* kind = FindKind(kinds_, name);
-  if (kind == nullptr) ThrowConfigError(entry.value_at, "unknown experiment kind", expected, Quote(name));
+  if (kind == nullptr)
+    ThrowConfigError(entry.value_at, "unknown experiment kind", expected, Quote(name));
   return *kind;
 }
 
@@ -182,8 +183,8 @@ const SettingSpec& Parser::SpecOf(const std::string& name, const SourceLocation&
 
 std::vector<FixedSetting> Parser::ParseSettings(const Entry& entry) const {
   std::vector<FixedSetting> settings;
-  for (const Entry& item : MapEntries(entry.value, entry.value_at, "settings",
-                                      "a map of setting: value")) {
+  for (const Entry& item :
+       MapEntries(entry.value, entry.value_at, "settings", "a map of setting: value")) {
     const SettingSpec& spec = SpecOf(item.key, item.key_at, "settings");
     const std::string text = ScalarOf(item, "setting '" + spec.name + "'",
                                       std::string("a single ") + SettingTypeName(spec.type) +
@@ -200,9 +201,9 @@ std::vector<FixedSetting> Parser::ParseSettings(const Entry& entry) const {
 GridAxis Parser::ParseAxis(const Entry& entry) const {
   const SettingSpec& spec = SpecOf(entry.key, entry.key_at, "grid");
   const std::string what = "grid setting '" + spec.name + "'";
-  const std::string expected_values =
-      spec.type == SettingType::kInt ? "a non-empty list of values or {from: A, count: N}"
-                                     : "a non-empty list of values";
+  const std::string expected_values = spec.type == SettingType::kInt
+                                          ? "a non-empty list of values or {from: A, count: N}"
+                                          : "a non-empty list of values";
   GridAxis axis{spec.name, entry.key_at, {}};
   if (entry.value.IsSequence()) {
     for (const YAML::Node& item : entry.value) {
@@ -224,15 +225,20 @@ GridAxis Parser::ParseAxis(const Entry& entry) const {
         ThrowConfigError(entry.value_at, what, "{from: A, count: N}",
                          std::string("no '") + keys[k] + "'");
       }
-      SettingSpec integer{keys[k], SettingType::kInt, "0", "", {}};
       const std::string text = ScalarOf(*found, what + " " + keys[k], "an integer");
-      bounds[k] = std::get<std::int64_t>(
-          ParseSettingValue(integer, text, found->value.Tag() == "?", found->value_at));
+      try {
+        const SettingSpec integer{keys[k], SettingType::kInt, "0", "", {}};
+        bounds[k] = std::get<std::int64_t>(
+            ParseSettingValue(integer, text, found->value.Tag() == "?", found->value_at));
+      } catch (const ConfigError&) {
+        // Reworded: `from` and `count` are not settings.
+        ThrowConfigError(found->value_at, what + " " + keys[k], "an integer", Quote(text));
+      }
     }
     const auto& [from, count] = bounds;
     if (count < 1 || count > kMaxRuns) {
-      ThrowConfigError(entry.value_at, what + " count",
-                       "1 <= count <= " + std::to_string(kMaxRuns), std::to_string(count));
+      ThrowConfigError(entry.value_at, what + " count", "1 <= count <= " + std::to_string(kMaxRuns),
+                       std::to_string(count));
     }
     if (from > std::numeric_limits<std::int64_t>::max() - (count - 1)) {
       ThrowConfigError(entry.value_at, what, "from + count - 1 to fit in a 64-bit integer",
@@ -253,9 +259,9 @@ GridAxis Parser::ParseAxis(const Entry& entry) const {
       const std::string text = FormatSettingValue(axis.values[i].value);
       if (text == FormatSettingValue(axis.values[j].value)) {
         // Two equal values would be two runs with the same id and result file.
-        ThrowConfigError(axis.values[i].location, what, "distinct values",
-                         Quote(text) + " again (first at " + Position(axis.values[j].location) +
-                             ")");
+        ThrowConfigError(
+            axis.values[i].location, what, "distinct values",
+            Quote(text) + " again (first at " + Position(axis.values[j].location) + ")");
       }
     }
   }
@@ -306,8 +312,8 @@ ReferenceRow Parser::ParseReferenceRow(const YAML::Node& node, const TableSpec& 
       const SettingSpec& spec = *FindSetting(*kind_, item.key);
       const std::string text = ScalarOf(item, "table.reference setting '" + item.key + "'",
                                         std::string("a ") + SettingTypeName(spec.type));
-      row.group_values[group] = FormatSettingValue(
-          ParseSettingValue(spec, text, item.value.Tag() == "?", item.value_at));
+      row.group_values[group] =
+          FormatSettingValue(ParseSettingValue(spec, text, item.value.Tag() == "?", item.value_at));
       given[group] = true;
       continue;
     }
@@ -321,12 +327,13 @@ ReferenceRow Parser::ParseReferenceRow(const YAML::Node& node, const TableSpec& 
                            : "a group_by setting or a table column (" + Join(allowed) + ")",
                        Quote(item.key));
     }
-    row.values.emplace_back(item.key, ScalarOf(item, "table.reference value '" + item.key + "'",
-                                               "a number or text"));
+    row.values.emplace_back(
+        item.key, ScalarOf(item, "table.reference value '" + item.key + "'", "a number or text"));
   }
   for (size_t g = 0; g < given.size(); ++g) {
     if (!given[g]) {
-      ThrowConfigError(at, what, "a value for every group_by setting (" + Join(table.group_by) + ")",
+      ThrowConfigError(at, what,
+                       "a value for every group_by setting (" + Join(table.group_by) + ")",
                        "no '" + table.group_by[g] + "'");
     }
   }
@@ -407,9 +414,9 @@ ExperimentConfig Parser::Parse(const std::string& text) {
   try {
     documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
-    const SourceLocation at =
-        e.mark.is_null() ? SourceLocation{file_, 1, 1, ""}
-                         : SourceLocation{file_, e.mark.line + 1, e.mark.column + 1, ""};
+    const SourceLocation at = e.mark.is_null()
+                                  ? SourceLocation{file_, 1, 1, ""}
+                                  : SourceLocation{file_, e.mark.line + 1, e.mark.column + 1, ""};
     throw ConfigError(at.ToString() + ": invalid YAML: " + e.msg);
   }
   const SourceLocation start{file_, 1, 1, ""};
@@ -419,7 +426,8 @@ ExperimentConfig Parser::Parse(const std::string& text) {
     ThrowConfigError(At(documents[1]), "experiment file", "one YAML document",
                      std::to_string(documents.size()) + " documents");
   }
-  const std::vector<Entry> entries = MapEntries(documents[0], start, "experiment file", expected_top);
+  const std::vector<Entry> entries =
+      MapEntries(documents[0], start, "experiment file", expected_top);
   CheckKeys(entries, kTopLevelKeys, "unknown key at the top level");
   auto find = [&entries](const char* key) -> const Entry* {
     for (const Entry& entry : entries) {

@@ -21,9 +21,7 @@ std::string Format(double value) {
 
 // Uniform in [0, 1) from the raw bits: std::uniform_real_distribution may differ between
 // standard libraries, the bits of mt19937_64 do not.
-double Uniform(std::mt19937_64& random) {
-  return static_cast<double>(random() >> 11) * 0x1.0p-53;
-}
+double Uniform(std::mt19937_64& random) { return static_cast<double>(random() >> 11) * 0x1.0p-53; }
 
 RunOutput RunDemo(const Settings& settings, const RunContext& context) {
   std::mt19937_64 random(static_cast<std::uint64_t>(settings.GetInt("seed")));
@@ -54,8 +52,8 @@ RunOutput RunDemo(const Settings& settings, const RunContext& context) {
     output.log_rows.push_back({std::to_string(epoch), Format(loss)});
     if (!std::isfinite(loss) || loss > kDivergedLoss) {
       // An expected numerical failure: recorded as a failed run with its reason.
-      output.failure = "loss diverged at epoch " + std::to_string(epoch) +
-                       " (learning_rate " + Format(rate) + " is too large)";
+      output.failure = "loss diverged at epoch " + std::to_string(epoch) + " (learning_rate " +
+                       Format(rate) + " is too large)";
       break;
     }
     const double beta = momentum ? 0.9 : 0.0;
@@ -87,18 +85,19 @@ void ValidateDemo(const Settings& settings) {
 ExperimentKind DemoKind() {
   ExperimentKind kind;
   kind.name = "demo";
-  kind.help =
-      "fit y = 2x + 1 to noisy samples by gradient descent (tries the runner; no robot)";
+  kind.help = "fit y = 2x + 1 to noisy samples by gradient descent (tries the runner; no robot)";
   kind.settings = {
       {"seed", SettingType::kInt, "0", "seed of the samples", {}},
       {"samples", SettingType::kInt, "32", "number of (x, y) samples, x uniform in [-1, 1]", {}},
       {"noise", SettingType::kDouble, "0.1", "y noise amplitude (uniform in [-noise, noise])", {}},
       {"epochs", SettingType::kInt, "100", "gradient steps", {}},
       {"learning_rate", SettingType::kDouble, "0.1", "step size; above about 1 it diverges", {}},
-      {"optimizer", SettingType::kString, "gd", "plain gradient descent or heavy-ball momentum",
+      {"optimizer",
+       SettingType::kString,
+       "gd",
+       "plain gradient descent or heavy-ball momentum",
        {"gd", "momentum"}},
-      {"sleep_ms", SettingType::kInt, "0", "pause per epoch in ms, to watch the progress line",
-       {}},
+      {"sleep_ms", SettingType::kInt, "0", "pause per epoch in ms, to watch the progress line", {}},
   };
   kind.metrics = {"final_loss", "slope_error", "intercept_error"};
   kind.run = RunDemo;

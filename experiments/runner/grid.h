@@ -14,9 +14,9 @@
 namespace ltldmp::experiments::runner {
 
 struct RunSpec {
-  int index = 0;    // position in grid order, from 0
-  std::string id;   // grid values, e.g. "task=avoid,mode=train,seed=3"; "single" without a grid
-  std::string name; // FileSafeName(id): the name of its files under runs/, logs/, files/
+  int index = 0;     // position in grid order, from 0
+  std::string id;    // grid values, e.g. "task=avoid,mode=train,seed=3"; "single" without a grid
+  std::string name;  // FileSafeName(id): the name of its files under runs/, logs/, files/
   Settings settings;
 };
 

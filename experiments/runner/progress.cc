@@ -11,8 +11,7 @@ namespace {
 constexpr double kRedrawInterval = 0.1;
 
 double SteadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // Cuts `line` to `width` bytes without splitting a UTF-8 character (a wrapped line could not
@@ -34,8 +33,7 @@ std::string OneLine(const std::string& text) {
 
 }  // namespace
 
-ProgressReporter::ProgressReporter(std::ostream& err, Options options, int total,
-                                   int already_done)
+ProgressReporter::ProgressReporter(std::ostream& err, Options options, int total, int already_done)
     : err_(err),
       options_(std::move(options)),
       total_(total),

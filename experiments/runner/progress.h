@@ -54,7 +54,7 @@ class ProgressReporter {
   const double start_;
   std::mutex mutex_;
   int done_;
-  int finished_here_ = 0;  // finished in this process, for the eta
+  int finished_here_ = 0;          // finished in this process, for the eta
   std::map<int, Active> running_;  // by grid index: the first entry is the oldest run
   double last_draw_ = -1e300;
   bool line_shown_ = false;

@@ -66,9 +66,7 @@ bool IsCsvFile(const fs::directory_entry& entry) {
 
 }  // namespace
 
-const char* RunStatusName(RunStatus status) {
-  return status == RunStatus::kOk ? "ok" : "failed";
-}
+const char* RunStatusName(RunStatus status) { return status == RunStatus::kOk ? "ok" : "failed"; }
 
 RunRecord MakeRunRecord(const RunSpec& run, const RunOutput& output, double seconds) {
   RunRecord record;
@@ -107,8 +105,12 @@ int MergedResults::ColumnIndex(const std::string& column) const {
 
 ResultStore::ResultStore(fs::path dir) : dir_(std::move(dir)) {}
 
-fs::path ResultStore::RunFile(const RunSpec& run) const { return dir_ / "runs" / (run.name + ".csv"); }
-fs::path ResultStore::LogFile(const RunSpec& run) const { return dir_ / "logs" / (run.name + ".csv"); }
+fs::path ResultStore::RunFile(const RunSpec& run) const {
+  return dir_ / "runs" / (run.name + ".csv");
+}
+fs::path ResultStore::LogFile(const RunSpec& run) const {
+  return dir_ / "logs" / (run.name + ".csv");
+}
 fs::path ResultStore::FilesDir(const RunSpec& run) const { return dir_ / "files" / run.name; }
 
 std::optional<RunRecord> ResultStore::Read(const RunSpec& run) const {
@@ -176,7 +178,8 @@ int ResultStore::RemoveTemporaryFiles(const std::vector<const RunSpec*>& runs) c
 
 void ResultStore::ClearFiles(const RunSpec& run) const { fs::remove_all(FilesDir(run)); }
 
-void ResultStore::Write(const RunSpec& run, const RunRecord& record, const RunOutput& output) const {
+void ResultStore::Write(const RunSpec& run, const RunRecord& record,
+                        const RunOutput& output) const {
   // Log first: once the record exists the run counts as done, so everything else must be there.
   const bool has_log = !output.log_header.empty() && OutputProblem(run, output).empty();
   if (has_log) {
@@ -219,7 +222,8 @@ MergedResults ResultStore::Merge(const std::vector<RunSpec>& runs) const {
   std::set<std::string> metrics;
   for (const RunRecord& record : records) {
     for (const std::string& column : record.columns) {
-      if (fixed.count(column) == 0 && metrics.insert(column).second) merged.columns.push_back(column);
+      if (fixed.count(column) == 0 && metrics.insert(column).second)
+        merged.columns.push_back(column);
     }
   }
   merged.columns.insert(merged.columns.end(), {kSecondsColumn, kStatusColumn, kFailureColumn});

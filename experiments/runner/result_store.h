@@ -44,9 +44,9 @@ struct MergedResults {
   std::vector<std::string> columns;  // run, settings (kind order), metrics (first appearance),
                                      // seconds, status, failure
   std::vector<std::vector<std::string>> rows;  // parallel to `runs`; "" where a run lacks a column
-  std::vector<const RunSpec*> runs;                // the runs that have a result, grid order
+  std::vector<const RunSpec*> runs;            // the runs that have a result, grid order
   std::vector<RunStatus> statuses;             // parallel to `runs`
-  std::vector<const RunSpec*> missing;             // runs without a result, grid order
+  std::vector<const RunSpec*> missing;         // runs without a result, grid order
   std::vector<std::string> stray_files;        // runs/*.csv that belong to no run of the grid
 
   // Index of `column` in `columns`, or -1.

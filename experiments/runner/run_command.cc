@@ -1,5 +1,6 @@
 #include "experiments/runner/run_command.h"
 
+#include <sched.h>
 #include <sys/ioctl.h>
 #include <unistd.h>
 
@@ -20,7 +21,15 @@
 namespace ltldmp::experiments::runner {
 namespace {
 
+// The cores this process may run on. Under Slurm (or taskset, or a container's cpuset) that is
+// the allocation, while hardware_concurrency() counts every core of the node, and oversubscribing
+// a shared node slows everyone down.
 int DefaultJobs() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof(allowed), &allowed) == 0 && CPU_COUNT(&allowed) > 0) {
+    return CPU_COUNT(&allowed);
+  }
   const unsigned cores = std::thread::hardware_concurrency();  // 0 when unknown
   return cores == 0 ? 1 : static_cast<int>(cores);
 }
@@ -85,9 +94,8 @@ Shard ParseShard(const std::string& text) {
   return shard;
 }
 
-int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds,
-                  std::ostream& out, std::ostream& err,
-                  const ProgressReporter::Options& progress) {
+int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds, std::ostream& out,
+                  std::ostream& err, const ProgressReporter::Options& progress) {
   Shard shard;
   try {
     if (!args.shard.empty()) shard = ParseShard(args.shard);
@@ -150,8 +158,7 @@ std::string DescribeKinds(const std::vector<ExperimentKind>& kinds) {
   return text;
 }
 
-void AddRunCommand(CLI::App& app, CommandRunner* runner,
-                   const std::vector<ExperimentKind>* kinds) {
+void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<ExperimentKind>* kinds) {
   auto args = std::make_shared<RunArgs>();
   args->jobs = DefaultJobs();
   CLI::App* run = app.add_subcommand(
@@ -167,16 +174,19 @@ void AddRunCommand(CLI::App& app, CommandRunner* runner,
                   "Results folder; created. Rerunning with the same folder resumes.")
       ->type_name("DIR")
       ->default_str("results/<name>");
-  run->add_option("--jobs,-j", args->jobs, "Runs in parallel, each on one thread.")
-          ->type_name("N")
-          ->default_str(std::to_string(args->jobs))
-          ->check(
-              [](const std::string& text) -> std::string {
-                int value = 0;
-                if (ParsePositive(text, &value)) return {};
-                return "expected an integer >= 1, got '" + text + "'";
-              },
-              "");
+  run->add_option("--jobs,-j", args->jobs,
+                  "Runs in parallel, each on one thread; default: the cores this process may use "
+                  "(under Slurm, "
+                  "its allocation).")
+      ->type_name("N")
+      ->default_str(std::to_string(args->jobs))
+      ->check(
+          [](const std::string& text) -> std::string {
+            int value = 0;
+            if (ParsePositive(text, &value)) return {};
+            return "expected an integer >= 1, got '" + text + "'";
+          },
+          "");
   CLI::Option* shard =
       run->add_option("--shard", args->shard,
                       "Run only the runs with grid index % N == K-1 (K from 1), so N cluster jobs "

@@ -44,9 +44,8 @@ Shard ParseShard(const std::string& text);
 // kExitUsageError for invalid arguments; kExitInputError for a bad experiment file or results
 // folder. Writes the table to `out`, progress and "error: <message>" to `err`; never throws for
 // bad input. `progress` says whether `err` is a terminal (the CLI passes isatty).
-int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds,
-                  std::ostream& out, std::ostream& err,
-                  const ProgressReporter::Options& progress);
+int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds, std::ostream& out,
+                  std::ostream& err, const ProgressReporter::Options& progress);
 
 // Help text listing every kind with its settings (type, default, choices, help).
 std::string DescribeKinds(const std::vector<ExperimentKind>& kinds);
@@ -54,7 +53,6 @@ std::string DescribeKinds(const std::vector<ExperimentKind>& kinds);
 // Registers `run` on `app`. When the command line selects it, `*runner` is set to run it with
 // the parsed arguments and the kinds in `*kinds`. `runner` and `kinds` must outlive `app`'s
 // parsing and the runner's call.
-void AddRunCommand(CLI::App& app, CommandRunner* runner,
-                   const std::vector<ExperimentKind>* kinds);
+void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<ExperimentKind>* kinds);
 
 }  // namespace ltldmp::experiments::runner

@@ -31,8 +31,8 @@ bool ParseInt(std::string_view text, std::int64_t* value) {
 bool ParseDouble(std::string_view text, double* value) {
   text = WithoutPlus(text);
   if (text.empty()) return false;
-  const auto result = std::from_chars(text.data(), text.data() + text.size(), *value,
-                                      std::chars_format::general);
+  const auto result =
+      std::from_chars(text.data(), text.data() + text.size(), *value, std::chars_format::general);
   return result.ec == std::errc() && result.ptr == text.data() + text.size();
 }
 

@@ -24,8 +24,8 @@ const char* SettingTypeName(SettingType type);
 struct SettingSpec {
   std::string name;  // [a-z][a-z0-9_]*, unique within the kind; a column of results.csv
   SettingType type = SettingType::kString;
-  std::string default_value;  // text, parsed like a plain YAML scalar of `type`
-  std::string help;           // one line for --help
+  std::string default_value;         // text, parsed like a plain YAML scalar of `type`
+  std::string help;                  // one line for --help
   std::vector<std::string> choices;  // allowed values (as text); empty: any value of `type`
 };
 

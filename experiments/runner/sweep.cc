@@ -18,8 +18,7 @@ namespace ltldmp::experiments::runner {
 namespace {
 
 double Seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::string Fixed(double value, int digits) {
@@ -53,10 +52,10 @@ void PrintTiming(const SweepSummary& summary, int jobs, std::ostream& err) {
     return;
   }
   const double wall = summary.wall_seconds > 0 ? summary.wall_seconds : 1e-9;
-  err << "timing: " << summary.ran << " runs in " << Fixed(summary.wall_seconds, 2)
-      << " s wall on " << jobs << (jobs == 1 ? " thread" : " threads") << ", "
-      << Fixed(summary.run_seconds, 2) << " s summed over runs (" << Fixed(summary.run_seconds / wall, 1)
-      << "x parallel), " << Fixed(summary.ran / wall, 2) << " runs/s";
+  err << "timing: " << summary.ran << " runs in " << Fixed(summary.wall_seconds, 2) << " s wall on "
+      << jobs << (jobs == 1 ? " thread" : " threads") << ", " << Fixed(summary.run_seconds, 2)
+      << " s summed over runs (" << Fixed(summary.run_seconds / wall, 1) << "x parallel), "
+      << Fixed(summary.ran / wall, 2) << " runs/s";
   if (summary.failed > 0) err << "; " << summary.failed << " failed";
   err << "\n";
 }
@@ -64,7 +63,8 @@ void PrintTiming(const SweepSummary& summary, int jobs, std::ostream& err) {
 }  // namespace
 
 void SweepOptions::Validate() const {
-  if (out_dir.empty()) throw std::invalid_argument("SweepOptions.out_dir: expected a folder, got ''");
+  if (out_dir.empty())
+    throw std::invalid_argument("SweepOptions.out_dir: expected a folder, got ''");
   if (jobs < 1) {
     throw std::invalid_argument("SweepOptions.jobs: expected >= 1, got " + std::to_string(jobs));
   }
@@ -117,7 +117,7 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
 
     ProgressReporter progress(err, options.progress, summary.shard_runs, summary.skipped);
     std::mutex mutex;  // guards the summary's counters
-    ParallelFor(pending.size(), jobs, [&](size_t i) {
+    auto perform_one = [&](size_t i) {
       const RunSpec& run = *pending[i];
       store.ClearFiles(run);
       progress.Started(run.index, run.id);
@@ -135,7 +135,13 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
       ++summary.ran;
       summary.run_seconds += seconds;
       if (record.status == RunStatus::kFailed) ++summary.failed;
-    });
+    };
+    try {
+      ParallelFor(pending.size(), jobs, perform_one);
+    } catch (...) {
+      progress.Close();  // the error message must not land on a half-drawn status line
+      throw;
+    }
     progress.Close();
   }
 
@@ -145,10 +151,9 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
   summary.missing = static_cast<int>(merged.missing.size());
   store.WriteResultsCsv(merged);
   if (!merged.missing.empty()) {
-    err << "note: " << merged.missing.size() << " of " << runs.size()
-        << " runs have no result in " << options.out_dir.string() << " yet (first: "
-        << merged.missing.front()->id << "); results.csv and table.md hold the other "
-        << merged.rows.size() << "\n";
+    err << "note: " << merged.missing.size() << " of " << runs.size() << " runs have no result in "
+        << options.out_dir.string() << " yet (first: " << merged.missing.front()->id
+        << "); results.csv and table.md hold the other " << merged.rows.size() << "\n";
   }
   if (!merged.stray_files.empty()) {
     err << "warning: " << merged.stray_files.size() << " files in "

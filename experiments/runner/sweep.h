@@ -27,13 +27,13 @@ struct SweepOptions {
 };
 
 struct SweepSummary {
-  int grid_runs = 0;      // runs in the whole grid
-  int shard_runs = 0;     // runs of this shard
-  int skipped = 0;        // of those, already recorded
-  int ran = 0;            // computed now
-  int failed = 0;         // of those computed now, recorded as failed
-  int merged = 0;         // rows in results.csv
-  int missing = 0;        // grid runs without a result in the folder
+  int grid_runs = 0;            // runs in the whole grid
+  int shard_runs = 0;           // runs of this shard
+  int skipped = 0;              // of those, already recorded
+  int ran = 0;                  // computed now
+  int failed = 0;               // of those computed now, recorded as failed
+  int merged = 0;               // rows in results.csv
+  int missing = 0;              // grid runs without a result in the folder
   int removed_temporaries = 0;  // leftovers of interrupted writes
   double wall_seconds = 0;
   double run_seconds = 0;  // summed over the runs computed now

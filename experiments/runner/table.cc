@@ -127,7 +127,8 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
   std::vector<Group> groups;
   for (size_t r = 0; r < results.rows.size(); ++r) {
     std::vector<std::string> key;
-    for (const int column : group_columns) key.push_back(column >= 0 ? results.rows[r][column] : "");
+    for (const int column : group_columns)
+      key.push_back(column >= 0 ? results.rows[r][column] : "");
     size_t g = 0;
     while (g < groups.size() && groups[g].key != key) ++g;
     if (g == groups.size()) groups.push_back(Group{key, {}, 0, 0, nullptr});
@@ -187,13 +188,14 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
   int ok = 0;
   for (const RunStatus status : results.statuses) ok += status == RunStatus::kOk ? 1 : 0;
   const size_t total = results.runs.size() + results.missing.size();
-  text += "\nKind `" + kind.name + "`; " + std::to_string(results.runs.size()) + " of " +
-          std::to_string(total) + " runs finished (" + std::to_string(ok) + " ok, " +
-          std::to_string(results.runs.size() - ok) + " failed" +
-          (results.missing.empty() ? "" : ", " + std::to_string(results.missing.size()) +
-                                              " not run yet") +
-          "). Cells: mean ± sample standard deviation over the group's n successful runs "
-          "(with (n=k) when only k of them have the value).\n";
+  text +=
+      "\nKind `" + kind.name + "`; " + std::to_string(results.runs.size()) + " of " +
+      std::to_string(total) + " runs finished (" + std::to_string(ok) + " ok, " +
+      std::to_string(results.runs.size() - ok) + " failed" +
+      (results.missing.empty() ? ""
+                               : ", " + std::to_string(results.missing.size()) + " not run yet") +
+      "). Cells: mean ± sample standard deviation over the group's n successful runs "
+      "(with (n=k) when only k of them have the value).\n";
   return text;
 }
 

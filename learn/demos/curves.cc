@@ -23,8 +23,7 @@ void CheckFinite(const Eigen::MatrixXd& m, const std::string& where, const char*
     for (Eigen::Index c = 0; c < m.cols(); ++c) {
       if (!std::isfinite(m(r, c))) {
         throw std::invalid_argument(where + ": " + what + " (" + std::to_string(r) + ", " +
-                                    std::to_string(c) + ") must be finite, got " +
-                                    Num(m(r, c)));
+                                    std::to_string(c) + ") must be finite, got " + Num(m(r, c)));
       }
     }
   }
@@ -32,10 +31,9 @@ void CheckFinite(const Eigen::MatrixXd& m, const std::string& where, const char*
 
 void CheckPolyline(const Eigen::MatrixXd& polyline, const char* where) {
   if (polyline.rows() < 2 || polyline.cols() < 1) {
-    throw std::invalid_argument(std::string(where) +
-                                ": expected a polyline of at least 2 rows and 1 column, got " +
-                                std::to_string(polyline.rows()) + " x " +
-                                std::to_string(polyline.cols()));
+    throw std::invalid_argument(
+        std::string(where) + ": expected a polyline of at least 2 rows and 1 column, got " +
+        std::to_string(polyline.rows()) + " x " + std::to_string(polyline.cols()));
   }
   CheckFinite(polyline, where, "polyline entry");
 }
@@ -45,10 +43,9 @@ void CheckPolyline(const Eigen::MatrixXd& polyline, const char* where) {
 NaturalCubicSpline::NaturalCubicSpline(const Eigen::MatrixXd& knots) : knots_(knots) {
   const char* where = "NaturalCubicSpline";
   if (knots.rows() < 2 || knots.cols() < 1) {
-    throw std::invalid_argument(std::string(where) +
-                                ": expected at least 2 knots (rows) of dimension >= 1, got " +
-                                std::to_string(knots.rows()) + " x " +
-                                std::to_string(knots.cols()));
+    throw std::invalid_argument(
+        std::string(where) + ": expected at least 2 knots (rows) of dimension >= 1, got " +
+        std::to_string(knots.rows()) + " x " + std::to_string(knots.cols()));
   }
   CheckFinite(knots, where, "knot entry");
   const Eigen::Index k_count = knots.rows();
@@ -80,8 +77,8 @@ NaturalCubicSpline::NaturalCubicSpline(const Eigen::MatrixXd& knots) : knots_(kn
       const double h1 = parameters_(k + 1) - parameters_(k);
       diag(i) = 2.0 * (h0 + h1);
       upper(i) = h1;
-      rhs.row(i) = 6.0 * ((knots.row(k + 1) - knots.row(k)) / h1 -
-                          (knots.row(k) - knots.row(k - 1)) / h0);
+      rhs.row(i) =
+          6.0 * ((knots.row(k + 1) - knots.row(k)) / h1 - (knots.row(k) - knots.row(k - 1)) / h0);
     }
     for (Eigen::Index i = 1; i < n; ++i) {
       const double lower = parameters_(i + 1) - parameters_(i);  // h_{k-1} of row i
@@ -100,8 +97,8 @@ double NaturalCubicSpline::CheckParameter(double s, const char* where) const {
   // A parameter computed as fraction * length_parameter() may round just past an end.
   const double tolerance = 1e-12 * length_parameter();
   if (!(s >= -tolerance && s <= length_parameter() + tolerance)) {
-    throw std::invalid_argument(std::string("NaturalCubicSpline::") + where + ": parameter s = " +
-                                Num(s) + " outside the spline's range [0, " +
+    throw std::invalid_argument(std::string("NaturalCubicSpline::") + where +
+                                ": parameter s = " + Num(s) + " outside the spline's range [0, " +
                                 Num(length_parameter()) + "]");
   }
   return std::clamp(s, 0.0, length_parameter());

@@ -6,8 +6,11 @@
 //
 // The usual pipeline is spline -> Sample(dense) -> ResampleByArcLength(count). With the
 // default 10,000 dense samples the polyline's length differs from the curve's by a relative
-// ~1e-9 for the curves of the 2-D tasks, so "equally spaced along the polyline" is equally
-// spaced along the curve for every practical purpose.
+// h^2 k^2 / 24 (h the dense spacing, k the curvature), at most 1.4e-9 for the curves of the
+// 2-D tasks, so "equally spaced along the polyline" is equally spaced along the curve for every
+// practical purpose. Chords between the resampled points are shorter than the arc between them
+// where the curve bends: for the avoid/patrol curves their spread is below 1e-4 (relative), for
+// the wobbled steady curve up to 4%.
 
 #include <Eigen/Core>
 
@@ -48,9 +51,9 @@ class NaturalCubicSpline {
   // Returns s clamped to the range; throws when it lies outside by more than rounding.
   double CheckParameter(double s, const char* where) const;
 
-  Eigen::MatrixXd knots_;      // K x D
-  Eigen::VectorXd parameters_; // K
-  Eigen::MatrixXd second_;     // K x D second derivatives at the knots (0 at both ends)
+  Eigen::MatrixXd knots_;       // K x D
+  Eigen::VectorXd parameters_;  // K
+  Eigen::MatrixXd second_;      // K x D second derivatives at the knots (0 at both ends)
 };
 
 // Cumulative length of a polyline (T x D, T >= 1): T values, the first 0, entry t the length

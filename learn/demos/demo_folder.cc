@@ -1,15 +1,16 @@
 #include "learn/demos/demo_folder.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <utility>
 
 namespace ltldmp::learn::demos {
 namespace {
@@ -20,7 +21,9 @@ constexpr std::string_view kStartPrefix = "start-state-";
 constexpr std::string_view kRolloutPrefix = "rollout-";
 constexpr std::string_view kSuffix = ".txt";
 
-std::string StartName(std::size_t i) { return std::string(kStartPrefix) + std::to_string(i) + ".txt"; }
+std::string StartName(std::size_t i) {
+  return std::string(kStartPrefix) + std::to_string(i) + ".txt";
+}
 std::string RolloutName(std::size_t i) {
   return std::string(kRolloutPrefix) + std::to_string(i) + ".txt";
 }
@@ -74,8 +77,8 @@ struct NumberFile {
 double ParseNumber(std::string_view token, const fs::path& path, int line, std::size_t field) {
   const auto fail = [&](const std::string& what) -> double {
     throw std::runtime_error(path.string() + ":" + std::to_string(line) + ": field " +
-                             std::to_string(field) + " " + what + ", got '" +
-                             std::string(token) + "'");
+                             std::to_string(field) + " " + what + ", got '" + std::string(token) +
+                             "'");
   };
   std::string_view digits = token;
   // from_chars takes no leading '+'; numpy never writes one, people might.
@@ -123,8 +126,7 @@ NumberFile ReadNumberFile(const fs::path& path) {
     } else if (row.size() != file.fields) {
       throw std::runtime_error(path.string() + ":" + std::to_string(line) + ": expected " +
                                std::to_string(file.fields) + " numbers like line " +
-                               std::to_string(first_line) + ", got " +
-                               std::to_string(row.size()));
+                               std::to_string(first_line) + ", got " + std::to_string(row.size()));
     }
     file.rows.push_back(std::move(row));
   }
@@ -170,9 +172,9 @@ std::string Shape(const Eigen::MatrixXd& m) {
 std::vector<DemoRecord> ReadDemoFolder(const fs::path& folder) {
   std::error_code error;
   if (!fs::is_directory(folder, error)) {
-    throw std::runtime_error("demo folder " + Quote(folder) +
-                             (fs::exists(folder, error) ? ": not a directory"
-                                                        : ": does not exist"));
+    throw std::runtime_error(
+        "demo folder " + Quote(folder) +
+        (fs::exists(folder, error) ? ": not a directory" : ": does not exist"));
   }
   const FolderListing listing = ListFolder(folder);
   if (listing.starts.empty() && listing.rollouts.empty()) {
@@ -195,8 +197,7 @@ std::vector<DemoRecord> ReadDemoFolder(const fs::path& folder) {
       if (files->count(i) == 0) {
         throw std::runtime_error("demo folder " + Quote(folder) + ": missing " + name +
                                  " (pairs must be numbered 0.." + std::to_string(count - 1) +
-                                 " without gaps, since the folder has " + highest.string() +
-                                 ")");
+                                 " without gaps, since the folder has " + highest.string() + ")");
       }
     }
   }
@@ -234,15 +235,13 @@ std::vector<DemoRecord> ReadDemoFolder(const fs::path& folder) {
       throw std::runtime_error(rollout_path.string() + ": " +
                                std::to_string(record.trajectory.cols()) +
                                " coordinates per line, expected " +
-                               std::to_string(first.trajectory.cols()) + " like " +
-                               RolloutName(0));
+                               std::to_string(first.trajectory.cols()) + " like " + RolloutName(0));
     }
     if (record.trajectory.rows() != first.trajectory.rows()) {
       throw std::runtime_error(rollout_path.string() + ": " +
                                std::to_string(record.trajectory.rows()) +
                                " samples (lines), expected " +
-                               std::to_string(first.trajectory.rows()) + " like " +
-                               RolloutName(0));
+                               std::to_string(first.trajectory.rows()) + " like " + RolloutName(0));
     }
   }
   return records;
@@ -252,10 +251,10 @@ void WriteDemoFolder(const fs::path& folder, const std::vector<DemoRecord>& reco
   if (records.empty()) throw std::invalid_argument("WriteDemoFolder: no records to write");
   const DemoRecord& first = records[0];
   if (first.inputs.size() < 1 || first.trajectory.rows() < 1 || first.trajectory.cols() < 1) {
-    throw std::invalid_argument("WriteDemoFolder: record 0 needs at least one input and a "
-                                "trajectory of at least 1 x 1, got " +
-                                std::to_string(first.inputs.size()) + " inputs and " +
-                                Shape(first.trajectory));
+    throw std::invalid_argument(
+        "WriteDemoFolder: record 0 needs at least one input and a "
+        "trajectory of at least 1 x 1, got " +
+        std::to_string(first.inputs.size()) + " inputs and " + Shape(first.trajectory));
   }
   for (std::size_t i = 0; i < records.size(); ++i) {
     const DemoRecord& record = records[i];
@@ -282,8 +281,7 @@ void WriteDemoFolder(const fs::path& folder, const std::vector<DemoRecord>& reco
     if (!listing.starts.empty() || !listing.rollouts.empty()) {
       const fs::path& existing = !listing.starts.empty() ? listing.starts.begin()->second
                                                          : listing.rollouts.begin()->second;
-      throw std::runtime_error("demo folder " + Quote(folder) +
-                               ": already holds demonstrations (" +
+      throw std::runtime_error("demo folder " + Quote(folder) + ": already holds demonstrations (" +
                                existing.filename().string() +
                                "); write into a new or empty folder");
     }
@@ -380,11 +378,10 @@ Scene2d SceneFromAuthorsInputs(Task task, const Eigen::VectorXd& inputs) {
       break;
   }
   if (inputs.size() != expected) {
-    throw std::invalid_argument("SceneFromAuthorsInputs: the authors' " +
-                                std::string(TaskName(task)) + " start state has " +
-                                std::to_string(expected) + " values (" +
-                                std::to_string(expected / 2) + " points), got " +
-                                std::to_string(inputs.size()));
+    throw std::invalid_argument(
+        "SceneFromAuthorsInputs: the authors' " + std::string(TaskName(task)) +
+        " start state has " + std::to_string(expected) + " values (" +
+        std::to_string(expected / 2) + " points), got " + std::to_string(inputs.size()));
   }
   Eigen::VectorXd ours(Scene2d::kNumInputs);
   for (int k = 0; k < 5; ++k) ours.segment<2>(2 * k) = inputs.segment<2>(2 * points[k]);

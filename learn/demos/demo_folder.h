@@ -7,10 +7,9 @@
 // Blank lines are skipped, `#` starts a comment (as numpy.loadtxt), CR before LF is ignored.
 // Every error names the file and, where there is one, the 1-based line.
 
+#include <Eigen/Core>
 #include <filesystem>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "learn/demos/tasks.h"
 

@@ -5,21 +5,20 @@
 // trajectory, T x 2) and the constants `start`, `goal`, `o1`, `o2`, `o3` (2 values each).
 // A scene describes; a demonstration or a rollout is produced for it.
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-
 namespace ltldmp::learn::demos {
 
 // Name of the trajectory signal in the specifications (T x 2).
 inline constexpr std::string_view kTrajectorySignal = "p";
 // Names of the scene constants in the specifications, in the order of Scene2d::Inputs().
-inline constexpr std::array<std::string_view, 5> kSceneConstantNames = {"start", "goal", "o1",
-                                                                        "o2", "o3"};
+inline constexpr std::array<std::string_view, 5> kSceneConstantNames = {"start", "goal", "o1", "o2",
+                                                                        "o3"};
 
 struct Scene2d {
   // Number of values in Inputs(): start, goal, o1, o2, o3 as (x, y) pairs.

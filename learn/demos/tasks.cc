@@ -165,8 +165,8 @@ void GeneratorOptions::Validate() const {
     bad("patrol_offset_min", "must be finite and > 0, got " + Num(patrol_offset_min));
   }
   if (!(patrol_offset_max >= patrol_offset_min && std::isfinite(patrol_offset_max))) {
-    bad("patrol_offset_max", "must be finite and >= patrol_offset_min (" +
-                                 Num(patrol_offset_min) + "), got " + Num(patrol_offset_max));
+    bad("patrol_offset_max", "must be finite and >= patrol_offset_min (" + Num(patrol_offset_min) +
+                                 "), got " + Num(patrol_offset_max));
   }
   if (!(wobble_amplitude >= 0.0 && std::isfinite(wobble_amplitude))) {
     bad("wobble_amplitude", "must be finite and >= 0, got " + Num(wobble_amplitude));
@@ -198,8 +198,8 @@ Demonstration GenerateDemonstration(Task task, int samples, std::mt19937_64& rng
     Scene2d& scene = demo.scene;
     scene.start = UniformIn(rng, steady ? options.steady_start_box : options.start_box);
     scene.goal = UniformIn(rng, steady ? options.steady_goal_box : options.goal_box);
-    scene.objects[0] = UniformIn(rng, steady ? options.steady_attractor_box
-                                             : options.attractor_box);
+    scene.objects[0] =
+        UniformIn(rng, steady ? options.steady_attractor_box : options.attractor_box);
     const Eigen::MatrixXd dense =
         DenseCurve(scene.start, scene.objects[0], scene.goal, options.dense_samples);
 
@@ -219,8 +219,7 @@ Demonstration GenerateDemonstration(Task task, int samples, std::mt19937_64& rng
         bool placed = true;
         for (int k = 0; k < 2; ++k) {
           const int j = static_cast<int>(std::lround(options.patrol_fractions[k] * (samples - 1)));
-          const double offset =
-              Uniform(rng, options.patrol_offset_min, options.patrol_offset_max);
+          const double offset = Uniform(rng, options.patrol_offset_min, options.patrol_offset_max);
           const double side = k == 0 ? 1.0 : -1.0;  // o2 left of the curve, o3 right
           const Eigen::Vector2d anchor = demo.trajectory.row(j).transpose();
           const Eigen::Vector2d point = anchor + side * offset * LeftNormal(demo.trajectory, j);
@@ -239,8 +238,8 @@ Demonstration GenerateDemonstration(Task task, int samples, std::mt19937_64& rng
         const double total = length(length.size() - 1);
         for (Eigen::Index t = 0; t < wobbled.rows(); ++t) {
           const double u = length(t) / total;
-          wobbled(t, 1) += options.wobble_amplitude *
-                           std::sin(2.0 * kPi * options.wobble_periods * u);
+          wobbled(t, 1) +=
+              options.wobble_amplitude * std::sin(2.0 * kPi * options.wobble_periods * u);
         }
         // sin(2 pi n) is not exactly 0 in floating point: keep start and goal exact.
         wobbled.row(0) = dense.row(0);
@@ -258,9 +257,9 @@ Demonstration GenerateDemonstration(Task task, int samples, std::mt19937_64& rng
     throw std::logic_error("GenerateDemonstration: invalid Task value");
   }
   throw std::runtime_error(
-      "GenerateDemonstration: could not place the patrol points " +
-      Num(options.patrol_offset_min) + " to " + Num(options.patrol_offset_max) +
-      " off the curve in " + std::to_string(kMaxPatrolAttempts) +
+      "GenerateDemonstration: could not place the patrol points " + Num(options.patrol_offset_min) +
+      " to " + Num(options.patrol_offset_max) + " off the curve in " +
+      std::to_string(kMaxPatrolAttempts) +
       " draws; the curve keeps coming closer than patrol_offset_min elsewhere");
 }
 
@@ -273,7 +272,8 @@ std::vector<Demonstration> GenerateDemonstrations(Task task, int count, int samp
   }
   std::vector<Demonstration> demos;
   demos.reserve(count);
-  for (int i = 0; i < count; ++i) demos.push_back(GenerateDemonstration(task, samples, rng, options));
+  for (int i = 0; i < count; ++i)
+    demos.push_back(GenerateDemonstration(task, samples, rng, options));
   return demos;
 }
 

@@ -27,12 +27,11 @@
 // attractor boxes: with a start near (0, 0) the band 0.25 <= y <= 0.75 could not hold at the
 // first sample, which a DMP cannot move.
 
+#include <Eigen/Core>
 #include <array>
 #include <random>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "learn/demos/scene.h"
 

@@ -14,8 +14,8 @@ function(ltldmp_ltl_test name)
   add_executable(${target} ltl/${name}.cc)
   target_link_libraries(${target} PRIVATE ltldmp_ltl_test_support ltldmp::learn GTest::gtest_main)
   ltldmp_target_defaults(${target})
-  # Generous discovery timeout: sanitizer builds start slowly.
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+  # Generous discovery timeout: sanitizer builds start slowly. `ctest -L ltl` runs these only.
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ltl)
 endfunction()
 
 ltldmp_ltl_test(random_formula_test)

@@ -147,7 +147,7 @@ TEST_F(ConfigTest, WrongTypes) {
   EXPECT_EQ(Error("name: x\nkind: fake\ngrid:\n  task: {from: 1, count: 2}\n"),
             "exp.yaml:4:9: grid setting 'task': expected a non-empty list of values, got a map");
   EXPECT_EQ(Error("name: x\nkind: fake\ngrid:\n  seed: {from: a, count: 2}\n"),
-            "exp.yaml:4:16: setting 'from': expected an integer, got 'a'");
+            "exp.yaml:4:16: grid setting 'seed' from: expected an integer, got 'a'");
   EXPECT_EQ(Error("name: x\nkind: fake\nsettings:\n"),
             "exp.yaml:3:1: settings: expected a map of setting: value, got nothing");
   EXPECT_EQ(Error("- name\n- kind\n"),
@@ -203,9 +203,10 @@ TEST_F(ConfigTest, TableErrors) {
   EXPECT_EQ(Error(head + "  group_by: [task]\n  columns: [seed]\n"),
             "exp.yaml:6:13: table.columns: expected a metric of the runs or 'seconds', got 'seed' "
             "(a setting; group by it instead)");
-  EXPECT_EQ(Error(head + "  group_by: [task]\n  columns: [score]\n  reference:\n    - {score: 1}\n"),
-            "exp.yaml:8:7: table.reference entry: expected a value for every group_by setting "
-            "(task), got no 'task'");
+  EXPECT_EQ(
+      Error(head + "  group_by: [task]\n  columns: [score]\n  reference:\n    - {score: 1}\n"),
+      "exp.yaml:8:7: table.reference entry: expected a value for every group_by setting "
+      "(task), got no 'task'");
   EXPECT_EQ(Error(head + "  group_by: [task]\n  columns: [score]\n  reference:\n"
                          "    - {task: avoid, scor: 1}\n"),
             "exp.yaml:8:21: unknown key in table.reference entry: expected a group_by setting or a "
@@ -231,8 +232,9 @@ TEST_F(ConfigTest, DeclaredMetricsCheckTableColumnsWhenLoading) {
 TEST_F(ConfigTest, InvalidYamlAndDocuments) {
   EXPECT_THAT(Error("name: x\nkind: fake\ngrid:\n  seed: [1, 2\n"), StartsWith("exp.yaml:"));
   EXPECT_THAT(Error("name: x\nkind: fake\ngrid:\n  seed: [1, 2\n"), HasSubstr(": invalid YAML: "));
-  EXPECT_EQ(Error(""), "exp.yaml:1:1: experiment file: expected a map with keys name, description, "
-                       "kind, settings, grid, table, got an empty file");
+  EXPECT_EQ(Error(""),
+            "exp.yaml:1:1: experiment file: expected a map with keys name, description, "
+            "kind, settings, grid, table, got an empty file");
   EXPECT_EQ(Error("name: x\nkind: fake\n---\nname: y\n"),
             "exp.yaml:4:1: experiment file: expected one YAML document, got 2 documents");
 }

@@ -47,7 +47,8 @@ TEST(ValidateKind, NamesTheBadField) {
   EXPECT_EQ(KindError(kind), "experiment kind 'minimal': setting 'seed' is declared twice");
   kind = Minimal();
   kind.settings[0].name = "status";
-  EXPECT_EQ(KindError(kind), "experiment kind 'minimal': setting name 'status' is a column the runner adds");
+  EXPECT_EQ(KindError(kind),
+            "experiment kind 'minimal': setting name 'status' is a column the runner adds");
   kind = Minimal();
   kind.settings[0].name = "Seed";
   EXPECT_THAT(KindError(kind), HasSubstr("setting name 'Seed': expected [a-z][a-z0-9_]*"));

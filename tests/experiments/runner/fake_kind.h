@@ -36,8 +36,9 @@ struct FakeProbe {
 // Kind "fake". Settings: task (avoid|patrol|slow, default avoid), mode (train|adversarial,
 // default train), seed (int, 0), epochs (int, 3), lr (double, 0.5), verbose (bool, false),
 // throw_seed (int, -1: the run with this seed throws), fail_seed (int, -1: returns a failure),
-// sleep_ms (int, 0). With verbose, writes note.txt (the run id) into its output folder. Metrics: score = seed * lr + epochs (%.6g), label = task/mode, epochs_run.
-// Log: epoch,loss for epochs rows. `validate` rejects epochs < 1.
+// sleep_ms (int, 0). With verbose, writes note.txt (the run id) into its output folder. Metrics:
+// score = seed * lr + epochs (%.6g), label = task/mode, epochs_run. Log: epoch,loss for epochs
+// rows. `validate` rejects epochs < 1.
 ExperimentKind FakeKind(std::shared_ptr<FakeProbe> probe);
 
 // The whole file as text ("" when it cannot be read).

@@ -50,8 +50,8 @@ TEST_F(GridTest, CartesianProductInFileOrderLastSettingFastest) {
 }
 
 TEST_F(GridTest, EveryRunHasEverySettingFromGridFixedOrDefault) {
-  const std::vector<RunSpec> runs = Expand(
-      "name: g\nkind: fake\nsettings:\n  epochs: 7\n  lr: 0.25\ngrid:\n  seed: [5, 6]\n");
+  const std::vector<RunSpec> runs =
+      Expand("name: g\nkind: fake\nsettings:\n  epochs: 7\n  lr: 0.25\ngrid:\n  seed: [5, 6]\n");
   ASSERT_EQ(runs.size(), 2u);
   const Settings& settings = runs[1].settings;
   EXPECT_EQ(settings.GetInt("seed"), 6);

@@ -40,7 +40,8 @@ class ResultStoreTest : public ::testing::Test {
 };
 
 TEST_F(ResultStoreTest, RecordHasRunSettingsMetricsSecondsStatusFailure) {
-  const RunRecord record = MakeRunRecord(runs_[1], Output({{"loss", "0.25"}, {"acc", "1"}}), 1.23456);
+  const RunRecord record =
+      MakeRunRecord(runs_[1], Output({{"loss", "0.25"}, {"acc", "1"}}), 1.23456);
   EXPECT_EQ(record.columns,
             (std::vector<std::string>{"run", "task", "mode", "seed", "epochs", "lr", "verbose",
                                       "throw_seed", "fail_seed", "sleep_ms", "loss", "acc",
@@ -62,7 +63,8 @@ TEST_F(ResultStoreTest, FailureAndInvalidOutputAreRecordedNotDropped) {
 
   const RunRecord clash = MakeRunRecord(runs_[0], Output({{"seed", "1"}}), 0);
   EXPECT_EQ(clash.status, RunStatus::kFailed);
-  EXPECT_EQ(clash.failure, "invalid output of the experiment kind: metric 'seed' has the name of a setting");
+  EXPECT_EQ(clash.failure,
+            "invalid output of the experiment kind: metric 'seed' has the name of a setting");
   EXPECT_EQ(MakeRunRecord(runs_[0], Output({{"a", "1"}, {"a", "2"}}), 0).failure,
             "invalid output of the experiment kind: metric 'a' is returned twice");
   EXPECT_EQ(MakeRunRecord(runs_[0], Output({{"status", "1"}}), 0).failure,

@@ -94,15 +94,16 @@ class RunCommandTest : public ::testing::Test {
 TEST_F(RunCommandTest, HelpDescribesTheFileTheFolderShardsAndTheKinds) {
   const CliResult result = Cli({"--help"});
   EXPECT_EQ(result.exit_code, kExitSuccess);
-  EXPECT_THAT(result.out,
-              AllOf(HasSubstr("FILE.yaml REQUIRED"), HasSubstr("--out"), HasSubstr("--jobs"),
-                    HasSubstr("--shard K/N"), HasSubstr("--retry-failed"), HasSubstr("--merge-only"),
-                    HasSubstr("--list"), HasSubstr("seed: {from: 1, count: 5}"),
-                    HasSubstr("reference:"), HasSubstr("$SLURM_ARRAY_TASK_ID/8"),
-                    HasSubstr("kill -9"), HasSubstr("Exit status: 0 done")));
+  EXPECT_THAT(result.out, AllOf(HasSubstr("FILE.yaml REQUIRED"), HasSubstr("--out"),
+                                HasSubstr("--jobs"), HasSubstr("--shard K/N"),
+                                HasSubstr("--retry-failed"), HasSubstr("--merge-only"),
+                                HasSubstr("--list"), HasSubstr("seed: {from: 1, count: 5}"),
+                                HasSubstr("reference:"), HasSubstr("$SLURM_ARRAY_TASK_ID/8"),
+                                HasSubstr("kill -9"), HasSubstr("Exit status: 0 done")));
   EXPECT_THAT(result.out, HasSubstr("  fake: a fake kind for tests\n"));
-  EXPECT_THAT(result.out, HasSubstr("    task                   string  default avoid      the task "
-                                    "(one of avoid, patrol, slow)\n"));
+  EXPECT_THAT(result.out,
+              HasSubstr("    task                   string  default avoid      the task "
+                        "(one of avoid, patrol, slow)\n"));
   EXPECT_THAT(result.out, HasSubstr("    metrics: final_loss slope_error intercept_error\n"));
 }
 
@@ -154,17 +155,24 @@ TEST_F(RunCommandTest, ListShowsEachRunsState) {
             "    3  pending task=slow,seed=1\n"
             "    4  done    task=slow,seed=2\n"
             "    5  pending task=slow,seed=3\n"
-            "6 runs of 6: 3 done, 0 failed, 3 pending (in " + Dir("out") + ")\n");
+            "6 runs of 6: 3 done, 0 failed, 3 pending (in " +
+                Dir("out") + ")\n");
   const CliResult shard = Cli({yaml, "--out", Dir("out"), "--list", "--shard", "2/2"});
   EXPECT_THAT(shard.out, HasSubstr("3 runs in shard 2/2 of 6: 0 done, 0 failed, 3 pending"));
 }
 
 TEST_F(RunCommandTest, DefaultFolderIsResultsSlashName) {
   const std::string yaml = Yaml();
-  const fs::path previous = fs::current_path();
-  fs::current_path(scratch_.path());
-  const CliResult result = Cli({yaml, "-j", "1"});
-  fs::current_path(previous);
+  struct InFolder {  // restores the working directory even when an assertion throws
+    fs::path previous = fs::current_path();
+    explicit InFolder(const fs::path& folder) { fs::current_path(folder); }
+    ~InFolder() { fs::current_path(previous); }
+  };
+  CliResult result;
+  {
+    const InFolder in_scratch(scratch_.path());
+    result = Cli({yaml, "-j", "1"});
+  }
   EXPECT_EQ(result.exit_code, kExitSuccess) << result.err;
   EXPECT_TRUE(fs::exists(scratch_.path() / "results" / "cli_sweep" / "results.csv"));
 }
@@ -181,7 +189,7 @@ TEST_F(RunCommandTest, BadCommandLinesExitWithUsageError) {
   EXPECT_THAT(jobs.err, HasSubstr("expected an integer >= 1, got '0'"));
   const CliResult merge_shard = Cli({yaml, "--merge-only", "--shard", "1/2"});
   EXPECT_EQ(merge_shard.exit_code, kExitUsageError);
-  EXPECT_THAT(merge_shard.err, HasSubstr("--merge-only excludes --shard"));
+  EXPECT_THAT(merge_shard.err, HasSubstr("--shard excludes --merge-only"));
   EXPECT_EQ(Cli({yaml, "--list", "--retry-failed"}).exit_code, kExitUsageError);
   EXPECT_EQ(Cli({}).exit_code, kExitUsageError);
   EXPECT_TRUE(probe_->Calls().empty());
@@ -191,8 +199,9 @@ TEST_F(RunCommandTest, BadInputExitsWithInputErrorAndTheMessage) {
   const CliResult yaml =
       Cli({Yaml("name: x\nkind: fake\ngrid:\n  sed: [1]\n"), "--out", Dir("out")});
   EXPECT_EQ(yaml.exit_code, kExitInputError);
-  EXPECT_THAT(yaml.err, StartsWith("error: " + (scratch_.path() / "exp.yaml").string() +
-                                   ":4:3: unknown setting of kind 'fake' in grid: expected one of "));
+  EXPECT_THAT(yaml.err,
+              StartsWith("error: " + (scratch_.path() / "exp.yaml").string() +
+                         ":4:3: unknown setting of kind 'fake' in grid: expected one of "));
   const CliResult missing = Cli({Dir("nothere.yaml")});
   EXPECT_EQ(missing.exit_code, kExitInputError);
   EXPECT_THAT(missing.err, HasSubstr("cannot read the experiment file"));
@@ -216,7 +225,8 @@ TEST(ParseShard, AcceptsKOfNFromOne) {
     ParseShard("11/10");
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "--shard: expected K/N with 1 <= K <= N, e.g. 2/8, got '11/10'");
+    EXPECT_EQ(std::string(e.what()),
+              "--shard: expected K/N with 1 <= K <= N, e.g. 2/8, got '11/10'");
   }
 }
 

@@ -55,8 +55,10 @@ TEST(ParseSettingValue, WrongTypeNamesTheLocationExpectedAndGot) {
             "exp.yaml:4:9: setting 'seed': expected an integer, got the quoted string '3' (write "
             "numbers and true/false without quotes)");
   EXPECT_EQ(ParseError(real, "fast"), "exp.yaml:4:9: setting 'lr': expected a number, got 'fast'");
-  EXPECT_EQ(ParseError(real, "inf"), "exp.yaml:4:9: setting 'lr': expected a finite number, got 'inf'");
-  EXPECT_EQ(ParseError(flag, "yes"), "exp.yaml:4:9: setting 'on': expected true or false, got 'yes'");
+  EXPECT_EQ(ParseError(real, "inf"),
+            "exp.yaml:4:9: setting 'lr': expected a finite number, got 'inf'");
+  EXPECT_EQ(ParseError(flag, "yes"),
+            "exp.yaml:4:9: setting 'on': expected true or false, got 'yes'");
 }
 
 TEST(ParseSettingValue, ChoicesCompareCanonicalValues) {
@@ -113,7 +115,8 @@ TEST(Settings, RejectGivesAKindsOwnCheckTheSameMessageShape) {
     settings.Reject("lr", "a number in (0.5, 1]");
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), "exp.yaml:5:7: setting 'lr': expected a number in (0.5, 1], got '0.25'");
+    EXPECT_EQ(std::string(e.what()),
+              "exp.yaml:5:7: setting 'lr': expected a number in (0.5, 1], got '0.25'");
   }
 }
 

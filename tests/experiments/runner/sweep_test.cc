@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -94,7 +93,8 @@ class SweepTest : public ::testing::Test {
 
   static size_t CountFiles(const fs::path& folder) {
     if (!fs::is_directory(folder)) return 0;
-    return static_cast<size_t>(std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
+    return static_cast<size_t>(
+        std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
   }
 
   test::ScratchDir scratch_;
@@ -119,10 +119,10 @@ TEST_F(SweepTest, RunsEveryRunAndFillsTheResultsFolder) {
 
   const Table rows = Results(Dir("out"));
   ASSERT_EQ(rows.size(), 13u);
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"run", "task", "mode", "seed", "epochs", "lr",
-                                               "verbose", "throw_seed", "fail_seed", "sleep_ms",
-                                               "score", "label", "epochs_run", "status",
-                                               "failure"}));
+  EXPECT_EQ(rows[0],
+            (std::vector<std::string>{"run", "task", "mode", "seed", "epochs", "lr", "verbose",
+                                      "throw_seed", "fail_seed", "sleep_ms", "score", "label",
+                                      "epochs_run", "status", "failure"}));
   EXPECT_EQ(Ids(rows), GridIds(config)) << "results.csv is in grid order";
   EXPECT_EQ(rows[3], (std::vector<std::string>{"task=avoid,mode=train,seed=3", "avoid", "train",
                                                "3", "4", "0.5", "false", "-1", "-1", "0", "5.5",
@@ -187,8 +187,8 @@ TEST_F(SweepTest, AKilledRunLeavesATemporaryFileThatTheRerunRemovesAndRecomputes
 }
 
 TEST_F(SweepTest, Kill9LosesAndDuplicatesNothing) {
-  const ExperimentConfig config =
-      Config("name: k\nkind: fake\nsettings:\n  sleep_ms: 15\ngrid:\n  seed: {from: 1, count: 24}\n");
+  const ExperimentConfig config = Config(
+      "name: k\nkind: fake\nsettings:\n  sleep_ms: 15\ngrid:\n  seed: {from: 1, count: 24}\n");
   const fs::path dir = Dir("out");
   const pid_t child = fork();
   ASSERT_GE(child, 0);
@@ -309,8 +309,8 @@ TEST_F(SweepTest, ResultsAreTheSameForOneAndTwoJobs) {
 }
 
 TEST_F(SweepTest, JobsRunInParallelUpToTheLimit) {
-  const ExperimentConfig config =
-      Config("name: p\nkind: fake\nsettings:\n  sleep_ms: 30\ngrid:\n  seed: {from: 1, count: 6}\n");
+  const ExperimentConfig config = Config(
+      "name: p\nkind: fake\nsettings:\n  sleep_ms: 30\ngrid:\n  seed: {from: 1, count: 6}\n");
   Sweep(config, Dir("out"), 3);
   EXPECT_GT(probe_->max_running.load(), 1);
   EXPECT_LE(probe_->max_running.load(), 3);
@@ -330,8 +330,8 @@ TEST_F(SweepTest, ExtraFilesGoToTheRunsFolderAndStaleOnesAreCleared) {
 
 TEST_F(SweepTest, AFolderOfAnotherExperimentIsRefused) {
   Sweep(Config(), Dir("out"));
-  const ExperimentConfig changed = Config(std::string(kSweep).replace(
-      std::string(kSweep).find("epochs: 4"), 9, "epochs: 5"));
+  const ExperimentConfig changed =
+      Config(std::string(kSweep).replace(std::string(kSweep).find("epochs: 4"), 9, "epochs: 5"));
   probe_->calls.clear();
   try {
     Sweep(changed, Dir("out"));
@@ -348,7 +348,8 @@ TEST_F(SweepTest, StrayFilesAreNamedNotMerged) {
   scratch_.Write("out/runs/seed=9.csv", "run,seed\nseed=9,9\n");
   Sweep(config, Dir("out"), 1, 1, 1, false, true);
   EXPECT_THAT(err_, HasSubstr("warning: 1 files in "));
-  EXPECT_THAT(err_, HasSubstr("belong to no run of exp.yaml and were not merged (first: seed=9.csv)"));
+  EXPECT_THAT(err_,
+              HasSubstr("belong to no run of exp.yaml and were not merged (first: seed=9.csv)"));
   EXPECT_EQ(Ids(Results(Dir("out"))), (std::vector<std::string>{"seed=1", "seed=2"}));
 }
 

@@ -22,7 +22,8 @@ class TableTest : public ::testing::Test {
   void Load(const std::string& table) {
     config_ = ParseExperimentConfig(
         "name: t\ndescription: A test table.\nkind: fake\ngrid:\n  task: [avoid, patrol]\n"
-        "  seed: [1, 2, 3]\n" + table,
+        "  seed: [1, 2, 3]\n" +
+            table,
         "exp.yaml", kinds_);
     runs_ = ExpandGrid(config_);
   }
@@ -42,8 +43,9 @@ class TableTest : public ::testing::Test {
 };
 
 TEST_F(TableTest, MeanStdNAndReferenceValuesBesideOurs) {
-  Load("table:\n  group_by: [task]\n  columns: [score]\n  reference:\n"
-       "    - {task: avoid, score: 0.0272}\n    - {task: slow, score: 0.03}\n");
+  Load(
+      "table:\n  group_by: [task]\n  columns: [score]\n  reference:\n"
+      "    - {task: avoid, score: 0.0272}\n    - {task: slow, score: 0.03}\n");
   Record(0, {{"score", "1"}});
   Record(1, {{"score", "2"}});
   Record(2, {{"score", "3"}});

@@ -37,9 +37,7 @@ std::string ThrownMessage(F&& f) {
 // Relative spread (max - min) / mean of the distances between consecutive rows.
 double StepSpread(const Eigen::MatrixXd& points) {
   const Eigen::VectorXd steps =
-      (points.bottomRows(points.rows() - 1) - points.topRows(points.rows() - 1))
-          .rowwise()
-          .norm();
+      (points.bottomRows(points.rows() - 1) - points.topRows(points.rows() - 1)).rowwise().norm();
   return (steps.maxCoeff() - steps.minCoeff()) / steps.mean();
 }
 
@@ -155,28 +153,30 @@ TEST(NaturalCubicSpline, SampleAgreesWithEvaluate) {
 }
 
 TEST(NaturalCubicSpline, RejectsBadKnotsWithClearMessages) {
-  EXPECT_NE(ThrownMessage([] { NaturalCubicSpline(Eigen::MatrixXd::Zero(1, 2)); })
-                .find("expected at least 2 knots (rows) of dimension >= 1, got 1 x 2"),
+  EXPECT_NE(ThrownMessage([] {
+              NaturalCubicSpline(Eigen::MatrixXd::Zero(1, 2));
+            }).find("expected at least 2 knots (rows) of dimension >= 1, got 1 x 2"),
             std::string::npos);
   Eigen::MatrixXd repeated(3, 2);
   repeated << 0, 0, 0.5, 0.5, 0.5, 0.5;
-  EXPECT_NE(ThrownMessage([&] { NaturalCubicSpline{repeated}; })
-                .find("knots 1 and 2 coincide"),
+  EXPECT_NE(ThrownMessage([&] { NaturalCubicSpline{repeated}; }).find("knots 1 and 2 coincide"),
             std::string::npos);
   Eigen::MatrixXd nan = Eigen::MatrixXd::Zero(2, 2);
   nan(1, 0) = std::nan("");
-  EXPECT_NE(ThrownMessage([&] { NaturalCubicSpline{nan}; })
-                .find("knot entry (1, 0) must be finite, got nan"),
+  EXPECT_NE(ThrownMessage([&] {
+              NaturalCubicSpline{nan};
+            }).find("knot entry (1, 0) must be finite, got nan"),
             std::string::npos);
   Eigen::MatrixXd line(2, 2);
   line << 0, 0, 1, 0;
   const NaturalCubicSpline spline(line);
-  EXPECT_NE(ThrownMessage([&] { spline.Evaluate(1.5); })
-                .find("parameter s = 1.5 outside the spline's range [0, 1]"),
+  EXPECT_NE(ThrownMessage([&] {
+              spline.Evaluate(1.5);
+            }).find("parameter s = 1.5 outside the spline's range [0, 1]"),
             std::string::npos);
-  EXPECT_NE(ThrownMessage([&] { spline.Derivative(0.5, 4); })
-                .find("order must be 1, 2 or 3, got 4"),
-            std::string::npos);
+  EXPECT_NE(
+      ThrownMessage([&] { spline.Derivative(0.5, 4); }).find("order must be 1, 2 or 3, got 4"),
+      std::string::npos);
   EXPECT_NE(ThrownMessage([&] { spline.Sample(1); }).find("count must be >= 2, got 1"),
             std::string::npos);
 }
@@ -230,19 +230,23 @@ TEST(ResampleByArcLength, SkipsRepeatedVertices) {
 }
 
 TEST(ResampleByArcLength, RejectsBadInputWithClearMessages) {
-  EXPECT_NE(ThrownMessage([] { ResampleByArcLength(Eigen::MatrixXd::Zero(1, 2), 10); })
-                .find("expected a polyline of at least 2 rows and 1 column, got 1 x 2"),
+  EXPECT_NE(ThrownMessage([] {
+              ResampleByArcLength(Eigen::MatrixXd::Zero(1, 2), 10);
+            }).find("expected a polyline of at least 2 rows and 1 column, got 1 x 2"),
             std::string::npos);
-  EXPECT_NE(ThrownMessage([] { ResampleByArcLength(Eigen::MatrixXd::Zero(3, 2), 10); })
-                .find("zero length"),
+  EXPECT_NE(ThrownMessage([] {
+              ResampleByArcLength(Eigen::MatrixXd::Zero(3, 2), 10);
+            }).find("zero length"),
             std::string::npos);
-  EXPECT_NE(ThrownMessage([] { ResampleByArcLength(Eigen::MatrixXd::Identity(2, 2), 1); })
-                .find("count must be >= 2, got 1"),
+  EXPECT_NE(ThrownMessage([] {
+              ResampleByArcLength(Eigen::MatrixXd::Identity(2, 2), 1);
+            }).find("count must be >= 2, got 1"),
             std::string::npos);
   Eigen::VectorXd fractions(2);
   fractions << 0.5, 1.5;
-  EXPECT_NE(ThrownMessage([&] { ResampleAtFractions(Eigen::MatrixXd::Identity(2, 2), fractions); })
-                .find("fraction 1 must lie in [0, 1], got 1.5"),
+  EXPECT_NE(ThrownMessage([&] {
+              ResampleAtFractions(Eigen::MatrixXd::Identity(2, 2), fractions);
+            }).find("fraction 1 must lie in [0, 1], got 1.5"),
             std::string::npos);
 }
 
@@ -267,8 +271,7 @@ TEST(FastMiddleFractions, IsIncreasingFromZeroToOneAndFastestInTheMiddle) {
       EXPECT_LT(steps.maxCoeff() - steps.minCoeff(), 1e-15);
     }
   }
-  EXPECT_NE(ThrownMessage([] { FastMiddleFractions(10, 1.0); })
-                .find("contrast must lie in [0, 1)"),
+  EXPECT_NE(ThrownMessage([] { FastMiddleFractions(10, 1.0); }).find("contrast must lie in [0, 1)"),
             std::string::npos);
 }
 

@@ -129,9 +129,9 @@ TEST(DemoFolder, MissingFolderAndEmptyFolderAreNamed) {
   EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path() / "nope"); }),
             "demo folder '" + missing + "': does not exist");
   dir.Write("notes.txt", "not a demo\n");
-  ExpectMessageHas([&] { ReadDemoFolder(dir.path()); },
-                   {"demo folder '" + dir.path().string() + "': no demonstrations",
-                    "start-state-0.txt"});
+  ExpectMessageHas(
+      [&] { ReadDemoFolder(dir.path()); },
+      {"demo folder '" + dir.path().string() + "': no demonstrations", "start-state-0.txt"});
   ExpectMessageHas([&] { ReadDemoFolder(dir.path() / "notes.txt"); }, {"not a directory"});
 }
 
@@ -157,17 +157,16 @@ TEST(DemoFolder, WrongFieldCountNamesFileAndLine) {
   WriteTwoPairs(dir);
   dir.Write("rollout-1.txt", "0.1 0\n0.5 0.4 7\n1 0.9\n");
   EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
-            (dir.path() / "rollout-1.txt").string() +
-                ":2: expected 2 numbers like line 1, got 3");
+            (dir.path() / "rollout-1.txt").string() + ":2: expected 2 numbers like line 1, got 3");
 }
 
 TEST(DemoFolder, BadNumberNamesFileLineAndField) {
   const ScratchDir dir;
   WriteTwoPairs(dir);
   dir.Write("start-state-1.txt", "0.1 0 1 0.9 0.5 0.4 0.3 0.2x 0.7 0.8\n");
-  EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
-            (dir.path() / "start-state-1.txt").string() +
-                ":1: field 8 is not a number, got '0.2x'");
+  EXPECT_EQ(
+      ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
+      (dir.path() / "start-state-1.txt").string() + ":1: field 8 is not a number, got '0.2x'");
 }
 
 TEST(DemoFolder, NonFiniteNumberIsRefused) {
@@ -240,11 +239,15 @@ TEST(DemoFolder, WriteRefusesInconsistentOrNonFiniteRecords) {
   const ScratchDir dir;
   DemoRecord a{Eigen::VectorXd::Zero(10), Eigen::MatrixXd::Zero(5, 2)};
   DemoRecord b{Eigen::VectorXd::Zero(10), Eigen::MatrixXd::Zero(4, 2)};
-  EXPECT_EQ(ThrownMessage([&] { WriteDemoFolder(dir.path() / "x", {a, b}); }),
+  EXPECT_EQ(ThrownMessage([&] {
+              WriteDemoFolder(dir.path() / "x", {a, b});
+            }),
             "WriteDemoFolder: record 1 has a 4 x 2 trajectory, expected 5 x 2 like record 0");
   b.trajectory = Eigen::MatrixXd::Zero(5, 2);
   b.inputs(3) = std::nan("");
-  EXPECT_EQ(ThrownMessage([&] { WriteDemoFolder(dir.path() / "x", {a, b}); }),
+  EXPECT_EQ(ThrownMessage([&] {
+              WriteDemoFolder(dir.path() / "x", {a, b});
+            }),
             "WriteDemoFolder: record 1 has a non-finite input");
   EXPECT_EQ(ThrownMessage([&] { WriteDemoFolder(dir.path() / "x", {}); }),
             "WriteDemoFolder: no records to write");

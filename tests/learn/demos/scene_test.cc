@@ -23,8 +23,7 @@ Scene2d ExampleScene() {
   Scene2d scene;
   scene.start = {0.01, 0.02};
   scene.goal = {0.91, 0.92};
-  scene.objects = {Eigen::Vector2d(0.5, 0.6), Eigen::Vector2d(0.3, 0.4),
-                   Eigen::Vector2d(0.7, 0.8)};
+  scene.objects = {Eigen::Vector2d(0.5, 0.6), Eigen::Vector2d(0.3, 0.4), Eigen::Vector2d(0.7, 0.8)};
   return scene;
 }
 

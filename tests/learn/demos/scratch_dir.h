@@ -20,9 +20,8 @@ class ScratchDir {
     const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
     const std::string test =
         info != nullptr ? std::string(info->test_suite_name()) + "." + info->name() : "no_test";
-    path_ = std::filesystem::temp_directory_path() /
-            ("ltldmp_demos_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
-             "_" + test);
+    path_ = std::filesystem::temp_directory_path() / ("ltldmp_demos_" + std::to_string(::getpid()) +
+                                                      "_" + std::to_string(counter++) + "_" + test);
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

@@ -50,6 +50,7 @@ TEST(LossAndGradient, MatchesCentralFiniteDifferencesOnRandomSmoothFormulas) {
     options.normalization = gen.Chance(0.5) ? SoftNormalization::kSum : SoftNormalization::kMean;
     options.zeta = gen.Uniform(0.2, 2);
     options.false_loss = gen.Uniform(0.5, 2);
+    options.margin = gen.Chance(0.5) ? 0.0 : gen.Uniform(0, 0.2);
 
     // A gradient of the wrong shape and garbage values: it must be reshaped and overwritten.
     Trace gradient = MakeZeroTrace(TestSignature(), 1);
@@ -80,7 +81,7 @@ TEST(LossAndGradient, MatchesCentralFiniteDifferencesOnRandomSmoothFormulas) {
       nonzero += g != 0;
       if (!(std::abs(g - fd) <= 1e-5 * std::max(1.0, std::abs(fd)))) {
         ADD_FAILURE() << "formula " << ToString(*tree) << " at " << at << " gamma " << options.gamma
-                      << " zeta " << options.zeta << "\n"
+                      << " zeta " << options.zeta << " margin " << options.margin << "\n"
                       << TraceToString(trace) << "d loss / d "
                       << test_support::TraceEntryName(TestSignature(), trace, k) << ": adjoint "
                       << g << ", central difference " << fd;
@@ -99,7 +100,9 @@ TEST(LossAndGradient, SoftMaxGradientIsTheSoftMaxWeights) {
   s.AddSignal("q", 1);
   Evaluator eval(CompiledFormula::Compile("G(q <= 1)", s));
   Trace trace;
-  trace.signals.push_back(Eigen::Vector3d(2, 3, 0.5));  // losses 1, 2, 0
+  Trace::Matrix q(3, 1);
+  q << 2, 3, 0.5;  // losses 1, 2, 0
+  trace.signals.push_back(q);
   for (SoftNormalization normalization : {SoftNormalization::kSum, SoftNormalization::kMean}) {
     LossOptions options;
     options.gamma = 0.5;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <random>
 #include <string>
@@ -51,6 +52,15 @@ LossOptions Options(double gamma, SoftNormalization normalization = SoftNormaliz
   return options;
 }
 const LossOptions kExact = Options(0);
+
+// A dynamic-size vector (fixed-size 3-vectors trip a GCC 12 -Warray-bounds false positive
+// with AVX).
+Trace::Vector Vec(std::initializer_list<double> values) {
+  Trace::Vector v(values.size());
+  int i = 0;
+  for (double x : values) v(i++) = x;
+  return v;
+}
 
 // ---- signatures and traces ---------------------------------------------------------------------
 
@@ -119,6 +129,7 @@ TEST(LossOptions, DefaultsAreThoseOfTheDesign) {
   EXPECT_EQ(options.normalization, SoftNormalization::kMean);
   EXPECT_EQ(options.zeta, 1.0);
   EXPECT_EQ(options.false_loss, 1.0);
+  EXPECT_EQ(options.margin, 0.0);
   EXPECT_NO_THROW(options.Validate());
   EXPECT_NO_THROW(kExact.Validate());  // gamma = 0 is the exact loss
 }
@@ -140,6 +151,11 @@ TEST(LossOptions, ValidateNamesTheBadField) {
     LossOptions options;
     options.false_loss = bad;
     ExpectInvalidOptions(options, "false_loss");
+  }
+  for (double bad : {-0.1, nan, inf}) {
+    LossOptions options;
+    options.margin = bad;
+    ExpectInvalidOptions(options, "margin");
   }
 }
 
@@ -285,7 +301,7 @@ Trace PourTrace(const std::vector<double>& roll) {
   // Distances to the container: 1, 0.5, 0.05, 0.
   pos << 0, 0, 0.5, 0.5, 0, 0.5, 0.95, 0, 0.5, 1, 0, 0.5;
   t.signals.push_back(pos);
-  t.constants.push_back(Eigen::Vector3d(1, 0, 0.5));
+  t.constants.push_back(Vec({1, 0, 0.5}));
   return t;
 }
 
@@ -314,7 +330,7 @@ TEST(Pr2Specs, PourKeepsTheCupLevelUntilOverTheContainer) {
   EXPECT_EQ(Eval(pour, PourSignature(), early, kExact, 2).exact_loss, 0);
   // Never over the container: strong until is violated however level the cup is.
   Trace never = PourTrace({0, 0, 0, 0});
-  never.constants[0] = Eigen::Vector3d(1, 0, 1.5);  // distances >= 1
+  never.constants[0] = Vec({1, 0, 1.5});  // distances >= 1
   const Evaluation n = Eval(pour, PourSignature(), never, kExact);
   EXPECT_FALSE(n.satisfied);
   EXPECT_NEAR(n.exact_loss, 0.9, kTol);  // closest approach: sample 3, distance 1
@@ -331,7 +347,7 @@ TEST(Pr2Specs, ReachAvoidsTheBowlAndVisitsTheGreenCube) {
     Trace::Matrix pos(4, 3);
     pos << x0, 0, 0, 0.5, 0, 0, 0.99, 0, 0, 1, 0.5, 0;
     t.signals.push_back(pos);
-    t.constants = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0)};
+    t.constants = {Vec({0, 0, 0}), Vec({1, 0, 0})};
     return t;
   };
   // Bowl distances 0.1, 0.5, 0.99, ...: 0.05 too close at sample 0; green reached at sample 2.
@@ -585,6 +601,36 @@ TEST(Atoms, ImpliesIsNotLeftOrRight) {
   EXPECT_NEAR(EvalQ("q >= 2 -> q >= 5", {3}).exact_loss, 1, kTol);  // q < 2 misses by 1
   EXPECT_EQ(EvalQ("q >= 4 -> q >= 5", {3}).exact_loss, 0);
   EXPECT_NEAR(EvalQ("!(q >= 1 -> q >= 5)", {6}).exact_loss, 1, kTol);  // q < 5 misses by 1
+}
+
+TEST(Margin, OrdersMustHoldByTheMarginInTheSoftLossOnly) {
+  LossOptions options = kExact;
+  options.margin = 0.25;
+  // q = 0.9 holds q <= 1 by 0.1 only: max(0.9 - 1 + 0.25, 0) = 0.15; q = 0.5 by enough.
+  const Evaluation e = EvalQ("G(q <= 1)", {0.9, 0.5}, 0, options);
+  EXPECT_NEAR(e.loss, 0.15, kTol);
+  EXPECT_EQ(e.exact_loss, 0);  // the exact loss and the verdict ignore the margin
+  EXPECT_TRUE(e.satisfied);
+  EXPECT_NEAR(EvalQ("q >= 1", {1.1}, 0, options).loss, 0.15, kTol);
+  EXPECT_NEAR(EvalQ("!(q <= 1)", {1.1}, 0, options).loss, 0.15, kTol);  // q > 1
+  EXPECT_NEAR(EvalQ("q < 1", {1}, 0, options).loss, 0.25 + 1, kTol);    // margin + zeta
+  EXPECT_EQ(EvalQ("q <= 1", {0.5}, 0, options).loss, 0);
+  // Equalities are not orders: no margin.
+  EXPECT_NEAR(EvalQ("q == 1", {1.1}, 0, options).loss, 0.1, kTol);
+  EXPECT_EQ(EvalQ("q != 1", {1.1}, 0, options).loss, 0);
+  // Vectors: every component must hold by the margin, summed.
+  Signature s;
+  s.AddSignal("p", 2);
+  s.AddConstant("o", 2);
+  Trace t;
+  t.signals.push_back(Eigen::RowVector2d(0.9, 0.8));
+  t.constants.push_back(Eigen::Vector2d(1, 1));
+  EXPECT_NEAR(Eval("p <= o", s, t, options).loss, 0.15 + 0.05, kTol);
+  // Soft: the soft max of the margin losses.
+  LossOptions soft = Options(0.01);
+  soft.margin = 0.25;
+  EXPECT_NEAR(EvalQ("G(q <= 1)", {0.9, 0.5}, 0, soft).loss,
+              static_cast<double>(SoftMax({0.15L, 0}, 0.01L, SoftNormalization::kMean)), kTol);
 }
 
 // ---- batches

@@ -52,6 +52,7 @@ LossOptions RandomOptions(RandomFormulaGenerator& gen, bool allow_exact) {
   options.normalization = gen.Chance(0.5) ? SoftNormalization::kSum : SoftNormalization::kMean;
   options.zeta = gen.Chance(0.5) ? 1.0 : 0.3;
   options.false_loss = gen.Chance(0.5) ? 1.0 : 2.0;
+  options.margin = gen.Chance(0.5) ? 0.0 : 0.1;
   return options;
 }
 
@@ -69,7 +70,7 @@ TEST(SoftLoss, DoubleEqualsEvaluatorLoss) {
     const double got = SoftLoss<double>(*f, trace, options, at);
     if (!(std::abs(got - expected) <= 1e-12 * std::max(1.0, std::abs(expected)))) {
       ADD_FAILURE() << "formula " << ToString(*tree) << " at " << at << " gamma " << options.gamma
-                    << "\n"
+                    << " margin " << options.margin << "\n"
                     << TraceToString(trace) << "Evaluator::Loss " << expected
                     << ", SoftLoss<double> " << got;
       ++failures;
@@ -104,7 +105,7 @@ TEST(SoftLoss, JetDerivativesEqualTheAdjointGradient) {
                       std::abs(jet.v[0] - adjoint) <= 1e-10 * std::max(1.0, std::abs(adjoint));
       if (!ok) {
         ADD_FAILURE() << "formula " << ToString(*tree) << " at " << at << " gamma " << options.gamma
-                      << "\n"
+                      << " margin " << options.margin << "\n"
                       << TraceToString(trace) << "d loss / d "
                       << test_support::TraceEntryName(TestSignature(), trace, k) << ": Jet "
                       << jet.v[0] << ", adjoint " << adjoint << " (loss: Jet " << jet.a

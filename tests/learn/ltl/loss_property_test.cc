@@ -284,5 +284,35 @@ TEST(LossProperty, SoftLossIsFiniteAndMeanSoftLossIsNonNegativeForLargerGamma) {
   }
 }
 
+TEST(LossProperty, MarginRaisesTheSoftLossByAtMostTwiceTheMarginAndNotTheExactLoss) {
+  // Every atom loss grows by at most margin per component (at most 2 components here) and
+  // every soft max/min is monotone and 1-Lipschitz, so 0 <= loss(margin) - loss(0) <= 2 margin.
+  RandomFormulaGenerator gen(5);
+  int failures = 0;
+  for (int trial = 0; trial < 3000 && failures < 10; ++trial) {
+    FormulaPtr tree = gen.Formula();
+    Evaluator eval(CompiledFormula::Compile(tree, TestSignature()));
+    const Trace trace = gen.RandomTrace(gen.RandomLength(), trial % 2 == 0);
+    const int at = gen.UniformInt(0, trace.length() - 1);
+    LossOptions plain;
+    plain.gamma = trial % 3 == 0 ? 0.0 : 0.02;
+    LossOptions with_margin = plain;
+    with_margin.margin = gen.Uniform(0, 0.3);
+    const Evaluation a = eval.Evaluate(trace, plain, at);
+    const Evaluation b = eval.Evaluate(trace, with_margin, at);
+    const double rise = b.loss - a.loss;
+    const bool ok = rise >= -1e-12 && rise <= 2 * with_margin.margin + Tolerance(a.loss) &&
+                    a.exact_loss == b.exact_loss && a.satisfied == b.satisfied;
+    if (!ok) {
+      ADD_FAILURE() << "formula " << ToString(*tree) << " at " << at << " gamma " << plain.gamma
+                    << " margin " << with_margin.margin << "\n"
+                    << TraceToString(trace) << "loss " << a.loss << " -> " << b.loss << ", exact "
+                    << a.exact_loss << " -> " << b.exact_loss << ", satisfied " << a.satisfied
+                    << " -> " << b.satisfied;
+      ++failures;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ltldmp::learn::ltl
