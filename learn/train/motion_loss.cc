@@ -43,9 +43,9 @@ MotionLossTerms MotionLoss::Evaluate(const Eigen::VectorXd& inputs, const Eigen:
     terms.imitation = ImitationWithGradient(rollout, *demonstration, imitation_, &d_imitation_);
     d_rollout_ += imitation_weight * d_imitation_;
   }
-  if (evaluator_ && constraint_weight != 0) {
+  if (evaluator_) {
     layout_.Bind(rollout, inputs, &trace_);
-    if (want_gradient) {
+    if (want_gradient && constraint_weight != 0) {
       terms.constraint = evaluator_->LossAndGradient(trace_, options_, 0, &trace_gradient_);
       d_rollout_ += constraint_weight * trace_gradient_.signals[0];
       if (d_inputs != nullptr) {

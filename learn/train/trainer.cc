@@ -54,6 +54,16 @@ Eigen::MatrixXd InputMatrix(const std::vector<Example>& examples, const std::vec
   return inputs;
 }
 
+// Raised inside a training step when the numbers stop being finite; Train turns it into
+// TrainResult::failure.
+struct NumericalFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void RequireFinite(const Eigen::MatrixXd& outputs, const char* where) {
+  if (!outputs.allFinite()) throw NumericalFailure(std::string("non-finite network output ") + where);
+}
+
 SetMetrics EvaluateWith(const Model& model, MotionLoss* loss, const std::vector<Example>& examples) {
   SetMetrics metrics;
   metrics.count = static_cast<int>(examples.size());
@@ -61,6 +71,7 @@ SetMetrics EvaluateWith(const Model& model, MotionLoss* loss, const std::vector<
   Eigen::MatrixXd inputs(model.layout().size(), examples.size());
   for (size_t i = 0; i < examples.size(); ++i) inputs.col(i) = examples[i].inputs;
   const Eigen::MatrixXd outputs = model.network().Forward(inputs);
+  RequireFinite(outputs, "in evaluation");
   for (size_t i = 0; i < examples.size(); ++i) {
     const Eigen::MatrixXd rollout =
         loss->Rollout(examples[i].inputs, model.WeightsFromOutput(outputs.col(i)));
@@ -102,6 +113,7 @@ class AdversarySearch {
     Eigen::VectorXd d_z;
     for (int iteration = 0; iteration < options_.iterations; ++iteration) {
       const Eigen::MatrixXd& outputs = network.Forward(z, &workspace_);
+      RequireFinite(outputs, "at adversarial inputs");
       for (Eigen::Index b = 0; b < z.cols(); ++b) {
         negated_->Evaluate(z.col(b), model_.WeightsFromOutput(outputs.col(b)), nullptr, 0.0,
                            1.0, &d_weights, &d_z);
@@ -187,6 +199,7 @@ TrainResult Train(Model* model, const std::string& spec, const std::vector<Examp
   TrainResult result;
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
     for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[UniformIndex(rng, i)]);
+    try {
     for (size_t begin = 0; begin < order.size(); begin += options.batch_size) {
       const size_t end = std::min(order.size(), begin + options.batch_size);
       const double scale = 1.0 / static_cast<double>(end - begin);
@@ -194,6 +207,7 @@ TrainResult Train(Model* model, const std::string& spec, const std::vector<Examp
       d_outputs.resize(network.outputs(), inputs.cols());
       // Imitation (and, in the train mode, the constraint) at the true inputs.
       const Eigen::MatrixXd& outputs = network.Forward(inputs, &workspace);
+      RequireFinite(outputs, "at the training inputs");
       double batch_loss = 0;
       for (Eigen::Index b = 0; b < inputs.cols(); ++b) {
         const Example& example = train[order[begin + b]];
@@ -207,6 +221,7 @@ TrainResult Train(Model* model, const std::string& spec, const std::vector<Examp
         // The constraint at the adversarial inputs.
         const Eigen::MatrixXd z = adversary.Find(inputs, rng);
         const Eigen::MatrixXd& z_outputs = network.Forward(z, &workspace);
+        RequireFinite(z_outputs, "at adversarial inputs");
         for (Eigen::Index b = 0; b < z.cols(); ++b) {
           batch_loss += loss.Evaluate(z.col(b), model->WeightsFromOutput(z_outputs.col(b)),
                                       nullptr, 0.0, options.eta, &d_weights, nullptr).total;
@@ -220,8 +235,7 @@ TrainResult Train(Model* model, const std::string& spec, const std::vector<Examp
       }
       adam.Step(gradients, &network);
     }
-    if (!result.failure.empty()) break;
-    if (epoch % options.log_every == 0 || epoch == options.epochs) {
+    if (result.failure.empty() && (epoch % options.log_every == 0 || epoch == options.epochs)) {
       EpochLog entry;
       entry.epoch = epoch;
       entry.train = EvaluateWith(*model, &loss, train);
@@ -229,10 +243,16 @@ TrainResult Train(Model* model, const std::string& spec, const std::vector<Examp
       entry.seconds = elapsed();
       result.log.push_back(entry);
     }
+    } catch (const NumericalFailure& failure) {
+      result.failure = std::string(failure.what()) + " in epoch " + std::to_string(epoch);
+    }
+    if (!result.failure.empty()) break;
     if (progress) progress(epoch, options.epochs);
   }
-  result.train = EvaluateWith(*model, &loss, train);
-  result.test = EvaluateWith(*model, &loss, test);
+  if (result.failure.empty()) {
+    result.train = EvaluateWith(*model, &loss, train);
+    result.test = EvaluateWith(*model, &loss, test);
+  }
   result.seconds = elapsed();
   return result;
 }

@@ -38,15 +38,18 @@ TEST(ParallelFor, RunsItemsConcurrently) {
 TEST(ParallelFor, StopsAndRethrowsTheFirstError) {
   std::atomic<int> started{0};
   try {
-    ParallelFor(1000, 2, [&](size_t i) {
+    // The other items take 1 ms each, so without the stop the 200 would take 100 ms after the
+    // throw at item 3.
+    ParallelFor(200, 2, [&](size_t i) {
       ++started;
       if (i == 3) throw std::runtime_error("disk full");
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     });
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), "disk full");
   }
-  EXPECT_LT(started.load(), 1000);
+  EXPECT_LT(started.load(), 200);
 }
 
 }  // namespace

@@ -635,7 +635,7 @@ TEST(Parser, NestingWellBelowTheLimitParses) {
 }
 
 TEST(Parser, NestingDeeperThanTheLimitIsAParseErrorNotACrash) {
-  for (int depth : {kMaxParseDepth + 10, 100000}) {
+  for (int depth : {kMaxParseDepth + 10, 20000}) {  // 20000 overflows an unlimited parser
     SCOPED_TRACE(depth);
     const std::vector<std::string> texts = {
         Repeat("(", depth) + "q <= 1" + Repeat(")", depth),

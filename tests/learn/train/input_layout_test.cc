@@ -102,6 +102,23 @@ TEST(InputLayout, RejectsStartAndGoalOfDifferentSizes) {
                  {"start and goal must have the same size", "got 2 and 3"});
 }
 
+TEST(InputLayout, ADuplicateOrSignalNameIsRejectedByTheLatestAtTheSignature) {
+  // The constructor may accept these (it checks the tiling); the signature cannot hold two
+  // entries of one name, and the message names it.
+  ExpectContains(MessageOf<std::invalid_argument>([] {
+                   InputLayout layout({{"start", 0, 2}, {"goal", 2, 2}, {"o", 4, 2}, {"o", 6, 2}},
+                                      "start", "goal");
+                   layout.MakeSignature();
+                 }),
+                 {"'o'"});
+  ExpectContains(MessageOf<std::invalid_argument>([] {
+                   InputLayout layout({{"start", 0, 2}, {"goal", 2, 2}, {"p", 4, 2}}, "start",
+                                      "goal");
+                   layout.MakeSignature("p");
+                 }),
+                 {"'p'"});
+}
+
 TEST(InputLayout, SignatureHasTheSignalAndOneConstantPerSlice) {
   const InputLayout layout({{"o", 4, 3}, {"goal", 2, 2}, {"start", 0, 2}}, "start", "goal");
   const ltl::Signature signature = layout.MakeSignature();

@@ -190,11 +190,15 @@ TEST_F(TrainerTest, UnconstrainedTrainingLowersTheImitationLoss) {
   Model model = MakeModel(3);
   const TrainOptions options = SmallOptions(TrainMode::kUnconstrained);
   const SetMetrics untrained = Evaluate(model, avoid_, train_, options);
+  const SetMetrics untrained_test = Evaluate(model, avoid_, test_, options);
   const TrainResult result = Train(&model, avoid_, train_, test_, options);
   ASSERT_TRUE(result.failure.empty()) << result.failure;
-  std::printf("imitation: untrained %.6g, trained %.6g (test %.6g)\n", untrained.imitation,
-              result.train.imitation, result.test.imitation);
+  std::printf("imitation: untrained %.6g (test %.6g), trained %.6g (test %.6g)\n",
+              untrained.imitation, untrained_test.imitation, result.train.imitation,
+              result.test.imitation);
+  // Measured: 0.0735 -> 0.0043 on the training set, test set to 0.0096 (40 epochs).
   EXPECT_LT(result.train.imitation, 0.2 * untrained.imitation);
+  EXPECT_LT(result.test.imitation, 0.5 * untrained_test.imitation);
   ExpectFinite(result.test);
   EXPECT_EQ(result.train.count, 8);
   EXPECT_EQ(result.test.count, 4);
@@ -221,6 +225,8 @@ TEST_F(TrainerTest, TrainModeLowersTheConstraintLossBelowUnconstrained) {
               free_result.train.satisfied, constrained_result.train.constraint_soft,
               constrained_result.train.constraint_exact, constrained_result.train.satisfied,
               free_result.train.imitation, constrained_result.train.imitation);
+  // Measured (150 epochs): soft 0.0877 -> 0.0135, exact 0.0996 -> 0.0200, satisfied 0 ->
+  // 0.125, imitation 7e-5 -> 0.025.
   // The demonstrations violate the specification, so imitating them does too.
   EXPECT_GT(free_result.train.constraint_exact, 0.0);
   EXPECT_LT(constrained_result.train.constraint_soft, 0.5 * free_result.train.constraint_soft);
@@ -300,6 +306,7 @@ TEST_F(TrainerTest, AdversarialTrainingLowersTheConstraintLossBelowUnconstrained
               "test %.6g\n",
               free_result.train.constraint_soft, free_result.test.constraint_soft,
               adversarial_result.train.constraint_soft, adversarial_result.test.constraint_soft);
+  // Measured (150 epochs): training set 0.0877 -> 0, test set 0.0846 -> 0.0263.
   EXPECT_LT(adversarial_result.train.constraint_soft, 0.5 * free_result.train.constraint_soft);
   EXPECT_LT(adversarial_result.test.constraint_soft, 0.5 * free_result.test.constraint_soft);
 }
@@ -359,7 +366,7 @@ TEST_F(TrainerTest, WithZeroEpsilonTheAdversarialUpdateIsTheTrainModes) {
     std::printf("epsilon 0, %s: max parameter difference %.3g, constraint %.10g vs %.10g\n",
                 adversary == Adversary::kProjectedGradient ? "projected" : "sampled", difference,
                 result.train.constraint_soft, reference.train.constraint_soft);
-    EXPECT_LT(difference, 1e-8);
+    EXPECT_LT(difference, 1e-8);  // measured: 1.4e-15
     EXPECT_NEAR(result.train.constraint_soft, reference.train.constraint_soft,
                 1e-8 * reference.train.constraint_soft);
     EXPECT_NEAR(result.train.imitation, reference.train.imitation,
