@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "experiments/check_command.h"
+#include "experiments/runner/demo_kind.h"
 #include "experiments/runner/run_command.h"
 #include "experiments/two_d/two_d_kind.h"
 
@@ -26,7 +27,7 @@ std::string UsageMessage(const CLI::App& app, const CLI::ParseError& error) {
 
 // Every experiment kind `ltldmp run` knows, in the order --help lists them.
 const std::vector<runner::ExperimentKind>& ExperimentKinds() {
-  static const std::vector<runner::ExperimentKind> kinds = {TwoDKind()};
+  static const std::vector<runner::ExperimentKind> kinds = {TwoDKind(), runner::DemoKind()};
   return kinds;
 }
 
