@@ -139,7 +139,7 @@ TEST_F(TrainerTest, BadArgumentsAndExamplesThrowWithMessages) {
   ExpectContains(train_error({}, test_), {"no training examples"});
 
   std::vector<Example> bad = train_;
-  bad[2].inputs = bad[2].inputs.head(9);
+  bad[2].inputs = bad[2].inputs.head(9).eval();
   ExpectContains(train_error(bad, test_), {"training example 2", "expected 10 inputs, got 9"});
 
   bad = test_;
