@@ -44,6 +44,17 @@ if(NOT LTLDMP_ONLY_LEARN)
     message(FATAL_ERROR
       "ltldmp needs OSMesa; on Debian 12 install it with: apt-get install libosmesa6-dev")
   endif()
+  pkg_check_modules(Cairo QUIET IMPORTED_TARGET cairo)
+  if(NOT Cairo_FOUND)
+    message(FATAL_ERROR
+      "ltldmp needs cairo; on Debian 12 install it with: apt-get install libcairo2-dev")
+  endif()
+  ltldmp_require_package(PNG libpng-dev)
+  # Videos are encoded by the ffmpeg program (libx264), fed raw frames through a pipe.
+  find_program(LTLDMP_FFMPEG ffmpeg)
+  if(NOT LTLDMP_FFMPEG)
+    message(FATAL_ERROR "ltldmp needs the ffmpeg program; on Debian 12: apt-get install ffmpeg")
+  endif()
 endif()
 if(LTLDMP_BUILD_TESTS)
   ltldmp_require_package(GTest libgtest-dev)

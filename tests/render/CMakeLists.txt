@@ -1,0 +1,1 @@
+# Tests of render/ (issue 5): off-screen context, MuJoCo renders, video, PNG, perception.

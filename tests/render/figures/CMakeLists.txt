@@ -1,0 +1,1 @@
+# Tests of render/figures/ (issue 5): cairo figures in the paper's style.

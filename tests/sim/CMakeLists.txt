@@ -1,0 +1,1 @@
+# Tests of sim/ (issue 4): model, scenes, IK, execution, metrics, demonstrator.
