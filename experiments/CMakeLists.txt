@@ -17,6 +17,7 @@ target_include_directories(ltldmp_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 # command registration API takes a CLI::App.
 target_link_libraries(ltldmp_experiments PUBLIC ltldmp::learn ltldmp::runner CLI11::CLI11)
 ltldmp_target_defaults(ltldmp_experiments)
+add_subdirectory(robot)
 
 add_executable(ltldmp main.cc)
 target_link_libraries(ltldmp PRIVATE ltldmp::experiments)

@@ -7,6 +7,7 @@ LTLDMP_PACKAGES=(
   libeigen3-dev libceres-dev libyaml-cpp-dev libcli11-dev
   libmujoco-dev liburdfdom-dev libosmesa6-dev
   libcairo2-dev libpng-dev ffmpeg
+  libqhull-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 # Only the test script needs these: libFuzzer comes with clang's runtime.

@@ -1,5 +1,16 @@
-# ltldmp::sim: the PR-2 in MuJoCo (issue 4). For now an interface target that carries the
-# simulator's dependencies, so that configuration already proves they are installed.
-add_library(ltldmp_sim INTERFACE)
+# ltldmp::sim: the PR-2 in MuJoCo (issue 4). Plain Eigen trajectories in, metrics out; never
+# includes learn/. Subfolders add their sources to this one library:
+#   robot/  the PR-2 model generated from models/pr2 (URDF -> MJCF) and damped-least-squares IK
+#   tasks/  the pour and reach scenes, trajectory execution, task metrics, scripted demonstrator
+add_library(ltldmp_sim mujoco_model.cc)
 add_library(ltldmp::sim ALIAS ltldmp_sim)
-target_link_libraries(ltldmp_sim INTERFACE mujoco::mujoco urdfdom::urdfdom_model Eigen3::Eigen)
+target_include_directories(ltldmp_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ltldmp_sim PUBLIC mujoco::mujoco Eigen3::Eigen
+                                 PRIVATE urdfdom::urdfdom_model)
+target_compile_definitions(ltldmp_sim PUBLIC
+  LTLDMP_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  LTLDMP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+ltldmp_target_defaults(ltldmp_sim)
+
+add_subdirectory(robot)
+add_subdirectory(tasks)

@@ -1,1 +1,8 @@
-# Tests of sim/ (issue 4): model, scenes, IK, execution, metrics, demonstrator.
+# Tests of sim/ (issue 4), mirroring its folders.
+add_executable(ltldmp_sim_test mujoco_model_test.cc)
+target_link_libraries(ltldmp_sim_test PRIVATE ltldmp::sim GTest::gmock GTest::gtest_main)
+ltldmp_target_defaults(ltldmp_sim_test)
+gtest_discover_tests(ltldmp_sim_test TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(robot)
+add_subdirectory(tasks)

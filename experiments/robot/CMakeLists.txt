@@ -1,0 +1,1 @@
+# experiments/robot/: the PR-2 experiments (issue 4); sources join ltldmp_experiments.

@@ -1,0 +1,1 @@
+# sim/tasks/: scenes, execution, metrics, demonstrator; sources join ltldmp_sim.
