@@ -60,17 +60,11 @@ train::SetMetrics RefineSet(const train::Model& model, const std::string& spec,
     const train::RefineReport report = train::Refine(model.dmp(), model.layout(), spec,
                                                      example.inputs, example.demonstration,
                                                      refine, &weights);
-    metrics.imitation += report.imitation_after;
-    metrics.constraint_soft += report.constraint_after;
-    metrics.constraint_exact += report.exact_after;
-    metrics.satisfied += report.satisfied_after ? 1 : 0;
+    metrics.Add(report.imitation_after, report.constraint_after, report.exact_after,
+                report.satisfied_after);
     *satisfied += report.satisfied_after ? 1 : 0;
   }
-  const double n = static_cast<double>(examples.size());
-  metrics.imitation /= n;
-  metrics.constraint_soft /= n;
-  metrics.constraint_exact /= n;
-  metrics.satisfied /= n;
+  metrics.Average();
   return metrics;
 }
 }  // namespace

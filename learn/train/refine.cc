@@ -172,6 +172,18 @@ RefineReport Refine(const dmp::Dmp& dmp, const InputLayout& layout, const std::s
   report.satisfied_before = evaluation.satisfied;
 
   Eigen::VectorXd parameters = Eigen::Map<const Eigen::VectorXd>(weights->data(), weights->size());
+  // A later round at a larger eta restarts from the previous round's end and can land on a
+  // worse exact loss (L-BFGS on a non-smooth-looking objective); the report and the weights are
+  // those of the best round: lowest exact loss, then lowest imitation loss.
+  Eigen::VectorXd best_parameters = parameters;
+  ltl::Evaluation best_evaluation = evaluation;
+  double best_imitation = report.imitation_before;
+  bool have_best = false;
+  auto better = [](const ltl::Evaluation& a, double a_imitation, const ltl::Evaluation& b,
+                   double b_imitation) {
+    if (a.exact_loss != b.exact_loss) return a.exact_loss < b.exact_loss;
+    return a_imitation < b_imitation;
+  };
   double eta = options.eta;
   for (int round = 0; round < options.rounds; ++round, eta *= options.eta_growth) {
     ceres::FirstOrderFunction* objective =
@@ -197,13 +209,23 @@ RefineReport Refine(const dmp::Dmp& dmp, const InputLayout& layout, const std::s
     report.evaluations += summary.num_gradient_evaluations;
     report.termination = summary.message;
     const Eigen::Map<const Eigen::MatrixXd> refined(parameters.data(), weights->rows(), weights->cols());
-    measure(refined, &report.imitation_after, &evaluation);
+    double imitation = 0;
+    measure(refined, &imitation, &evaluation);
+    if (!have_best || better(evaluation, imitation, best_evaluation, best_imitation)) {
+      have_best = true;
+      best_parameters = parameters;
+      best_evaluation = evaluation;
+      best_imitation = imitation;
+      report.best_round = round + 1;
+    }
     if (evaluation.satisfied || evaluation.exact_loss <= options.exact_tolerance) break;
   }
-  *weights = Eigen::Map<const Eigen::MatrixXd>(parameters.data(), weights->rows(), weights->cols());
-  report.constraint_after = evaluation.loss;
-  report.exact_after = evaluation.exact_loss;
-  report.satisfied_after = evaluation.satisfied;
+  *weights = Eigen::Map<const Eigen::MatrixXd>(best_parameters.data(), weights->rows(),
+                                              weights->cols());
+  report.imitation_after = best_imitation;
+  report.constraint_after = best_evaluation.loss;
+  report.exact_after = best_evaluation.exact_loss;
+  report.satisfied_after = best_evaluation.satisfied;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return report;
 }

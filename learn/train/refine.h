@@ -52,7 +52,8 @@ struct RefineReport {
   double imitation_after = 0, constraint_after = 0, exact_after = 0;
   bool satisfied_after = false;
   double eta_used = 0;  // eta of the last round
-  int rounds = 0;
+  int rounds = 0;       // rounds run
+  int best_round = 0;   // the round whose weights are returned (lowest exact, then imitation)
   int iterations = 0;   // L-BFGS iterations over all rounds
   int evaluations = 0;  // gradient evaluations over all rounds
   std::string termination;  // Ceres' message for the last round

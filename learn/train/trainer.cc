@@ -76,20 +76,16 @@ SetMetrics EvaluateWith(const Model& model, MotionLoss* loss, const std::vector<
     const Eigen::MatrixXd rollout =
         loss->Rollout(examples[i].inputs, model.WeightsFromOutput(outputs.col(i)));
     Eigen::MatrixXd unused;
-    metrics.imitation +=
+    const double imitation =
         ImitationWithGradient(rollout, examples[i].demonstration, loss->imitation(), &unused);
     if (loss->has_spec()) {
       const ltl::Evaluation evaluation = loss->Check(examples[i].inputs, rollout);
-      metrics.constraint_soft += evaluation.loss;
-      metrics.constraint_exact += evaluation.exact_loss;
-      metrics.satisfied += evaluation.satisfied ? 1 : 0;
+      metrics.Add(imitation, evaluation.loss, evaluation.exact_loss, evaluation.satisfied);
+    } else {
+      metrics.Add(imitation, 0, 0, false);
     }
   }
-  const double n = static_cast<double>(examples.size());
-  metrics.imitation /= n;
-  metrics.constraint_soft /= n;
-  metrics.constraint_exact /= n;
-  metrics.satisfied /= n;
+  metrics.Average();
   return metrics;
 }
 

@@ -58,6 +58,23 @@ struct SetMetrics {
   double constraint_exact = 0;  // exact constraint loss (gamma = 0)
   double satisfied = 0;         // share of rollouts that satisfy the specification
   int count = 0;
+
+  // Accumulates one rollout's numbers (Add) and turns the sums into means over `count`
+  // (Average), so every place that measures a set averages the same way.
+  void Add(double rollout_imitation, double soft, double exact, bool rollout_satisfied) {
+    imitation += rollout_imitation;
+    constraint_soft += soft;
+    constraint_exact += exact;
+    satisfied += rollout_satisfied ? 1 : 0;
+  }
+  void Average() {
+    if (count == 0) return;
+    const double n = static_cast<double>(count);
+    imitation /= n;
+    constraint_soft /= n;
+    constraint_exact /= n;
+    satisfied /= n;
+  }
 };
 
 struct EpochLog {

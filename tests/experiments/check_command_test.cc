@@ -15,7 +15,7 @@
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
 #include "tests/experiments/run_cli.h"
-#include "tests/experiments/scratch_dir.h"
+#include "tests/support/scratch_dir.h"
 
 namespace ltldmp::experiments {
 namespace {
@@ -70,7 +70,7 @@ class CheckCommandTest : public ::testing::Test {
   std::string ScalarTrace() { return Trace("p\n0.5\n1.5\n1.2\n"); }
 
  private:
-  test::ScratchDir scratch_;
+  ::ltldmp::test::ScratchDir scratch_;
   int count_ = 0;
 };
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "tests/experiments/scratch_dir.h"
+#include "tests/support/scratch_dir.h"
 
 namespace ltldmp::experiments {
 namespace {
@@ -36,7 +36,7 @@ class TraceCsvTest : public ::testing::Test {
   const std::string& path() const { return path_; }
 
  private:
-  test::ScratchDir scratch_;
+  ::ltldmp::test::ScratchDir scratch_;
   const std::string path_ = (scratch_.path() / "trace.csv").string();
 };
 
@@ -194,7 +194,7 @@ TEST_F(TraceCsvTest, UnreadableFileIsAnError) {
     EXPECT_EQ(std::string(e.what()),
               "cannot read trace file '" + missing + "': No such file or directory");
   }
-  test::ScratchDir scratch;
+  ::ltldmp::test::ScratchDir scratch;
   try {
     ReadTraceCsv(scratch.path());
     FAIL() << "no error";

@@ -22,7 +22,7 @@ std::vector<std::string> Names(const fs::path& folder) {
 }
 
 TEST(WriteFileAtomically, WritesCreatesFoldersAndReplacesLeavingNoTemporary) {
-  test::ScratchDir scratch;
+  ::ltldmp::test::ScratchDir scratch;
   const fs::path path = scratch.path() / "runs" / "seed=1.csv";
   WriteFileAtomically(path, "a,b\n1,2\n");
   EXPECT_EQ(test::ReadFile(path), "a,b\n1,2\n");
@@ -32,7 +32,7 @@ TEST(WriteFileAtomically, WritesCreatesFoldersAndReplacesLeavingNoTemporary) {
 }
 
 TEST(WriteFileAtomically, FailsWithThePathWhenTheFolderIsAFile) {
-  test::ScratchDir scratch;
+  ::ltldmp::test::ScratchDir scratch;
   scratch.Write("blocker", "x");
   try {
     WriteFileAtomically(scratch.path() / "blocker" / "f.csv", "x");
@@ -43,7 +43,7 @@ TEST(WriteFileAtomically, FailsWithThePathWhenTheFolderIsAFile) {
 }
 
 TEST(IsTemporaryFile, RecognisesTemporariesAndTheirTargets) {
-  test::ScratchDir scratch;
+  ::ltldmp::test::ScratchDir scratch;
   std::string target;
   EXPECT_TRUE(IsTemporaryFile(".seed=1.csv.tmp-host-12-0", &target));
   EXPECT_EQ(target, "seed=1.csv");

@@ -248,7 +248,7 @@ TEST_F(ConfigTest, LoadNamesAMissingFile) {
               "/nonexistent/exp.yaml: cannot read the experiment file: expected a readable YAML "
               "file, got No such file or directory");
   }
-  test::ScratchDir scratch;
+  ::ltldmp::test::ScratchDir scratch;
   const auto path = scratch.Write("e.yaml", "name: e\nkind: fake\n");
   const ExperimentConfig config = LoadExperimentConfig(path, kinds_);
   EXPECT_EQ(config.text, "name: e\nkind: fake\n");

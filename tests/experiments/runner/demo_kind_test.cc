@@ -22,7 +22,7 @@ TEST(DemoKind, TheCommittedExampleRunsAndRecordsTheDivergedRuns) {
   const ExperimentConfig config =
       LoadExperimentConfig(LTLDMP_RUNNER_EXAMPLES_DIR "/demo.yaml", kinds);
   EXPECT_EQ(ExpandGrid(config).size(), 24u);
-  test::ScratchDir scratch;
+  ::ltldmp::test::ScratchDir scratch;
   SweepOptions options;
   options.out_dir = scratch.path();
   options.jobs = 2;

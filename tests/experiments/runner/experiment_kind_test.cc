@@ -73,7 +73,7 @@ TEST(ValidateKinds, RejectsTwoKindsOfOneName) {
 }
 
 TEST(RunContext, CreatesTheOutputFolderOnFirstUseAndForwardsProgress) {
-  test::ScratchDir scratch;
+  ::ltldmp::test::ScratchDir scratch;
   const std::filesystem::path folder = scratch.path() / "files" / "seed=1";
   double fraction = -1;
   std::string text;

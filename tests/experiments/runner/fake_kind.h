@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "experiments/runner/experiment_kind.h"
-#include "tests/experiments/scratch_dir.h"
+#include "tests/support/scratch_dir.h"
 
 namespace ltldmp::experiments::runner::test {
 
 // The shared fixture folder of tests/experiments/, under the name these tests use.
-using ::ltldmp::experiments::test::ScratchDir;
+using ::ltldmp::test::ScratchDir;
 
 // What the fake kind observed; shared by all its runs (thread-safe).
 struct FakeProbe {

@@ -32,7 +32,7 @@ class ResultStoreTest : public ::testing::Test {
     return output;
   }
 
-  test::ScratchDir scratch_;
+  ::ltldmp::test::ScratchDir scratch_;
   const std::vector<ExperimentKind> kinds_ = {test::FakeKind(std::make_shared<test::FakeProbe>())};
   ExperimentConfig config_;
   std::vector<RunSpec> runs_;

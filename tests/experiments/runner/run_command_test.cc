@@ -86,7 +86,7 @@ class RunCommandTest : public ::testing::Test {
     return rows;
   }
 
-  test::ScratchDir scratch_;
+  ::ltldmp::test::ScratchDir scratch_;
   std::shared_ptr<test::FakeProbe> probe_ = std::make_shared<test::FakeProbe>();
   const std::vector<ExperimentKind> kinds_ = {test::FakeKind(probe_), DemoKind()};
 };

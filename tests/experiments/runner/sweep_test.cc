@@ -97,7 +97,7 @@ class SweepTest : public ::testing::Test {
         std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
   }
 
-  test::ScratchDir scratch_;
+  ::ltldmp::test::ScratchDir scratch_;
   std::shared_ptr<test::FakeProbe> probe_ = std::make_shared<test::FakeProbe>();
   const std::vector<ExperimentKind> kinds_ = {test::FakeKind(probe_)};
   std::string out_, err_;

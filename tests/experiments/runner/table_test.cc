@@ -35,7 +35,7 @@ class TableTest : public ::testing::Test {
     store_.Write(runs_[index], MakeRunRecord(runs_[index], output, 0.5), output);
   }
 
-  test::ScratchDir scratch_;
+  ::ltldmp::test::ScratchDir scratch_;
   const std::vector<ExperimentKind> kinds_ = {test::FakeKind(std::make_shared<test::FakeProbe>())};
   ExperimentConfig config_;
   std::vector<RunSpec> runs_;

@@ -7,12 +7,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "scratch_dir.h"
+#include "tests/support/scratch_dir.h"
 
 namespace ltldmp::learn::demos {
 namespace {
 
-using test::ScratchDir;
+using ::ltldmp::test::ScratchDir;
 
 template <typename F>
 std::string ThrownMessage(F&& f) {

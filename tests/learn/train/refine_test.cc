@@ -183,9 +183,8 @@ TEST_F(RefineTest, RepairsTheDemonstrationsOfAvoidSteadyAndSlow) {
 TEST_F(RefineTest, PatrolEndsWithASmallExactLoss) {
   // Measured: autodiff with the defaults (300 iterations a round), exact loss 0.061 -> 1.4e-8
   // after three rounds (eta 100), imitation 3e-8 -> 0.0080; adjoint with 1000 iterations,
-  // 5e-10 after one round, imitation 0.0019. (The adjoint with 300 iterations a round ends
-  // at 1.2e-4 after four rounds: its third round reached 9e-6, the fourth, at eta 1000, ended
-  // worse, and the last round is what Refine returns.)
+  // 5e-10 after one round, imitation 0.0019. (The adjoint with 300 iterations a round: see
+  // ReturnsTheBestRoundNotTheLast.)
   for (RefineGradient gradient : {RefineGradient::kAutodiff, RefineGradient::kAdjoint}) {
     SCOPED_TRACE(gradient == RefineGradient::kAutodiff ? "autodiff" : "adjoint");
     RefineOptions options;
@@ -310,6 +309,19 @@ TEST_F(RefineTest, BadSizesGiveMessagesAndLeaveTheWeightsAlone) {
                       problem.demonstration, options, &weights),
                std::invalid_argument);
   EXPECT_EQ(weights, problem.weights);
+}
+
+TEST_F(RefineTest, ReturnsTheBestRoundNotTheLast) {
+  // The adjoint with 300 iterations a round on patrol (seed 2): measured before this rule, the
+  // third round reached exact loss 9e-6 and the fourth, at eta 1000, ended worse at 1.2e-4; the
+  // refined weights are now those of the best round.
+  RefineOptions options;
+  options.gradient = RefineGradient::kAdjoint;
+  Eigen::MatrixXd weights;
+  const RefineReport report = RefineTask(dmp_, layout_, Task::kPatrol, 2, options, &weights);
+  EXPECT_GE(report.best_round, 1);
+  EXPECT_LE(report.best_round, report.rounds);
+  EXPECT_LE(report.exact_after, 2e-5);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #pragma once
 // A fresh directory under the system temp directory for one test's fixture files, removed when
-// the test ends. The name holds the process id and the test's name, so tests that ctest runs
+// the test ends; shared by every test folder. The name holds the process id and the test's name, so tests that ctest runs
 // in parallel never share files.
 
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <string>
 #include <system_error>
 
-namespace ltldmp::experiments::test {
+namespace ltldmp::test {
 
 class ScratchDir {
  public:
@@ -21,7 +21,7 @@ class ScratchDir {
     const std::string test =
         info != nullptr ? std::string(info->test_suite_name()) + "." + info->name() : "no_test";
     path_ = std::filesystem::temp_directory_path() /
-            ("ltldmp_experiments_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
+            ("ltldmp_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
              "_" + test);
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
@@ -49,4 +49,4 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
-}  // namespace ltldmp::experiments::test
+}  // namespace ltldmp::test
