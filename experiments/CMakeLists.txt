@@ -5,6 +5,9 @@ add_subdirectory(runner)
 add_library(ltldmp_experiments
   check_command.cc
   cli.cc
+  figures/figures_config.cc
+  figures/results_folder.cc
+  learning_settings.cc
   let_constant.cc
   parse_text.cc
   trace_csv.cc
@@ -15,7 +18,8 @@ add_library(ltldmp::experiments ALIAS ltldmp_experiments)
 target_include_directories(ltldmp_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 # Both PUBLIC: the headers expose ltl::Signature, ltl::Trace and ltl::LossOptions, and the
 # command registration API takes a CLI::App.
-target_link_libraries(ltldmp_experiments PUBLIC ltldmp::learn ltldmp::runner CLI11::CLI11)
+target_link_libraries(ltldmp_experiments PUBLIC ltldmp::learn ltldmp::runner CLI11::CLI11
+                                          PRIVATE yaml-cpp)
 ltldmp_target_defaults(ltldmp_experiments)
 add_subdirectory(robot)
 

@@ -1,8 +1,12 @@
 #include "experiments/two_d/two_d_kind.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
+#include "experiments/learning_settings.h"
+#include "experiments/runner/atomic_file.h"
+#include "learn/ltl/compile.h"
 #include "experiments/two_d/two_d_run.h"
 
 namespace ltldmp::experiments {
@@ -10,28 +14,7 @@ namespace {
 
 using runner::SettingType;
 
-std::string Format(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.9g", value);
-  return buffer;
-}
-
-std::vector<int> ParseWidths(const runner::Settings& settings, const std::string& name) {
-  std::vector<int> widths;
-  std::stringstream stream(settings.GetString(name));
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    try {
-      size_t used = 0;
-      const int width = std::stoi(item, &used);
-      if (used != item.size() || width < 1) throw std::invalid_argument("bad width");
-      widths.push_back(width);
-    } catch (const std::exception&) {
-      settings.Reject(name, "a comma-separated list of layer widths >= 1 such as 256,256");
-    }
-  }
-  return widths;
-}
+std::string Format(double value) { return FormatMetric(value); }
 
 TwoDConfig ToConfig(const runner::Settings& s) {
   TwoDConfig config;
@@ -41,69 +24,32 @@ TwoDConfig ToConfig(const runner::Settings& s) {
   config.train_count = static_cast<int>(s.GetInt("train_count"));
   config.test_count = static_cast<int>(s.GetInt("test_count"));
   config.seed = static_cast<std::uint64_t>(s.GetInt("seed"));
-  config.hidden = ParseWidths(s, "hidden");
-  config.dmp.basis = static_cast<int>(s.GetInt("basis"));
-  config.dmp.form = s.GetString("dmp_form") == "ijspeert" ? learn::dmp::DmpForm::kIjspeert
-                                                          : learn::dmp::DmpForm::kModified;
-  learn::train::TrainOptions& train = config.train;
-  train.epochs = static_cast<int>(s.GetInt("epochs"));
-  train.batch_size = static_cast<int>(s.GetInt("batch_size"));
-  train.learning_rate = s.GetDouble("learning_rate");
-  train.eta = s.GetDouble("eta");
-  train.imitation = s.GetString("imitation") == "mean_distance"
-                        ? learn::train::ImitationLoss::kMeanDistance
-                        : learn::train::ImitationLoss::kSquared;
-  train.ltl.gamma = s.GetDouble("gamma");
-  train.ltl.normalization = s.GetString("soft") == "sum" ? learn::ltl::SoftNormalization::kSum
-                                                         : learn::ltl::SoftNormalization::kMean;
-  train.ltl.zeta = s.GetDouble("zeta");
-  train.ltl.false_loss = s.GetDouble("false_loss");
-  train.epsilon = s.GetDouble("epsilon");
-  train.iterations = static_cast<int>(s.GetInt("iterations"));
-  train.adversary = s.GetString("adversary") == "random"
-                        ? learn::train::Adversary::kRandomSample
-                        : learn::train::Adversary::kProjectedGradient;
-  train.log_every = static_cast<int>(s.GetInt("log_every"));
-  learn::train::RefineOptions& refine = config.refine;
-  refine.eta = s.GetDouble("refine_eta");
-  refine.gradient = s.GetString("refine_gradient") == "adjoint"
-                        ? learn::train::RefineGradient::kAdjoint
-                        : learn::train::RefineGradient::kAutodiff;
-  refine.margin = s.GetDouble("refine_margin");
-  refine.max_iterations = static_cast<int>(s.GetInt("refine_iterations"));
+  const LearningConfig learning = ReadLearningSettings(s);
+  config.hidden = learning.hidden;
+  config.dmp = learning.dmp;
+  config.train = learning.train;
+  config.refine = learning.refine;
+  config.save_scenes = static_cast<int>(s.GetInt("save_scenes"));
+  config.spec = s.GetString("spec");
   return config;
 }
 
 void Validate(const runner::Settings& s) {
   auto at_least = [&](const char* name, std::int64_t minimum) {
-    if (s.GetInt(name) < minimum) {
-      s.Reject(name, "an integer >= " + std::to_string(minimum));
-    }
+    if (s.GetInt(name) < minimum) s.Reject(name, "an integer >= " + std::to_string(minimum));
   };
   at_least("train_count", 1);
   at_least("test_count", 0);
   at_least("seed", 0);
-  at_least("epochs", 1);
-  at_least("batch_size", 1);
-  at_least("iterations", 1);
-  at_least("log_every", 1);
-  at_least("basis", 2);
-  at_least("refine_iterations", 1);
-  auto positive = [&](const char* name, bool allow_zero) {
-    const double value = s.GetDouble(name);
-    if (!(allow_zero ? value >= 0 : value > 0)) {
-      s.Reject(name, allow_zero ? "a number >= 0" : "a number > 0");
+  at_least("save_scenes", 0);
+  ValidateLearningSettings(s);
+  if (!s.GetString("spec").empty()) {
+    try {
+      learn::ltl::CompiledFormula::Compile(s.GetString("spec"), TwoDLayout().MakeSignature());
+    } catch (const std::exception& e) {
+      s.Reject("spec", std::string("a formula over p, start, goal, o1, o2, o3 (") + e.what() + ")");
     }
-  };
-  positive("learning_rate", false);
-  positive("eta", true);
-  positive("gamma", true);
-  positive("zeta", false);
-  positive("false_loss", false);
-  positive("epsilon", true);
-  positive("refine_eta", true);
-  positive("refine_margin", true);
-  ParseWidths(s, "hidden");
+  }
 }
 
 void AddMetrics(const char* prefix, const learn::train::SetMetrics& m,
@@ -113,6 +59,30 @@ void AddMetrics(const char* prefix, const learn::train::SetMetrics& m,
   out->push_back({p + "_constraint_soft", Format(m.constraint_soft)});
   out->push_back({p + "_constraint_exact", Format(m.constraint_exact)});
   out->push_back({p + "_satisfied", Format(m.satisfied)});
+}
+
+// scenes.csv: one row per saved scene with its inputs (start, goal, o1, o2, o3 as x/y pairs);
+// trajectories.csv: one row per scene and sample with the demonstration and the learned motion.
+void WriteSavedScenes(const std::vector<SavedScene>& saved, const std::filesystem::path& dir) {
+  std::string scenes = "set,scene";
+  for (std::string_view name : learn::demos::kSceneConstantNames) {
+    scenes += "," + std::string(name) + "_x," + std::string(name) + "_y";
+  }
+  scenes += "\n";
+  std::string trajectories = "set,scene,sample,demo_x,demo_y,learned_x,learned_y\n";
+  for (const SavedScene& scene : saved) {
+    const std::string key = scene.set + "," + std::to_string(scene.index);
+    scenes += key;
+    for (Eigen::Index i = 0; i < scene.inputs.size(); ++i) scenes += "," + Format(scene.inputs(i));
+    scenes += "\n";
+    for (Eigen::Index t = 0; t < scene.demonstration.rows(); ++t) {
+      trajectories += key + "," + std::to_string(t) + "," + Format(scene.demonstration(t, 0)) +
+                      "," + Format(scene.demonstration(t, 1)) + "," +
+                      Format(scene.learned(t, 0)) + "," + Format(scene.learned(t, 1)) + "\n";
+    }
+  }
+  runner::WriteFileAtomically(dir / "scenes.csv", scenes);
+  runner::WriteFileAtomically(dir / "trajectories.csv", trajectories);
 }
 
 runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext& context) {
@@ -140,6 +110,7 @@ runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext
                                Format(entry.seconds)});
   }
   output.failure = result.training.failure;
+  if (!result.saved.empty()) WriteSavedScenes(result.saved, context.output_dir());
   return output;
 }
 
@@ -161,36 +132,17 @@ runner::ExperimentKind TwoDKind() {
       {"spec_variant", SettingType::kString, "paper",
        "the paper's formulas or the authors' code's (avoid: distance > 0.1; slow: < 0.01)",
        {"paper", "authors"}},
+      {"spec", SettingType::kString, "",
+       "formula over p, start, goal, o1, o2, o3 replacing the task's (empty: the task's)", {}},
       {"seed", SettingType::kInt, "0", "seed of the data, the initialisation and training", {}},
       {"train_count", SettingType::kInt, "1", "training demonstrations (1: one-shot)", {}},
       {"test_count", SettingType::kInt, "0", "unseen test scenes", {}},
-      {"epochs", SettingType::kInt, "200", "training epochs", {}},
-      {"batch_size", SettingType::kInt, "32", "minibatch size", {}},
-      {"learning_rate", SettingType::kDouble, "0.001", "Adam learning rate", {}},
-      {"eta", SettingType::kDouble, "1", "weight of the constraint loss (eq. 10)", {}},
-      {"imitation", SettingType::kString, "squared",
-       "imitation loss: squared (paper eq. 4) or mean_distance (authors' code)",
-       {"squared", "mean_distance"}},
-      {"gamma", SettingType::kDouble, "0.005", "soft max/min temperature", {}},
-      {"soft", SettingType::kString, "mean", "soft max normalisation", {"mean", "sum"}},
-      {"zeta", SettingType::kDouble, "1", "loss of a violated != and of ties in < >", {}},
-      {"false_loss", SettingType::kDouble, "1", "loss of false / empty minimum", {}},
-      {"epsilon", SettingType::kDouble, "0.01", "adversary: L-infinity radius", {}},
-      {"iterations", SettingType::kInt, "10", "adversary: projected gradient steps", {}},
-      {"adversary", SettingType::kString, "pgd",
-       "adversary: pgd (real gradient steps) or random (authors' code: one uniform draw)",
-       {"pgd", "random"}},
-      {"hidden", SettingType::kString, "256,256", "hidden layer widths (authors' code: 1024)", {}},
-      {"dmp_form", SettingType::kString, "modified", "DMP formulation",
-       {"modified", "ijspeert"}},
-      {"basis", SettingType::kInt, "30", "DMP basis functions", {}},
-      {"log_every", SettingType::kInt, "1", "epochs between logged evaluations", {}},
-      {"refine_eta", SettingType::kDouble, "1", "refine: initial eta", {}},
-      {"refine_gradient", SettingType::kString, "autodiff",
-       "refine: Ceres Jets (autodiff) or the analytic adjoint", {"autodiff", "adjoint"}},
-      {"refine_margin", SettingType::kDouble, "0.0001", "refine: robustness margin", {}},
-      {"refine_iterations", SettingType::kInt, "300", "refine: L-BFGS iterations per round", {}},
+      {"save_scenes", SettingType::kInt, "0",
+       "write the first this many train and test scenes (inputs, demonstration, learned motion) "
+       "to files/<run>/scenes.csv and trajectories.csv, for figures", {}},
   };
+  const std::vector<runner::SettingSpec> shared = LearningSettings();
+  kind.settings.insert(kind.settings.end() - 1, shared.begin(), shared.end());
   kind.metrics = {"train_imitation", "train_constraint_soft", "train_constraint_exact",
                   "train_satisfied", "test_imitation", "test_constraint_soft",
                   "test_constraint_exact", "test_satisfied", "refined_satisfied",

@@ -1,5 +1,6 @@
 #include "experiments/two_d/two_d_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <random>
 #include <stdexcept>
@@ -49,7 +50,7 @@ std::vector<train::Example> ToExamples(const std::vector<demos::Demonstration>& 
 train::SetMetrics RefineSet(const train::Model& model, const std::string& spec,
                             const std::vector<train::Example>& examples,
                             const train::TrainOptions& options, train::RefineOptions refine,
-                            int* satisfied) {
+                            int* satisfied, std::vector<Eigen::MatrixXd>* refined_weights) {
   train::SetMetrics metrics;
   metrics.count = static_cast<int>(examples.size());
   if (examples.empty()) return metrics;
@@ -62,6 +63,7 @@ train::SetMetrics RefineSet(const train::Model& model, const std::string& spec,
                                                      refine, &weights);
     metrics.Add(report.imitation_after, report.constraint_after, report.exact_after,
                 report.satisfied_after);
+    refined_weights->push_back(std::move(weights));
     *satisfied += report.satisfied_after ? 1 : 0;
   }
   metrics.Average();
@@ -74,7 +76,8 @@ TwoDResult RunTwoD(const TwoDConfig& config, const TwoDProgress& progress) {
   if (config.train_count < 1) throw std::invalid_argument("train_count: expected >= 1");
   if (config.test_count < 0) throw std::invalid_argument("test_count: expected >= 0");
   TwoDResult result;
-  result.spec = std::string(demos::SpecText(config.task, config.variant));
+  result.spec = config.spec.empty() ? std::string(demos::SpecText(config.task, config.variant))
+                                    : config.spec;
 
   // Independent streams for the data, the initialisation and the training, all from the seed.
   std::mt19937_64 data_rng(config.seed);
@@ -93,6 +96,7 @@ TwoDResult RunTwoD(const TwoDConfig& config, const TwoDProgress& progress) {
     default: options.mode = train::TrainMode::kTrain; break;
   }
   const double refine_share = config.mode == TwoDMode::kRefine ? 0.2 : 0.0;
+  std::vector<Eigen::MatrixXd> train_weights, test_weights;  // refined, in the refine mode
   result.training = train::Train(&model, result.spec, train_set, test_set, options,
                                  [&](int epoch, int epochs) {
                                    if (progress) {
@@ -107,11 +111,28 @@ TwoDResult RunTwoD(const TwoDConfig& config, const TwoDProgress& progress) {
     if (progress) progress(1 - refine_share, "refining");
     const auto refine_start = std::chrono::steady_clock::now();
     result.train = RefineSet(model, result.spec, train_set, options, config.refine,
-                             &result.refined_satisfied);
+                             &result.refined_satisfied, &train_weights);
     result.test = RefineSet(model, result.spec, test_set, options, config.refine,
-                            &result.refined_satisfied);
+                            &result.refined_satisfied, &test_weights);
     result.refine_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - refine_start).count();
+  }
+  if (result.training.failure.empty()) {
+    auto save = [&](const char* set, const std::vector<train::Example>& examples,
+                    const std::vector<Eigen::MatrixXd>& refined) {
+      const int count = std::min<int>(config.save_scenes, static_cast<int>(examples.size()));
+      for (int i = 0; i < count; ++i) {
+        const Eigen::VectorXd& inputs = examples[i].inputs;
+        const Eigen::MatrixXd weights = refined.empty() ? model.Weights(inputs) : refined[i];
+        result.saved.push_back(
+            {set, i, inputs, examples[i].demonstration,
+             model.dmp().Rollout<double>(inputs.segment(model.layout().start().offset, 2),
+                                         inputs.segment(model.layout().goal().offset, 2),
+                                         weights)});
+      }
+    };
+    save("train", train_set, train_weights);
+    save("test", test_set, test_weights);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

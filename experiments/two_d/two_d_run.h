@@ -38,6 +38,19 @@ struct TwoDConfig {
   learn::dmp::DmpOptions dmp;
   learn::train::TrainOptions train;    // its `mode` is set from `mode`
   learn::train::RefineOptions refine;  // eta, gamma, imitation taken from `train`
+  // A formula over p, start, goal, o1, o2, o3 to use instead of the task's (e.g. several specs
+  // at once, paper Fig. 5); empty: the task's specification in `variant`.
+  std::string spec;
+  int save_scenes = 0;  // keep the first this many scenes of each set (TwoDResult::saved)
+};
+
+// One scene kept for figures: its inputs, the demonstration and the learned motion (after
+// refinement in the refine mode), both T x 2.
+struct SavedScene {
+  std::string set;  // "train" or "test"
+  int index = 0;    // within the set
+  Eigen::VectorXd inputs;
+  Eigen::MatrixXd demonstration, learned;
 };
 
 struct TwoDResult {
@@ -48,6 +61,7 @@ struct TwoDResult {
   int refined_satisfied = 0;  // refine mode: scenes whose refined motion satisfies the spec
   double refine_seconds = 0;
   double seconds = 0;
+  std::vector<SavedScene> saved;  // TwoDConfig::save_scenes per set, train first
 };
 
 // Progress: (fraction done in [0, 1], short text).

@@ -93,8 +93,10 @@ SetMetrics EvaluateWith(const Model& model, MotionLoss* loss, const std::vector<
 // (L-infinity) that lower the loss of the negated specification.
 class AdversarySearch {
  public:
-  AdversarySearch(const Model& model, MotionLoss* negated, const TrainOptions& options)
-      : model_(model), negated_(negated), options_(options) {}
+  // Descends `target`'s loss (direction -1: the negated spec) or ascends it (+1: the spec).
+  AdversarySearch(const Model& model, MotionLoss* target, double direction,
+                  const TrainOptions& options)
+      : model_(model), target_(target), direction_(direction), options_(options) {}
 
   Eigen::MatrixXd Find(const Eigen::MatrixXd& inputs, std::mt19937_64& rng) {
     const double epsilon = options_.epsilon;
@@ -111,14 +113,14 @@ class AdversarySearch {
       const Eigen::MatrixXd& outputs = network.Forward(z, &workspace_);
       RequireFinite(outputs, "at adversarial inputs");
       for (Eigen::Index b = 0; b < z.cols(); ++b) {
-        negated_->Evaluate(z.col(b), model_.WeightsFromOutput(outputs.col(b)), nullptr, 0.0,
-                           1.0, &d_weights, &d_z);
+        target_->Evaluate(z.col(b), model_.WeightsFromOutput(outputs.col(b)), nullptr, 0.0,
+                          1.0, &d_weights, &d_z);
         d_outputs.col(b) = Eigen::Map<const Eigen::VectorXd>(d_weights.data(), d_weights.size());
         d_direct.col(b) = d_z;
       }
       network.Backward(&workspace_, d_outputs, nullptr, &d_network_);
       const Eigen::MatrixXd gradient = d_direct + d_network_;
-      z -= step * gradient.array().sign().matrix();
+      z += direction_ * step * gradient.array().sign().matrix();
       z = z.array().max(inputs.array() - epsilon).min(inputs.array() + epsilon).matrix();
     }
     return z;
@@ -126,7 +128,8 @@ class AdversarySearch {
 
  private:
   const Model& model_;
-  MotionLoss* negated_;
+  MotionLoss* target_;
+  double direction_;
   const TrainOptions& options_;
   nn::Workspace workspace_;
   Eigen::MatrixXd d_network_;
@@ -177,7 +180,9 @@ TrainResult Train(Model* model, const std::string& spec, const std::vector<Examp
       ltl::MakeFormula(ltl::FormulaKind::kNot, {formula->formula_ptr()}), signature);
   MotionLoss loss(model->dmp(), model->layout(), formula, options.ltl, options.imitation);
   MotionLoss negated_loss(model->dmp(), model->layout(), negated, options.ltl, options.imitation);
-  AdversarySearch adversary(*model, &negated_loss, options);
+  AdversarySearch adversary = options.adversary == Adversary::kConstraintAscent
+                                  ? AdversarySearch(*model, &loss, +1.0, options)
+                                  : AdversarySearch(*model, &negated_loss, -1.0, options);
 
   nn::Mlp& network = model->mutable_network();
   nn::AdamOptions adam_options;

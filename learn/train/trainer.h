@@ -25,7 +25,14 @@
 namespace ltldmp::learn::train {
 
 enum class TrainMode { kUnconstrained, kTrain, kAdversarial };
-enum class Adversary { kProjectedGradient, kRandomSample };
+enum class Adversary {
+  kProjectedGradient,  // Algorithm 1: projected sign-gradient descent on the negated spec's loss
+  kRandomSample,       // the authors' code: one uniform draw in the epsilon box, no steps
+  // Projected sign-gradient ascent on the spec's own loss. The negation of an equality atom
+  // (`p == o` becomes `p != o`) has zero gradient almost everywhere, so for patrol the
+  // negated-loss search never moves; ascending the positive loss does.
+  kConstraintAscent,
+};
 
 struct TrainOptions {
   TrainMode mode = TrainMode::kTrain;

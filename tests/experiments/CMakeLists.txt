@@ -6,6 +6,10 @@ add_executable(ltldmp_experiments_test
   examples_test.cc
   let_constant_test.cc
   trace_csv_test.cc
+  two_d/two_d_run_test.cc
+  figures/figures_config_test.cc
+  figures/results_folder_test.cc
+  robot/robot_learning_test.cc
 )
 target_link_libraries(ltldmp_experiments_test PRIVATE ltldmp::experiments GTest::gmock
                                                       GTest::gtest_main)

@@ -293,6 +293,27 @@ TEST_F(TrainerTest, BothAdversariesRunAndDiffer) {
               projected_result.train.constraint_soft, sampled_result.train.constraint_soft);
 }
 
+// Patrol's negation turns `p == o` into `p != o`, whose loss is flat (zeta at equality, else
+// 0): the negated-loss search has no gradient and ends where its random start put it, so it
+// trains exactly like the random draw. Ascending the spec's own loss moves the inputs.
+TEST_F(TrainerTest, OnPatrolTheNegatedSearchIsTheRandomDrawAndAscentIsNot) {
+  const std::string patrol = test_support::Spec(Task::kPatrol);
+  const std::vector<Example> train = test_support::MakeExamples(Task::kPatrol, 8, 100, 21);
+  const Model initial = MakeModel(6);
+  TrainOptions options = SmallOptions(TrainMode::kAdversarial);
+  options.epochs = 5;
+  std::vector<Model> models(3, initial);
+  const Adversary adversaries[] = {Adversary::kProjectedGradient, Adversary::kRandomSample,
+                                   Adversary::kConstraintAscent};
+  for (int i = 0; i < 3; ++i) {
+    options.adversary = adversaries[i];
+    const TrainResult result = Train(&models[i], patrol, train, {}, options);
+    ASSERT_TRUE(result.failure.empty()) << result.failure;
+  }
+  EXPECT_EQ(models[0].network().parameters(), models[1].network().parameters());
+  EXPECT_NE(models[2].network().parameters(), models[1].network().parameters());
+}
+
 TEST_F(TrainerTest, AdversarialTrainingLowersTheConstraintLossBelowUnconstrained) {
   const Model initial = MakeModel(7);
   Model unconstrained = initial, adversarial = initial;

@@ -1,0 +1,213 @@
+#include "experiments/robot/robot_kind.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "experiments/learning_settings.h"
+#include "experiments/robot/robot_run.h"
+#include "experiments/robot/scene_config.h"
+#include "learn/ltl/compile.h"
+#include "sim/tasks/trajectory_io.h"
+
+namespace ltldmp::experiments::robot {
+namespace {
+
+using runner::SettingType;
+
+std::filesystem::path ScenePath(const runner::Settings& s) {
+  const std::string& scene = s.GetString("scene");
+  if (!scene.empty()) return scene;
+  return std::filesystem::path(LTLDMP_SCENES_DIR) / (s.GetString("task") + ".yaml");
+}
+
+RobotConfig ToConfig(const runner::Settings& s) {
+  RobotConfig config;
+  config.scene = LoadSceneConfig(ScenePath(s));
+  const RobotTask task = ParseRobotTask(s.GetString("task"));
+  if ((task == RobotTask::kPour) != (config.scene.task == sim::Task::kPour)) {
+    s.Reject("scene", "a " + RobotTaskName(task) + " scene file for task " + RobotTaskName(task));
+  }
+  config.carrier = s.GetString("carrier") == "floating_hands" ? sim::Carrier::kFloatingHands
+                                                              : sim::Carrier::kPr2;
+  config.mode = ParseRobotMode(s.GetString("mode"));
+  config.seed = static_cast<std::uint64_t>(s.GetInt("seed"));
+  config.train_scenes = static_cast<int>(s.GetInt("train_scenes"));
+  config.test_scenes = static_cast<int>(s.GetInt("test_scenes"));
+  config.spec = s.GetString("spec");
+  const LearningConfig learning = ReadLearningSettings(s);
+  config.hidden = learning.hidden;
+  config.dmp = learning.dmp;
+  config.dmp.samples = config.scene.episode_samples;
+  config.train = learning.train;
+  config.refine = learning.refine;
+  config.demonstrator.pour_style = s.GetString("pour_style") == "careful"
+                                       ? sim::PourStyle::kCareful
+                                       : sim::PourStyle::kTipEarly;
+  config.episode.hold_after_s = s.GetDouble("hold_after_s");
+  return config;
+}
+
+void Validate(const runner::Settings& s) {
+  auto at_least = [&](const char* name, std::int64_t minimum) {
+    if (s.GetInt(name) < minimum) s.Reject(name, "an integer >= " + std::to_string(minimum));
+  };
+  at_least("seed", 0);
+  at_least("train_scenes", 1);
+  at_least("test_scenes", 0);
+  ValidateLearningSettings(s);
+  if (!(s.GetDouble("hold_after_s") >= 0)) s.Reject("hold_after_s", "a number >= 0");
+  const RobotTask task = ParseRobotTask(s.GetString("task"));
+  if (!s.GetString("spec").empty()) {
+    try {
+      learn::ltl::CompiledFormula::Compile(s.GetString("spec"), RobotLayout(task).MakeSignature());
+    } catch (const std::exception& e) {
+      s.Reject("spec", std::string("a formula over p, start, goal and the task's objects (") +
+                           e.what() + ")");
+    }
+  }
+}
+
+// Mean over the executed scenes of one number.
+template <typename F>
+double Mean(const std::vector<ExecutedScene>& scenes, F value) {
+  double sum = 0;
+  for (const ExecutedScene& scene : scenes) sum += value(scene);
+  return scenes.empty() ? std::nan("") : sum / static_cast<double>(scenes.size());
+}
+
+void WriteTrajectories(const RobotResult& result, const std::filesystem::path& dir) {
+  for (size_t i = 0; i < result.executed.size(); ++i) {
+    const ExecutedScene& scene = result.executed[i];
+    // One executed scene (Table III): plain names; several: an index per scene.
+    const std::string suffix = result.executed.size() == 1 ? "" : "-" + std::to_string(i);
+    sim::WriteTrajectoryCsv(scene.demonstration, dir / ("demonstration" + suffix + ".csv"));
+    sim::WriteTrajectoryCsv(scene.planned, dir / ("planned" + suffix + ".csv"));
+    if (scene.episode.executed.rows() >= 2) {
+      sim::PoseTrajectory executed;
+      executed.duration_s = scene.planned.duration_s * (scene.episode.executed.rows() - 1) /
+                            (scene.planned.poses.rows() - 1);
+      executed.poses = scene.episode.executed;
+      sim::WriteTrajectoryCsv(executed, dir / ("executed" + suffix + ".csv"));
+    }
+  }
+}
+
+runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext& context) {
+  const RobotConfig config = ToConfig(settings);
+  const RobotResult result = RunRobot(config, [&](double fraction, const std::string& text) {
+    context.ReportProgress(fraction, text);
+  });
+  runner::RunOutput output;
+  output.failure = result.failure;
+  const std::vector<ExecutedScene>& scenes = result.executed;
+  auto add = [&](const char* name, double value) {
+    output.metrics.push_back({name, FormatMetric(value)});
+  };
+  add("imitation", Mean(scenes, [](const ExecutedScene& e) { return e.imitation; }));
+  add("constraint_soft", Mean(scenes, [](const ExecutedScene& e) { return e.constraint_soft; }));
+  add("constraint_exact", Mean(scenes, [](const ExecutedScene& e) { return e.constraint_exact; }));
+  add("satisfied", Mean(scenes, [](const ExecutedScene& e) { return e.satisfied ? 1.0 : 0.0; }));
+  add("executed_exact", Mean(scenes, [](const ExecutedScene& e) { return e.executed_exact; }));
+  add("executed_satisfied",
+      Mean(scenes, [](const ExecutedScene& e) { return e.executed_satisfied ? 1.0 : 0.0; }));
+  add("balls_in_container",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.pour.balls_in_container; }));
+  add("balls_spilled",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.pour.balls_spilled; }));
+  add("balls_in_cup", Mean(scenes, [](const ExecutedScene& e) { return e.episode.pour.balls_in_cup; }));
+  add("target_distance_m",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.final_target_distance_m; }));
+  add("reached",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.reached_target ? 1.0 : 0.0; }));
+  add("bowl_distance_m",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.min_bowl_distance_m; }));
+  add("green_distance_m",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.min_green_distance_m; }));
+  add("visited",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.visited_green ? 1.0 : 0.0; }));
+  add("tracking_error_m",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.max_tracking_error_m; }));
+  add("completed",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.completed ? 1.0 : 0.0; }));
+  double issues = 0, sim_seconds = 0, wall_seconds = 0;
+  std::string first_issue;
+  for (const ExecutedScene& scene : scenes) {
+    issues += static_cast<double>(scene.episode.issues.size());
+    sim_seconds += scene.episode.sim_seconds;
+    wall_seconds += scene.episode.wall_seconds;
+    if (first_issue.empty() && !scene.episode.issues.empty()) {
+      first_issue = "sample " + std::to_string(scene.episode.issues.front().sample) + ": " +
+                    scene.episode.issues.front().what;
+    }
+    if (first_issue.empty() && !scene.episode.completed) first_issue = scene.episode.stop_reason;
+  }
+  add("sim_issues", issues);
+  output.metrics.push_back({"first_issue", first_issue});
+  add("train_seconds", result.training.seconds);
+  add("refine_seconds", result.refine_seconds);
+  add("sim_seconds", sim_seconds);
+  add("sim_wall_seconds", wall_seconds);
+  add("realtime_factor", wall_seconds > 0 ? sim_seconds / wall_seconds : 0.0);
+  output.log_header = {"epoch", "train_imitation", "train_constraint_soft",
+                       "train_constraint_exact", "test_constraint_soft", "seconds"};
+  for (const learn::train::EpochLog& entry : result.training.log) {
+    output.log_rows.push_back({std::to_string(entry.epoch), FormatMetric(entry.train.imitation),
+                               FormatMetric(entry.train.constraint_soft),
+                               FormatMetric(entry.train.constraint_exact),
+                               FormatMetric(entry.test.constraint_soft),
+                               FormatMetric(entry.seconds)});
+  }
+  if (settings.GetBool("save_trajectories") && result.failure.empty()) {
+    WriteTrajectories(result, context.output_dir());
+  }
+  return output;
+}
+
+}  // namespace
+
+runner::ExperimentKind RobotKind() {
+  runner::ExperimentKind kind;
+  kind.name = "robot";
+  kind.help =
+      "The PR-2 experiments (paper section IV-D) in MuJoCo: scenes and scripted demonstrations "
+      "from the seed, a network trained on them (demo = execute the demonstration itself, "
+      "unconstrained, constrained, adversarial, refined = constrained then Ceres refinement), "
+      "the learned motion executed on the simulated robot; reports Ld/Lc of the planned motion, "
+      "the spec on the executed one, balls spilled/poured/left (pour), clearance, visit and "
+      "reach (reach), tracking error and simulation issues.";
+  kind.settings = {
+      {"task", SettingType::kString, "pour", "robot task", {"pour", "reach"}},
+      {"mode", SettingType::kString, "constrained", "what is executed",
+       {"demo", "unconstrained", "constrained", "adversarial", "refined"}},
+      {"seed", SettingType::kInt, "0", "seed of the scenes, demonstrations and training", {}},
+      {"scene", SettingType::kString, "",
+       "scene file (YAML); empty: scenes/<task>.yaml of this checkout", {}},
+      {"carrier", SettingType::kString, "pr2",
+       "who holds the cup / tool: the PR-2 (IK + physics) or floating hands (exact motion)",
+       {"pr2", "floating_hands"}},
+      {"train_scenes", SettingType::kInt, "1", "scenes to train on (1: one-shot)", {}},
+      {"test_scenes", SettingType::kInt, "0",
+       "unseen scenes to execute (0: execute the training scene)", {}},
+      {"spec", SettingType::kString, "",
+       "formula over p (learned space), start, goal and the objects; empty: the task's", {}},
+      {"pour_style", SettingType::kString, "tip_early",
+       "scripted demonstrator: tip_early (the paper's failure) or careful",
+       {"tip_early", "careful"}},
+      {"hold_after_s", SettingType::kDouble, "1", "seconds held at the last pose", {}},
+      {"save_trajectories", SettingType::kBool, "true",
+       "write demonstration.csv, planned.csv and executed.csv into files/<run>/", {}},
+  };
+  const std::vector<runner::SettingSpec> shared = LearningSettings();
+  kind.settings.insert(kind.settings.end(), shared.begin(), shared.end());
+  kind.metrics = {"imitation",        "constraint_soft",   "constraint_exact", "satisfied",
+                  "executed_exact",   "executed_satisfied", "balls_in_container",
+                  "balls_spilled",    "balls_in_cup",      "target_distance_m", "reached",
+                  "bowl_distance_m",  "green_distance_m",  "visited",          "tracking_error_m",
+                  "completed",        "sim_issues",        "first_issue",      "train_seconds",
+                  "refine_seconds",   "sim_seconds",       "sim_wall_seconds", "realtime_factor"};
+  kind.run = Run;
+  kind.validate = Validate;
+  return kind;
+}
+
+}  // namespace ltldmp::experiments::robot

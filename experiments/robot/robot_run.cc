@@ -1,0 +1,192 @@
+#include "experiments/robot/robot_run.h"
+
+#include <chrono>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "learn/ltl/compile.h"
+#include "learn/ltl/evaluate.h"
+#include "learn/train/imitation.h"
+#include "learn/train/model.h"
+
+namespace ltldmp::experiments::robot {
+namespace {
+
+namespace train = learn::train;
+
+RobotTask ToRobotTask(sim::Task task) {
+  return task == sim::Task::kPour ? RobotTask::kPour : RobotTask::kReach;
+}
+
+// Layout seeds: scene i of a run's training set and its unseen test scenes, far apart so that
+// runs with neighbouring seeds do not share scenes.
+std::uint64_t TrainLayoutSeed(std::uint64_t seed, int i) { return seed * 100003ULL + i; }
+std::uint64_t TestLayoutSeed(std::uint64_t seed, int i) {
+  return seed * 100003ULL + 50000ULL + i;
+}
+
+struct SceneData {
+  std::uint64_t layout_seed = 0;
+  sim::SceneLayout layout;
+  sim::PoseTrajectory demonstration;
+  train::Example example;  // learned space
+};
+
+SceneData MakeScene(const RobotConfig& config, std::uint64_t layout_seed) {
+  SceneData data;
+  data.layout_seed = layout_seed;
+  data.layout = sim::SampleLayout(config.scene, layout_seed);
+  data.demonstration =
+      sim::ScriptedDemonstration(config.scene, data.layout, layout_seed, config.demonstrator);
+  const RobotTask task = ToRobotTask(config.scene.task);
+  data.example.demonstration = ToLearned(data.demonstration.poses);
+  data.example.inputs =
+      RobotInputs(task, data.example.demonstration, SceneObjects(task, data.layout));
+  return data;
+}
+
+}  // namespace
+
+std::string RobotModeName(RobotMode mode) {
+  switch (mode) {
+    case RobotMode::kDemo: return "demo";
+    case RobotMode::kUnconstrained: return "unconstrained";
+    case RobotMode::kConstrained: return "constrained";
+    case RobotMode::kAdversarial: return "adversarial";
+    case RobotMode::kRefined: return "refined";
+  }
+  return "?";
+}
+
+RobotMode ParseRobotMode(const std::string& name) {
+  for (RobotMode mode : {RobotMode::kDemo, RobotMode::kUnconstrained, RobotMode::kConstrained,
+                         RobotMode::kAdversarial, RobotMode::kRefined}) {
+    if (name == RobotModeName(mode)) return mode;
+  }
+  throw std::invalid_argument("unknown robot mode '" + name +
+                              "' (expected demo, unconstrained, constrained, adversarial or "
+                              "refined)");
+}
+
+std::vector<std::pair<std::string, Eigen::Vector3d>> SceneObjects(RobotTask task,
+                                                                  const sim::SceneLayout& layout) {
+  if (task == RobotTask::kPour) return {{"container", layout.container}};
+  return {{"bowl", layout.bowl}, {"green", layout.green_cube}, {"red", layout.red_cube}};
+}
+
+RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  config.scene.Validate();
+  if (config.train_scenes < 1) throw std::invalid_argument("train_scenes: expected >= 1");
+  if (config.test_scenes < 0) throw std::invalid_argument("test_scenes: expected >= 0");
+  if (config.dmp.samples != config.scene.episode_samples) {
+    throw std::invalid_argument("dmp samples (" + std::to_string(config.dmp.samples) +
+                                ") must equal the scene's episode_samples (" +
+                                std::to_string(config.scene.episode_samples) + ")");
+  }
+  const RobotTask task = ToRobotTask(config.scene.task);
+  const train::InputLayout layout = RobotLayout(task);
+  RobotResult result;
+  result.spec = config.spec.empty() ? DefaultSpec(task) : config.spec;
+  auto formula = learn::ltl::CompiledFormula::Compile(result.spec, layout.MakeSignature());
+  learn::ltl::Evaluator evaluator(formula);
+
+  auto report = [&](double fraction, const std::string& text) {
+    if (progress) progress(fraction, text);
+  };
+  report(0, "demonstrations");
+  std::vector<SceneData> train_scenes, test_scenes;
+  for (int i = 0; i < config.train_scenes; ++i) {
+    train_scenes.push_back(MakeScene(config, TrainLayoutSeed(config.seed, i)));
+  }
+  for (int i = 0; i < config.test_scenes; ++i) {
+    test_scenes.push_back(MakeScene(config, TestLayoutSeed(config.seed, i)));
+  }
+  std::vector<SceneData>& executed = config.test_scenes > 0 ? test_scenes : train_scenes;
+
+  // Learning (all modes but demo).
+  std::vector<train::Example> train_set, test_set;
+  for (const SceneData& scene : train_scenes) train_set.push_back(scene.example);
+  for (const SceneData& scene : test_scenes) test_set.push_back(scene.example);
+  std::mt19937_64 init_rng(config.seed ^ 0x9e3779b97f4a7c15ULL);
+  train::Model model(layout, config.dmp, config.hidden, init_rng);
+  const double learn_share = config.mode == RobotMode::kDemo ? 0.0 : 0.6;
+  if (config.mode != RobotMode::kDemo) {
+    train::TrainOptions options = config.train;
+    options.seed = config.seed + 1;
+    options.mode = config.mode == RobotMode::kUnconstrained ? train::TrainMode::kUnconstrained
+                   : config.mode == RobotMode::kAdversarial ? train::TrainMode::kAdversarial
+                                                            : train::TrainMode::kTrain;
+    result.training = train::Train(&model, result.spec, train_set, test_set, options,
+                                   [&](int epoch, int epochs) {
+                                     report(learn_share * epoch / epochs,
+                                            "epoch " + std::to_string(epoch) + "/" +
+                                                std::to_string(epochs));
+                                   });
+    if (!result.training.failure.empty()) {
+      result.failure = result.training.failure;
+      result.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return result;
+    }
+  }
+
+  learn::ltl::Trace trace;
+  auto evaluate = [&](const Eigen::MatrixXd& learned, const Eigen::VectorXd& inputs,
+                      const learn::ltl::LossOptions& options) {
+    layout.Bind(learned, inputs, &trace);
+    return evaluator.Evaluate(trace, options, 0);
+  };
+  for (size_t i = 0; i < executed.size(); ++i) {
+    const SceneData& scene = executed[i];
+    ExecutedScene out;
+    out.layout_seed = scene.layout_seed;
+    out.demonstration = scene.demonstration;
+    Eigen::MatrixXd learned = scene.example.demonstration;
+    if (config.mode != RobotMode::kDemo) {
+      Eigen::MatrixXd weights = model.Weights(scene.example.inputs);
+      if (config.mode == RobotMode::kRefined) {
+        report(learn_share, "refining");
+        train::RefineOptions refine = config.refine;
+        refine.imitation = config.train.imitation;
+        refine.ltl = config.train.ltl;
+        const train::RefineReport refined =
+            train::Refine(model.dmp(), layout, result.spec, scene.example.inputs,
+                          scene.example.demonstration, refine, &weights);
+        result.refine_seconds += refined.seconds;
+      }
+      learned = model.dmp().Rollout<double>(scene.example.inputs.segment(layout.start().offset, 6),
+                                            scene.example.inputs.segment(layout.goal().offset, 6),
+                                            weights);
+    }
+    out.imitation = train::Imitation<double>(learned, scene.example.demonstration,
+                                             config.train.imitation);
+    const learn::ltl::Evaluation planned = evaluate(learned, scene.example.inputs, config.train.ltl);
+    out.constraint_soft = planned.loss;
+    out.constraint_exact = planned.exact_loss;
+    out.satisfied = planned.satisfied;
+    out.planned.duration_s = config.scene.episode_duration_s;
+    out.planned.poses = FromLearned(learned);
+
+    report(learn_share + (1 - learn_share) * i / executed.size(),
+           "executing scene " + std::to_string(i + 1) + "/" + std::to_string(executed.size()));
+    const sim::Scene physics(config.scene, scene.layout, config.carrier);
+    out.episode = sim::RunEpisode(physics, out.planned, config.episode);
+    if (out.episode.executed.rows() == learned.rows()) {
+      const learn::ltl::Evaluation done =
+          evaluate(ToLearned(out.episode.executed), scene.example.inputs, config.train.ltl);
+      out.executed_exact = done.exact_loss;
+      out.executed_satisfied = done.satisfied;
+    } else {
+      // The run stopped early: the executed path is incomplete, so it cannot satisfy the spec.
+      out.executed_exact = std::numeric_limits<double>::quiet_NaN();
+      out.executed_satisfied = false;
+    }
+    result.executed.push_back(std::move(out));
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace ltldmp::experiments::robot
