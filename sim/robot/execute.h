@@ -1,0 +1,94 @@
+#pragma once
+// Executes a 6-D tool-frame trajectory (xyz + rpy in the torso frame, sim/robot/pose.h) with one
+// PR-2 arm on any compiled model that contains the generated robot (bare or a full scene):
+// damped-least-squares IK per sample warm-started along the path, joint position targets
+// interpolated at the physics rate, gravity compensation on the arm dofs (MuJoCo 2.2.2 has no
+// gravcomp), and a record of what the tool actually did. Simulation trouble (MuJoCo warnings,
+// MuJoCo errors, IK failures) is reported in the result, never thrown.
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/robot/arm_ik.h"
+#include "sim/robot/pose.h"
+
+namespace ltldmp::sim {
+
+/// T samples of a tool pose, equally spaced over `duration_s`.
+struct PoseTrajectory {
+  double duration_s = 5.0;  ///< time from the first to the last sample, s (> 0)
+  Eigen::MatrixXd poses;    ///< T x 6: x y z (m), roll pitch yaw (rad), torso frame; T >= 2
+};
+
+/// How a trajectory is executed.
+struct ExecutionOptions {
+  Arm arm = Arm::kLeft;
+  IkOptions ik;
+  /// Physics steps per trajectory segment (then the run lasts (T - 1) * substeps * timestep,
+  /// whatever duration_s says); 0 = sample t is recorded at the physics step nearest
+  /// t * duration_s / (T - 1) (at least one step per segment).
+  int substeps = 0;
+  /// Time the first sample's joint targets are held before the trajectory starts, s (>= 0):
+  /// lets the arm (and anything it holds) come to rest.
+  double settle_s = 0.2;
+  /// Add joint damping * planned joint velocity to the applied forces, so the damping of the
+  /// servo does not make the arm lag the plan.
+  bool damping_feedforward = true;
+  /// Throws std::invalid_argument naming the first bad field.
+  void Validate() const;
+};
+
+/// Something that went wrong at a sample (-1 = before the trajectory: settling or set-up).
+struct SimIssue {
+  int sample = -1;
+  std::string what;
+};
+
+/// What happened.
+struct ExecutionResult {
+  Eigen::MatrixXd executed;          ///< T x 6 tool poses at the sample times (rows after a stop
+                                     ///< are the last recorded pose); rpy chosen near the plan's
+  Eigen::VectorXd tracking_error_m;  ///< T: |executed xyz - planned xyz|
+  double max_tracking_error_m = 0.0;
+  std::vector<SimIssue> issues;  ///< IK failures, warnings, errors, in order
+  bool completed = false;        ///< all samples simulated without a warning or error
+  double sim_seconds = 0.0;      ///< simulated time including settling
+  double wall_seconds = 0.0;
+  Eigen::MatrixXd joint_targets;  ///< T x 7: IK solutions used as targets
+};
+
+/// Called after each sample is recorded: (sample index, model, data).
+using SampleObserver = std::function<void(int, const mjModel&, const mjData&)>;
+
+/// Executes `trajectory` with options.arm on `model` from `data`'s current state. The other
+/// arm keeps its current ctrl (joint targets) and is gravity-compensated too. Afterwards
+/// data.qfrc_applied of the 14 arm dofs holds the last step's compensation (other dofs are not
+/// touched). Use MoveArmTo / SetArmJoints first so the arm starts at the first pose and the
+/// other arm's ctrl holds it where it is (ctrl 0 would drive it to all-zero joints).
+/// Throws std::invalid_argument for a bad trajectory (T < 2, columns != 6, non-finite value:
+/// message names the sample and column; duration <= 0) or bad options, or if the model lacks
+/// the robot. IK that does not converge at a sample gives a SimIssue and the best q is used;
+/// a MuJoCo warning or MujocoError stops the run with a SimIssue (completed = false).
+ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
+                                  const PoseTrajectory& trajectory, const ExecutionOptions& options,
+                                  const SampleObserver& observer = nullptr);
+
+/// Puts options.arm at `pose` (torso frame) instantly: IK from the arm's current joints, then
+/// qpos and ctrl of the arm set to the solution, zero velocity, mj_forward. Returns a SimIssue
+/// (sample 0) if IK did not converge (the best q is set anyway), std::nullopt on success.
+std::optional<SimIssue> MoveArmTo(const mjModel& model, mjData& data, const XyzRpy& pose,
+                                  const ExecutionOptions& options);
+
+/// Sets one arm's joints (7 values, rad) in qpos and ctrl, zeroes all velocities, mj_forward.
+/// Throws std::invalid_argument if q is not 7 finite values.
+void SetArmJoints(const mjModel& model, mjData& data, Arm arm, const Eigen::VectorXd& q);
+
+/// Throws std::invalid_argument if `trajectory` is not executable (see ExecuteTrajectory).
+void ValidateTrajectory(const PoseTrajectory& trajectory);
+
+}  // namespace ltldmp::sim
