@@ -1,1 +1,17 @@
-# render/figures/: cairo figures (PNG, SVG, PDF) in the paper's style; sources join ltldmp_render.
+# ltldmp::figures: the paper's figures (PNG, SVG, PDF) through cairo. Takes plain data structs;
+# depends on neither MuJoCo nor learn/ nor experiments/.
+add_library(ltldmp_figures
+  plot.cc
+  figures.cc
+)
+add_library(ltldmp::figures ALIAS ltldmp_figures)
+target_include_directories(ltldmp_figures PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ltldmp_figures PUBLIC PkgConfig::Cairo Eigen3::Eigen)
+ltldmp_target_defaults(ltldmp_figures)
+
+# Renders every figure with made-up data into examples/ (run by hand, not by the tests).
+add_executable(ltldmp_figures_examples examples/make_examples.cc)
+target_link_libraries(ltldmp_figures_examples PRIVATE ltldmp::figures)
+target_compile_definitions(ltldmp_figures_examples PRIVATE
+  LTLDMP_FIGURES_EXAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/examples")
+ltldmp_target_defaults(ltldmp_figures_examples)
