@@ -1,8 +1,15 @@
-# ltldmp::render: off-screen rendering, video and camera-based perception (issue 5). For now an
-# interface target that carries the renderer's dependencies.
-add_library(ltldmp_render INTERFACE)
+# ltldmp::render: off-screen rendering of MuJoCo scenes through OSMesa, PNG frames, MP4 video
+# through the ffmpeg program, and colour+depth perception (issue 5).
+add_library(ltldmp_render
+  osmesa_context.cc
+  perception.cc
+  png.cc
+  renderer.cc
+  video_writer.cc)
 add_library(ltldmp::render ALIAS ltldmp_render)
-target_link_libraries(ltldmp_render INTERFACE ltldmp::sim PkgConfig::OSMesa)
+target_link_libraries(ltldmp_render PUBLIC ltldmp::sim PRIVATE PkgConfig::OSMesa PNG::PNG)
+target_compile_definitions(ltldmp_render PRIVATE LTLDMP_FFMPEG="${LTLDMP_FFMPEG}")
+ltldmp_target_defaults(ltldmp_render)
 
 # ltldmp::figures: the paper's figures through cairo; needs no simulator.
 add_subdirectory(figures)

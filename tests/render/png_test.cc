@@ -1,0 +1,106 @@
+#include "render/png.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "render/renderer.h"
+
+namespace ltldmp::render {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "ltldmp_png_test_" + std::to_string(::getpid()) + "_" + name;
+}
+
+std::vector<uint8_t> Gradient(int width, int height) {
+  std::vector<uint8_t> rgb(static_cast<size_t>(width) * height * 3);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      uint8_t* px = &rgb[3 * (static_cast<size_t>(y) * width + x)];
+      px[0] = static_cast<uint8_t>(x * 7);
+      px[1] = static_cast<uint8_t>(y * 13);
+      px[2] = static_cast<uint8_t>((x + y) * 3);
+    }
+  }
+  return rgb;
+}
+
+TEST(Png, RoundTripKeepsEveryByte) {
+  const std::string path = TempPath("round.png");
+  const std::vector<uint8_t> rgb = Gradient(37, 21);
+  WritePng(path, 37, 21, rgb);
+  const RgbImage image = ReadPng(path);
+  EXPECT_EQ(image.width, 37);
+  EXPECT_EQ(image.height, 21);
+  EXPECT_EQ(image.rgb, rgb);
+  std::remove(path.c_str());
+}
+
+TEST(Png, WritesAFrame) {
+  const std::string path = TempPath("frame.png");
+  Frame frame;
+  frame.width = 4;
+  frame.height = 2;
+  frame.rgb = Gradient(4, 2);
+  WritePng(path, frame);
+  EXPECT_EQ(ReadPng(path).rgb, frame.rgb);
+  std::remove(path.c_str());
+}
+
+TEST(Png, OverwritesAtomicallyAndLeavesNoTemporaryFile) {
+  const std::string path = TempPath("over.png");
+  WritePng(path, 2, 2, std::vector<uint8_t>(12, 10));
+  WritePng(path, 3, 1, std::vector<uint8_t>(9, 200));
+  const RgbImage image = ReadPng(path);
+  EXPECT_EQ(image.width, 3);
+  EXPECT_EQ(image.rgb, std::vector<uint8_t>(9, 200));
+  EXPECT_NE(::access((path + ".tmp" + std::to_string(::getpid())).c_str(), F_OK), 0);
+  std::remove(path.c_str());
+}
+
+TEST(Png, UnwritablePathNamesThePath) {
+  const std::string path = "/nonexistent-ltldmp-dir/frame.png";
+  try {
+    WritePng(path, 2, 2, std::vector<uint8_t>(12, 0));
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path));
+    EXPECT_THAT(e.what(), HasSubstr("No such file or directory"));
+  }
+}
+
+TEST(Png, WrongBufferSizeSaysExpectedAndGot) {
+  try {
+    WritePng(TempPath("bad.png"), 2, 2, std::vector<uint8_t>(11, 0));
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("expected 12 bytes"));
+    EXPECT_THAT(e.what(), HasSubstr("got 11"));
+  }
+}
+
+TEST(Png, ReadingANonPngNamesThePath) {
+  const std::string path = TempPath("not.png");
+  std::ofstream(path) << "hello, not a png";
+  try {
+    ReadPng(path);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path));
+    EXPECT_THAT(e.what(), HasSubstr("not a readable PNG"));
+  }
+  std::remove(path.c_str());
+  EXPECT_THROW(ReadPng(TempPath("missing.png")), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace ltldmp::render
