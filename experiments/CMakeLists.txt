@@ -5,6 +5,7 @@ add_subdirectory(runner)
 add_library(ltldmp_experiments
   check_command.cc
   cli.cc
+  figures/figures_command.cc
   figures/figures_config.cc
   figures/results_folder.cc
   learning_settings.cc
@@ -19,7 +20,7 @@ target_include_directories(ltldmp_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 # Both PUBLIC: the headers expose ltl::Signature, ltl::Trace and ltl::LossOptions, and the
 # command registration API takes a CLI::App.
 target_link_libraries(ltldmp_experiments PUBLIC ltldmp::learn ltldmp::runner CLI11::CLI11
-                                          PRIVATE yaml-cpp)
+                                          PRIVATE ltldmp::figures yaml-cpp)
 ltldmp_target_defaults(ltldmp_experiments)
 add_subdirectory(robot)
 

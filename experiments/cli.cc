@@ -4,6 +4,8 @@
 #include <exception>
 
 #include "experiments/check_command.h"
+#include "experiments/figures/figures_command.h"
+#include "experiments/robot/robot_kind.h"
 #include "experiments/runner/demo_kind.h"
 #include "experiments/runner/run_command.h"
 #include "experiments/two_d/two_d_kind.h"
@@ -27,7 +29,8 @@ std::string UsageMessage(const CLI::App& app, const CLI::ParseError& error) {
 
 // Every experiment kind `ltldmp run` knows, in the order --help lists them.
 const std::vector<runner::ExperimentKind>& ExperimentKinds() {
-  static const std::vector<runner::ExperimentKind> kinds = {TwoDKind(), runner::DemoKind()};
+  static const std::vector<runner::ExperimentKind> kinds = {TwoDKind(), robot::RobotKind(),
+                                                            runner::DemoKind()};
   return kinds;
 }
 
@@ -46,6 +49,7 @@ std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
   // One registration call per subcommand.
   AddCheckCommand(*app, runner);
   runner::AddRunCommand(*app, runner, &ExperimentKinds());
+  figures::AddFiguresCommand(*app, runner, &ExperimentKinds());
   return app;
 }
 

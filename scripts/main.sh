@@ -3,7 +3,10 @@
 # checks the paper's four 2-D specifications (avoid, patrol, steady, slow) on the example
 # traces of experiments/examples/, then runs a short one-shot elaboration (Table I's setting,
 # 2 repeats: train a network on one demonstration per task, unconstrained, constrained, and
-# constrained + Ceres refinement) and prints its table. Results: results/quick_one_shot/.
+# constrained + Ceres refinement) and prints its table, and ends with one simulated pour on the
+# PR-2 in MuJoCo (the early-tipping demonstration executed as it is, then networks trained on
+# it without and with "don't tip the cup until over the container") printing the spill counts.
+# Results: results/quick_one_shot/, results/quick_pour/.
 #   bash scripts/main.sh
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
@@ -49,3 +52,9 @@ echo "## One-shot elaboration (paper Table I setting, 2 repeats): results/quick_
 echo
 rm -rf results/quick_one_shot
 "$ltldmp" run experiments/paper/quick_one_shot.yaml --out results/quick_one_shot
+
+echo
+echo "## One simulated pour on the PR-2 (100 balls): results/quick_pour/"
+echo
+rm -rf results/quick_pour
+"$ltldmp" run experiments/robot/quick_pour.yaml --out results/quick_pour --jobs "$(nproc)"

@@ -23,3 +23,14 @@ figures:
     metric: test_constraint_soft
     modes: [train, adversarial]
     title: "Avoid: test constraint loss"
+  - name: fig8_pour_pose
+    type: pose_dimensions
+    experiment: figures/robot_pour.yaml
+    task: pour
+    seed: 0
+    learned_mode: constrained
+  - name: pour_spill_chart
+    type: spill_chart
+    experiment: figures/robot_pour.yaml
+    modes: [demo, unconstrained, constrained, refined]
+    title: "Simulated pour (5 seeds): where the 100 balls ended"

@@ -23,10 +23,6 @@ std::filesystem::path ScenePath(const runner::Settings& s) {
 RobotConfig ToConfig(const runner::Settings& s) {
   RobotConfig config;
   config.scene = LoadSceneConfig(ScenePath(s));
-  const RobotTask task = ParseRobotTask(s.GetString("task"));
-  if ((task == RobotTask::kPour) != (config.scene.task == sim::Task::kPour)) {
-    s.Reject("scene", "a " + RobotTaskName(task) + " scene file for task " + RobotTaskName(task));
-  }
   config.carrier = s.GetString("carrier") == "floating_hands" ? sim::Carrier::kFloatingHands
                                                               : sim::Carrier::kPr2;
   config.mode = ParseRobotMode(s.GetString("mode"));
@@ -57,6 +53,16 @@ void Validate(const runner::Settings& s) {
   ValidateLearningSettings(s);
   if (!(s.GetDouble("hold_after_s") >= 0)) s.Reject("hold_after_s", "a number >= 0");
   const RobotTask task = ParseRobotTask(s.GetString("task"));
+  // The scene file is read here too, so a bad or mismatched one stops the sweep before any run.
+  sim::SceneSpec scene;
+  try {
+    scene = LoadSceneConfig(ScenePath(s));
+  } catch (const std::exception& e) {
+    s.Reject("scene", std::string("a readable scene file (") + e.what() + ")");
+  }
+  if ((task == RobotTask::kPour) != (scene.task == sim::Task::kPour)) {
+    s.Reject("scene", "a " + RobotTaskName(task) + " scene file for task " + RobotTaskName(task));
+  }
   if (!s.GetString("spec").empty()) {
     try {
       learn::ltl::CompiledFormula::Compile(s.GetString("spec"), RobotLayout(task).MakeSignature());
@@ -103,10 +109,10 @@ runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext
   auto add = [&](const char* name, double value) {
     output.metrics.push_back({name, FormatMetric(value)});
   };
-  add("imitation", Mean(scenes, [](const ExecutedScene& e) { return e.imitation; }));
-  add("constraint_soft", Mean(scenes, [](const ExecutedScene& e) { return e.constraint_soft; }));
-  add("constraint_exact", Mean(scenes, [](const ExecutedScene& e) { return e.constraint_exact; }));
-  add("satisfied", Mean(scenes, [](const ExecutedScene& e) { return e.satisfied ? 1.0 : 0.0; }));
+  add("planned_imitation", Mean(scenes, [](const ExecutedScene& e) { return e.imitation; }));
+  add("planned_constraint_soft", Mean(scenes, [](const ExecutedScene& e) { return e.constraint_soft; }));
+  add("planned_constraint_exact", Mean(scenes, [](const ExecutedScene& e) { return e.constraint_exact; }));
+  add("planned_satisfied", Mean(scenes, [](const ExecutedScene& e) { return e.satisfied ? 1.0 : 0.0; }));
   add("executed_exact", Mean(scenes, [](const ExecutedScene& e) { return e.executed_exact; }));
   add("executed_satisfied",
       Mean(scenes, [](const ExecutedScene& e) { return e.executed_satisfied ? 1.0 : 0.0; }));
@@ -199,7 +205,8 @@ runner::ExperimentKind RobotKind() {
   };
   const std::vector<runner::SettingSpec> shared = LearningSettings();
   kind.settings.insert(kind.settings.end(), shared.begin(), shared.end());
-  kind.metrics = {"imitation",        "constraint_soft",   "constraint_exact", "satisfied",
+  kind.metrics = {"planned_imitation", "planned_constraint_soft", "planned_constraint_exact",
+                  "planned_satisfied",
                   "executed_exact",   "executed_satisfied", "balls_in_container",
                   "balls_spilled",    "balls_in_cup",      "target_distance_m", "reached",
                   "bowl_distance_m",  "green_distance_m",  "visited",          "tracking_error_m",

@@ -167,7 +167,10 @@ RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress) {
     out.constraint_exact = planned.exact_loss;
     out.satisfied = planned.satisfied;
     out.planned.duration_s = config.scene.episode_duration_s;
-    out.planned.poses = FromLearned(learned);
+    // The demo mode executes the demonstration as recorded (not its round trip through the
+    // learned space's scaling).
+    out.planned.poses =
+        config.mode == RobotMode::kDemo ? scene.demonstration.poses : FromLearned(learned);
 
     report(learn_share + (1 - learn_share) * i / executed.size(),
            "executing scene " + std::to_string(i + 1) + "/" + std::to_string(executed.size()));

@@ -1,1 +1,8 @@
 # sim/tasks/: scenes, execution, metrics, demonstrator; sources join ltldmp_sim.
+target_sources(ltldmp_sim PRIVATE
+  demonstrator.cc
+  episode.cc
+  metrics.cc
+  scene.cc
+  scene_spec.cc
+  trajectory_io.cc)

@@ -7,9 +7,11 @@ add_executable(ltldmp_experiments_test
   let_constant_test.cc
   trace_csv_test.cc
   two_d/two_d_run_test.cc
+  figures/figures_command_test.cc
   figures/figures_config_test.cc
   figures/results_folder_test.cc
   robot/robot_learning_test.cc
+  robot/robot_run_test.cc
 )
 target_link_libraries(ltldmp_experiments_test PRIVATE ltldmp::experiments GTest::gmock
                                                       GTest::gtest_main)
@@ -37,3 +39,26 @@ add_test(NAME experiments.ltldmp_avoid_example_json
     --trace ${PROJECT_SOURCE_DIR}/experiments/examples/avoid_demo.csv --json)
 set_tests_properties(experiments.ltldmp_avoid_example_json PROPERTIES
   PASS_REGULAR_EXPRESSION "^{\"loss\":[-0-9.e+]+,\"exact_loss\":[-0-9.e+]+,\"satisfied\":false}\n$")
+add_subdirectory(robot)
+
+# Smoke runs of every experiment file (CI): one shard of each sweep through the real binary, so
+# a file that no longer loads or whose first runs fail is caught; the full sweeps are for the
+# README and benchmarks. pour_generalized (50 training scenes, 20 executed pours per run) is
+# only expanded (--list), which loads the scene files and validates every run's settings.
+function(ltldmp_smoke_run name file shard)
+  set(out "${CMAKE_CURRENT_BINARY_DIR}/smoke/${name}")
+  add_test(NAME experiments.smoke.${name}
+    COMMAND sh -c "rm -rf \"$1\" && \"$0\" run \"$2\" --out \"$1\" --shard \"$3\" && grep -q ',ok,' \"$1/results.csv\""
+      $<TARGET_FILE:ltldmp> "${out}" "${PROJECT_SOURCE_DIR}/${file}" "${shard}")
+endfunction()
+ltldmp_smoke_run(quick_one_shot experiments/paper/quick_one_shot.yaml 1/12)
+ltldmp_smoke_run(table1_one_shot experiments/paper/table1_one_shot.yaml 1/80)
+ltldmp_smoke_run(table1_one_shot_authors experiments/paper/table1_one_shot_authors.yaml 1/240)
+ltldmp_smoke_run(table2_generalized experiments/paper/table2_generalized.yaml 1/60)
+ltldmp_smoke_run(table3_robot experiments/robot/table3_robot.yaml 1/160)
+ltldmp_smoke_run(quick_pour experiments/robot/quick_pour.yaml 1/3)
+add_test(NAME experiments.smoke.pour_generalized
+  COMMAND ltldmp run ${PROJECT_SOURCE_DIR}/experiments/robot/pour_generalized.yaml --list
+    --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/pour_generalized)
+set_tests_properties(experiments.smoke.pour_generalized PROPERTIES
+  PASS_REGULAR_EXPRESSION "mode=adversarial,seed=2")

@@ -1,0 +1,222 @@
+#include "sim/tasks/episode.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/robot/pose.h"
+
+namespace ltldmp::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+Eigen::Quaterniond QuatOf(const Eigen::Matrix<double, 1, 6>& pose) {
+  return Eigen::Quaterniond(RotationFromRpy(pose[3], pose[4], pose[5]));
+}
+
+// Tool pose in the torso frame from the l_tool site.
+Pose6 ToolPose(const Scene& scene, const mjData& data) {
+  const int site = scene.tool_site();
+  const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(data.site_xpos + 3 * site);
+  const Eigen::Matrix3d r =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data.site_xmat + 9 * site);
+  Pose6 pose;
+  pose.head<3>() = p - scene.layout().world_from_torso;
+  pose.tail<3>() = RpyFromRotation(r);
+  return pose;
+}
+
+}  // namespace
+
+void EpisodeOptions::Validate() const {
+  if (!(std::isfinite(hold_after_s) && hold_after_s >= 0)) {
+    std::ostringstream got;
+    got << hold_after_s;
+    throw std::invalid_argument("EpisodeOptions.hold_after_s: expected >= 0, got " + got.str());
+  }
+}
+
+Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& r) {
+  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(r(2, 1), r(2, 2));
+  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  return Eigen::Vector3d(roll, pitch, yaw);
+}
+
+namespace {
+
+// Metrics of the final state (pour) or of the tool path (reach).
+void Measure(const Scene& scene, const mjData& data, const std::vector<Eigen::Vector3d>& path,
+             EpisodeResult& result) {
+  if (scene.spec().task == Task::kPour) {
+    result.pour = MeasurePour(scene, data);
+    return;
+  }
+  Eigen::MatrixXd positions(static_cast<Eigen::Index>(path.size()), 3);
+  for (size_t i = 0; i < path.size(); ++i) {
+    positions.row(static_cast<Eigen::Index>(i)) = path[i].transpose();
+  }
+  result.reach = MeasureReach(scene.spec().reach, scene.layout(), positions);
+}
+
+// Holds the last pose for `steps` steps; false (with a reason) on a MuJoCo warning.
+bool Hold(const Scene& scene, mjData* d, long steps, int last_sample,
+          std::vector<Eigen::Vector3d>* path, EpisodeResult& result) {
+  const mjModel& m = scene.model();
+  for (long s = 0; s < steps; ++s) {
+    const Clock::time_point step_start = Clock::now();
+    scene.Step(d);
+    result.step_seconds += Seconds(step_start);
+    result.sim_seconds += m.opt.timestep;
+    if (path != nullptr) {
+      mj_kinematics(&m, d);
+      path->push_back(ToolPose(scene, *d).head<3>());
+    }
+    const std::string warnings = DescribeWarnings(*d);
+    if (!warnings.empty()) {
+      result.issues.push_back({last_sample, "MuJoCo warning: " + warnings});
+      result.stop_reason = "MuJoCo warning while holding the last pose: " + warnings;
+      return false;
+    }
+  }
+  return true;
+}
+
+EpisodeResult RunPr2(const Scene& scene, const PoseTrajectory& trajectory,
+                     const EpisodeOptions& options, Clock::time_point start) {
+  EpisodeResult result;
+  MjDataPtr data_ptr = scene.MakeInitialState();
+  result.settle_seconds = Seconds(start);
+  const mjModel& m = scene.model();
+  mjData* d = data_ptr.get();
+  ExecutionOptions execution = options.execution;
+  execution.arm = Arm::kLeft;
+  std::vector<Eigen::Vector3d> path;
+  const double time_before = d->time;
+  const ExecutionResult executed =
+      ExecuteTrajectory(m, *d, trajectory, execution, [&](int, const mjModel&, const mjData& data) {
+        path.push_back(ToolPose(scene, data).head<3>());
+      });
+  result.sim_seconds = d->time - time_before;
+  result.executed = executed.executed.topRows(static_cast<Eigen::Index>(path.size()));
+  for (Eigen::Index i = 0; i < result.executed.rows(); ++i) {
+    result.tracking_error_m.push_back(executed.tracking_error_m(i));
+  }
+  result.max_tracking_error_m = executed.max_tracking_error_m;
+  for (const SimIssue& issue : executed.issues) result.issues.push_back({issue.sample, issue.what});
+  result.completed = executed.completed;
+  if (!executed.completed) {
+    result.stop_reason =
+        executed.issues.empty() ? "the executor stopped" : executed.issues.back().what;
+  } else {
+    const long hold_steps = std::lround(options.hold_after_s / m.opt.timestep);
+    result.completed =
+        Hold(scene, d, hold_steps, static_cast<int>(trajectory.poses.rows() - 1), nullptr, result);
+  }
+  if (path.empty()) path.push_back(ToolPose(scene, *d).head<3>());
+  Measure(scene, *d, path, result);
+  result.wall_seconds = Seconds(start);
+  return result;
+}
+
+}  // namespace
+
+EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
+                         const EpisodeOptions& options) {
+  ValidateTrajectory(trajectory);
+  options.Validate();
+  const Clock::time_point start = Clock::now();
+  if (scene.carrier() == Carrier::kPr2) return RunPr2(scene, trajectory, options, start);
+  EpisodeResult result;
+  MjDataPtr data_ptr = scene.MakeInitialState();
+  result.settle_seconds = Seconds(start);
+  const mjModel& m = scene.model();
+  mjData* d = data_ptr.get();
+
+  const Eigen::MatrixXd& poses = trajectory.poses;
+  const Eigen::Index samples = poses.rows();
+  const double dt_sample = trajectory.duration_s / static_cast<double>(samples - 1);
+  const double timestep = m.opt.timestep;
+  const long move_steps = std::lround(trajectory.duration_s / timestep);
+  const long hold_steps = std::lround(options.hold_after_s / timestep);
+  const int mocap = scene.hand_mocap();
+  const Eigen::Vector3d torso = scene.layout().world_from_torso;
+
+  std::vector<Eigen::Vector3d> path;  // tool position (torso frame) at every step
+  path.reserve(static_cast<size_t>(move_steps + hold_steps + 1));
+  result.executed.resize(samples, 6);
+  Eigen::Index recorded = 0;
+  // The command of the current step: the sample time falls between physics steps, so the
+  // executed pose is compared with what was commanded at the step it is recorded after.
+  Eigen::Vector3d commanded = poses.row(0).head<3>().transpose();
+  auto record_sample = [&](Eigen::Index i) {
+    // Angles near the plan's (as the PR-2 executor records them), not wrapped to (-pi, pi].
+    const Pose6 raw = ToolPose(scene, *d);
+    const XyzRpy pose = XyzRpyNear(PoseFromXyzRpy(raw), poses.row(i).transpose());
+    result.executed.row(i) = pose.transpose();
+    const double error = (pose.head<3>() - commanded).norm();
+    result.tracking_error_m.push_back(error);
+    result.max_tracking_error_m = std::max(result.max_tracking_error_m, error);
+    recorded = i + 1;
+  };
+  record_sample(0);
+  path.push_back(ToolPose(scene, *d).head<3>());
+
+  result.completed = true;
+  for (long s = 1; s <= move_steps; ++s) {
+    // Command for the end of this step: the trajectory at time s * timestep, clamped.
+    const double t = std::min(static_cast<double>(s) * timestep, trajectory.duration_s);
+    const double u = t / dt_sample;
+    const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(u), samples - 2);
+    const double a = std::clamp(u - static_cast<double>(k), 0.0, 1.0);
+    const Eigen::Vector3d p =
+        (1 - a) * poses.row(k).head<3>().transpose() + a * poses.row(k + 1).head<3>().transpose();
+    const Eigen::Quaterniond q = QuatOf(poses.row(k)).slerp(a, QuatOf(poses.row(k + 1)));
+    const Eigen::Vector3d pw = torso + p;
+    commanded = p;
+    for (int c = 0; c < 3; ++c) d->mocap_pos[3 * mocap + c] = pw[c];
+    d->mocap_quat[4 * mocap + 0] = q.w();
+    d->mocap_quat[4 * mocap + 1] = q.x();
+    d->mocap_quat[4 * mocap + 2] = q.y();
+    d->mocap_quat[4 * mocap + 3] = q.z();
+
+    const Clock::time_point step_start = Clock::now();
+    mj_step(&m, d);
+    result.step_seconds += Seconds(step_start);
+    result.sim_seconds += timestep;
+    mj_kinematics(&m, d);  // site positions of the state after the step, for recording
+    path.push_back(ToolPose(scene, *d).head<3>());
+
+    const std::string warnings = DescribeWarnings(*d);
+    if (!warnings.empty()) {
+      const int sample =
+          static_cast<int>(std::min<double>(std::round(u), static_cast<double>(samples - 1)));
+      result.issues.push_back({sample, "MuJoCo warning: " + warnings});
+      result.completed = false;
+      result.stop_reason = "MuJoCo warning at t = " + std::to_string(d->time) + " s: " + warnings;
+      break;
+    }
+    // Record at the sample times.
+    if (recorded < samples && static_cast<double>(s) * timestep >=
+                                  static_cast<double>(recorded) * dt_sample - 0.5 * timestep) {
+      record_sample(recorded);
+    }
+  }
+  result.executed.conservativeResize(recorded, 6);
+  if (result.completed) {
+    result.completed = Hold(scene, d, hold_steps, static_cast<int>(samples - 1), &path, result);
+  }
+  Measure(scene, *d, path, result);
+  result.wall_seconds = Seconds(start);
+  return result;
+}
+
+}  // namespace ltldmp::sim

@@ -1,0 +1,64 @@
+#pragma once
+// One run of a trajectory in a scene: the scene's initial state (balls settled in the cup), the
+// trajectory executed, a hold at the last pose while flying balls land, then the task metrics.
+// A Scene describes; RunEpisode produces an EpisodeResult. Same scene, trajectory and options:
+// bit-identical metrics and executed path (only the wall-clock fields differ).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "sim/robot/execute.h"
+#include "sim/tasks/metrics.h"
+#include "sim/tasks/scene.h"
+
+namespace ltldmp::sim {
+
+struct EpisodeOptions {
+  /// Time the last pose is held after the trajectory ends, before the metrics (s, >= 0).
+  double hold_after_s = 1.0;
+  /// How the PR-2 executes the trajectory (Carrier::kPr2; the arm is always the left one).
+  ExecutionOptions execution;
+  /// Throws std::invalid_argument naming the bad field.
+  void Validate() const;
+};
+
+/// Something that went wrong at a trajectory sample (e.g. a MuJoCo warning).
+struct EpisodeIssue {
+  int sample = 0;
+  std::string what;
+};
+
+struct EpisodeResult {
+  /// False if the run stopped early (stop_reason says why); the metrics then describe the
+  /// state where it stopped.
+  bool completed = false;
+  std::string stop_reason;
+  /// Executed tool poses at the trajectory's samples, torso frame, T x 6 (rows up to the stop).
+  Eigen::MatrixXd executed;
+  /// Distance between commanded and executed tool position per executed sample (m).
+  std::vector<double> tracking_error_m;
+  double max_tracking_error_m = 0;
+  std::vector<EpisodeIssue> issues;
+  double sim_seconds = 0;     // simulated time, incl. the hold
+  double wall_seconds = 0;    // whole run, incl. the initial state
+  double step_seconds = 0;    // wall time inside mj_step (floating hands: all of it; PR-2: the
+                              // hold only, the executor's steps are inside wall_seconds)
+  double settle_seconds = 0;  // wall time of MakeInitialState (balls settling)
+  PourMetrics pour;           // pour scenes
+  ReachMetrics reach;         // reach scenes (from the tool position at every physics step)
+};
+
+/// Runs `trajectory` (torso-frame tool poses, scene_spec.h) in `scene`. With floating hands the
+/// hand follows the trajectory exactly (linear in position, slerp in orientation between
+/// samples); the cup follows it through its weld; reach metrics use the tool at every physics
+/// step. With the PR-2 the left arm runs it through ExecuteTrajectory (IK, position servos);
+/// reach metrics use the tool at the samples. Bad trajectories or options throw
+/// std::invalid_argument; MuJoCo warnings stop the run with a reason (completed = false).
+EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
+                         const EpisodeOptions& options = {});
+
+/// Roll, pitch, yaw of a rotation (inverse of RotationFromRpy; pitch in [-pi/2, pi/2]).
+Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& rotation);
+
+}  // namespace ltldmp::sim

@@ -1,0 +1,244 @@
+#include "sim/tasks/trajectory_io.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <vector>
+
+namespace ltldmp::sim {
+namespace {
+
+constexpr char kHeader[] = "t,x,y,z,roll,pitch,yaw";
+constexpr const char* kColumns[] = {"t", "x", "y", "z", "roll", "pitch", "yaw"};
+
+[[noreturn]] void Fail(const std::string& where, const std::string& what,
+                       const std::string& expected, const std::string& got) {
+  throw TrajectoryFormatError(where + ": " + what + ": expected " + expected + ", got " + got);
+}
+
+std::string Quoted(const std::string& text) {
+  std::string shown = text.size() > 40 ? text.substr(0, 40) + "..." : text;
+  return "'" + shown + "'";
+}
+
+std::string Where(const std::string& name, int line) { return name + ":" + std::to_string(line); }
+
+// strtod on the whole field; rejects empty text, trailing characters, NaN and infinities.
+double ParseNumber(const std::string& field, const std::string& where, const std::string& column) {
+  std::string trimmed = field;
+  while (!trimmed.empty() &&
+         (trimmed.back() == ' ' || trimmed.back() == '\t' || trimmed.back() == '\r')) {
+    trimmed.pop_back();
+  }
+  size_t start = trimmed.find_first_not_of(" \t");
+  trimmed = start == std::string::npos ? "" : trimmed.substr(start);
+  const std::string what = "column '" + column + "'";
+  if (trimmed.empty()) Fail(where, what, "a number", "an empty field");
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(trimmed.c_str(), &end);
+  if (end != trimmed.c_str() + trimmed.size()) Fail(where, what, "a number", Quoted(trimmed));
+  if (!std::isfinite(v) || errno == ERANGE) Fail(where, what, "a finite number", Quoted(trimmed));
+  return v;
+}
+
+void CheckShape(const PoseTrajectory& trajectory) {
+  const Eigen::MatrixXd& p = trajectory.poses;
+  if (p.cols() != 6 || p.rows() < 2) {
+    throw std::invalid_argument("trajectory poses: expected T x 6 with T >= 2, got " +
+                                std::to_string(p.rows()) + " x " + std::to_string(p.cols()));
+  }
+  if (!p.allFinite())
+    throw std::invalid_argument("trajectory poses: expected finite values, got NaN or inf");
+  if (!(std::isfinite(trajectory.duration_s) && trajectory.duration_s > 0)) {
+    std::ostringstream got;
+    got << trajectory.duration_s;
+    throw std::invalid_argument("trajectory duration_s: expected > 0, got " + got.str());
+  }
+}
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw TrajectoryFormatError(path.string() + ": cannot open for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw TrajectoryFormatError(path.string() + ": cannot open for writing");
+  out << text;
+  if (!out) throw TrajectoryFormatError(path.string() + ": write failed");
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+// Whitespace-separated numbers of one line of the authors' format.
+std::vector<double> WhitespaceRow(const std::string& line, const std::string& where) {
+  std::istringstream in(line);
+  std::vector<double> row;
+  std::string token;
+  while (in >> token) {
+    row.push_back(ParseNumber(token, where, "field " + std::to_string(row.size() + 1)));
+  }
+  return row;
+}
+
+std::string FormatRow(const Eigen::VectorXd& row, char separator) {
+  std::ostringstream out;
+  out << std::setprecision(17);
+  for (int j = 0; j < row.size(); ++j) {
+    if (j > 0) out << separator;
+    out << row[j];
+  }
+  return out.str();
+}
+
+}  // namespace
+
+std::string FormatTrajectoryCsv(const PoseTrajectory& trajectory) {
+  CheckShape(trajectory);
+  const Eigen::Index rows = trajectory.poses.rows();
+  std::string text = std::string(kHeader) + "\n";
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    Eigen::VectorXd row(7);
+    row[0] = trajectory.duration_s * static_cast<double>(i) / static_cast<double>(rows - 1);
+    row.tail<6>() = trajectory.poses.row(i).transpose();
+    text += FormatRow(row, ',') + "\n";
+  }
+  return text;
+}
+
+PoseTrajectory ParseTrajectoryCsv(const std::string& text, const std::string& name) {
+  const std::vector<std::string> lines = Lines(text);
+  if (lines.empty() || lines[0] != kHeader) {
+    Fail(Where(name, 1), "header", std::string("'") + kHeader + "'",
+         lines.empty() ? "an empty file" : Quoted(lines[0]));
+  }
+  std::vector<double> times;
+  std::vector<Eigen::Matrix<double, 6, 1>> poses;
+  for (size_t k = 1; k < lines.size(); ++k) {
+    const std::string& line = lines[k];
+    const int line_number = static_cast<int>(k) + 1;
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines
+    std::vector<std::string> fields;
+    std::string field;
+    std::istringstream in(line);
+    while (std::getline(in, field, ',')) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    if (fields.size() != 7) {
+      Fail(Where(name, line_number), "row", "7 comma-separated fields (t,x,y,z,roll,pitch,yaw)",
+           std::to_string(fields.size()) + " fields");
+    }
+    double values[7];
+    for (int j = 0; j < 7; ++j)
+      values[j] = ParseNumber(fields[j], Where(name, line_number), kColumns[j]);
+    if (times.empty() && values[0] != 0) {
+      Fail(Where(name, line_number), "column 't'", "0 in the first row",
+           FormatRow(Eigen::VectorXd::Constant(1, values[0]), ','));
+    }
+    if (!times.empty() && !(values[0] > times.back())) {
+      std::ostringstream got;
+      got << values[0] << " after " << times.back();
+      Fail(Where(name, line_number), "column 't'", "strictly increasing times", got.str());
+    }
+    times.push_back(values[0]);
+    Eigen::Matrix<double, 6, 1> pose;
+    for (int j = 0; j < 6; ++j) pose[j] = values[j + 1];
+    poses.push_back(pose);
+  }
+  if (poses.size() < 2) {
+    Fail(name, "rows", "at least 2 samples", std::to_string(poses.size()));
+  }
+  const double duration = times.back();
+  const size_t n = times.size();
+  for (size_t i = 0; i < n; ++i) {
+    const double expected = duration * static_cast<double>(i) / static_cast<double>(n - 1);
+    if (std::abs(times[i] - expected) > 1e-6) {
+      std::ostringstream got;
+      got << std::setprecision(10) << times[i] << " for sample " << i << " (expected " << expected
+          << ")";
+      Fail(name, "column 't'", "evenly spaced samples within 1e-6 s", got.str());
+    }
+  }
+  PoseTrajectory trajectory;
+  trajectory.duration_s = duration;
+  trajectory.poses.resize(static_cast<Eigen::Index>(n), 6);
+  for (size_t i = 0; i < n; ++i)
+    trajectory.poses.row(static_cast<Eigen::Index>(i)) = poses[i].transpose();
+  return trajectory;
+}
+
+void WriteTrajectoryCsv(const PoseTrajectory& trajectory, const std::filesystem::path& path) {
+  WriteFile(path, FormatTrajectoryCsv(trajectory));
+}
+
+PoseTrajectory ReadTrajectoryCsv(const std::filesystem::path& path) {
+  return ParseTrajectoryCsv(ReadFile(path), path.string());
+}
+
+void WriteAuthorsDemo(const PoseTrajectory& trajectory, const std::filesystem::path& directory,
+                      int index) {
+  CheckShape(trajectory);
+  std::filesystem::create_directories(directory);
+  const std::string suffix = std::to_string(index) + ".txt";
+  WriteFile(directory / ("start-state-" + suffix),
+            FormatRow(trajectory.poses.row(0).transpose(), ' ') + "\n");
+  std::string rollout;
+  for (Eigen::Index i = 0; i < trajectory.poses.rows(); ++i) {
+    rollout += FormatRow(trajectory.poses.row(i).transpose(), ' ') + "\n";
+  }
+  WriteFile(directory / ("rollout-" + suffix), rollout);
+}
+
+PoseTrajectory ReadAuthorsDemo(const std::filesystem::path& directory, int index,
+                               double duration_s) {
+  const std::string suffix = std::to_string(index) + ".txt";
+  const std::filesystem::path rollout_path = directory / ("rollout-" + suffix);
+  const std::filesystem::path start_path = directory / ("start-state-" + suffix);
+  std::vector<Eigen::Matrix<double, 6, 1>> rows;
+  const std::vector<std::string> lines = Lines(ReadFile(rollout_path));
+  for (size_t k = 0; k < lines.size(); ++k) {
+    const std::string where = Where(rollout_path.string(), static_cast<int>(k) + 1);
+    const std::vector<double> row = WhitespaceRow(lines[k], where);
+    if (row.empty()) continue;
+    if (row.size() != 6) Fail(where, "row", "6 numbers", std::to_string(row.size()) + " numbers");
+    rows.push_back(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(row.data()));
+  }
+  if (rows.size() < 2)
+    Fail(rollout_path.string(), "rows", "at least 2 samples", std::to_string(rows.size()));
+  const std::vector<std::string> start_lines = Lines(ReadFile(start_path));
+  const std::string start_where = Where(start_path.string(), 1);
+  const std::vector<double> start =
+      WhitespaceRow(start_lines.empty() ? "" : start_lines[0], start_where);
+  if (start.size() != 6)
+    Fail(start_where, "start state", "6 numbers", std::to_string(start.size()) + " numbers");
+  for (int j = 0; j < 6; ++j) {
+    if (std::abs(start[static_cast<size_t>(j)] - rows[0][j]) > 1e-9) {
+      Fail(start_where, "field " + std::to_string(j + 1),
+           "the first row of " + rollout_path.filename().string(),
+           FormatRow(Eigen::VectorXd::Constant(1, start[static_cast<size_t>(j)]), ' '));
+    }
+  }
+  PoseTrajectory trajectory;
+  trajectory.duration_s = duration_s;
+  trajectory.poses.resize(static_cast<Eigen::Index>(rows.size()), 6);
+  for (size_t i = 0; i < rows.size(); ++i)
+    trajectory.poses.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+  return trajectory;
+}
+
+}  // namespace ltldmp::sim

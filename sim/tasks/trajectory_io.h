@@ -1,0 +1,47 @@
+#pragma once
+// Reading and writing 6-D tool trajectories: our CSV (header `t,x,y,z,roll,pitch,yaw`, one row
+// per sample, t in seconds from 0) and the authors' demo folder format (`start-state-<i>.txt`:
+// the first pose, one line of 6 numbers; `rollout-<i>.txt`: T lines of 6 numbers; whitespace
+// separated). Readers check everything a hand-edited file can get wrong and name file:line and
+// the field in the message.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "sim/robot/execute.h"
+
+namespace ltldmp::sim {
+
+/// Bad trajectory text: "<file>:<line>: <what>: expected <expected>, got <got>".
+class TrajectoryFormatError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// CSV text of a trajectory; t of row i is duration_s * i / (T - 1). Numbers are written with
+/// 17 significant digits, so reading the text back gives the same doubles.
+/// Throws std::invalid_argument if poses is not T x 6 with T >= 2 or holds non-finite values.
+std::string FormatTrajectoryCsv(const PoseTrajectory& trajectory);
+
+/// Parses CSV text; `name` is the file name used in messages. Requires the exact header, 7
+/// finite numbers per row, at least 2 rows, t starting at 0 and strictly increasing, evenly
+/// spaced within 1e-6 s. duration_s is the last t. Throws TrajectoryFormatError.
+PoseTrajectory ParseTrajectoryCsv(const std::string& text, const std::string& name);
+
+/// File versions of the two above; throw TrajectoryFormatError also when the file cannot be
+/// opened or written ("<path>: cannot open ...").
+void WriteTrajectoryCsv(const PoseTrajectory& trajectory, const std::filesystem::path& path);
+PoseTrajectory ReadTrajectoryCsv(const std::filesystem::path& path);
+
+/// Writes `start-state-<index>.txt` and `rollout-<index>.txt` into `directory` (created if
+/// missing). The format has no time column; the reader takes duration_s from its caller.
+void WriteAuthorsDemo(const PoseTrajectory& trajectory, const std::filesystem::path& directory,
+                      int index);
+
+/// Reads `rollout-<index>.txt` from `directory` (T x 6) and checks that `start-state-<index>.txt`
+/// equals its first row within 1e-9. Throws TrajectoryFormatError with file:line.
+PoseTrajectory ReadAuthorsDemo(const std::filesystem::path& directory, int index,
+                               double duration_s);
+
+}  // namespace ltldmp::sim

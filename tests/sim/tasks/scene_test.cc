@@ -1,0 +1,121 @@
+#include "sim/tasks/scene.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sim/tasks/metrics.h"
+
+namespace ltldmp::sim {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(SceneFiles, EveryMjcfFileInScenesLoads) {
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(LTLDMP_SCENES_DIR)) {
+    if (entry.path().extension() != ".xml") continue;
+    SCOPED_TRACE(entry.path().string());
+    MjModelPtr model = LoadMjcfFile(entry.path().string());
+    MjDataPtr data = MakeData(*model);
+    for (int i = 0; i < 10; ++i) mj_step(model.get(), data.get());
+    EXPECT_EQ(DescribeWarnings(*data), "");
+    EXPECT_GE(mj_name2id(model.get(), mjOBJ_CAMERA, "overview"), 0);
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 2);  // pour.xml and reach.xml
+}
+
+TEST(Scene, PourSceneKnowsCupBallsAndContainer) {
+  SceneSpec spec;
+  spec.pour.ball_count = 20;
+  const Scene scene(spec, SampleLayout(spec, 1));
+  EXPECT_EQ(scene.ball_bodies().size(), 20u);
+  EXPECT_GE(scene.cup_body(), 0);
+  EXPECT_GE(scene.container_body(), 0);
+  EXPECT_GE(scene.hand_mocap(), 0);
+  EXPECT_EQ(scene.red_cube_body(), -1);
+  // Cup: bottom + 16 walls; container: bottom + 4 walls.
+  int cup_geoms = 0;
+  for (int g = 0; g < scene.model().ngeom; ++g) {
+    if (scene.model().geom_bodyid[g] == scene.cup_body()) ++cup_geoms;
+  }
+  EXPECT_EQ(cup_geoms, 17);
+  EXPECT_EQ(scene.model().opt.solver, mjSOL_CG);
+  EXPECT_EQ(scene.model().opt.timestep, spec.timestep_s);
+}
+
+TEST(Scene, ReachSceneKnowsItsObjects) {
+  SceneSpec spec;
+  spec.task = Task::kReach;
+  const SceneLayout layout = SampleLayout(spec, 5);
+  const Scene scene(spec, layout);
+  EXPECT_TRUE(scene.ball_bodies().empty());
+  ASSERT_GE(scene.red_cube_body(), 0);
+  MjDataPtr data = scene.MakeInitialState();
+  const Eigen::Vector3d red =
+      Eigen::Map<const Eigen::Vector3d>(data->xpos + 3 * scene.red_cube_body());
+  EXPECT_NEAR((red - layout.world_from_torso - layout.red_cube).norm(), 0, 1e-9);
+  const Eigen::Vector3d tool =
+      Eigen::Map<const Eigen::Vector3d>(data->site_xpos + 3 * scene.tool_site());
+  EXPECT_NEAR((tool - layout.world_from_torso - layout.left_start.head<3>()).norm(), 0, 1e-9);
+}
+
+TEST(Scene, BallsSettleInTheStillCupAndStayThere) {
+  const SceneSpec spec;  // 100 balls
+  const Scene scene(spec, SampleLayout(spec, 7));
+  MjDataPtr data = scene.MakeInitialState();
+  EXPECT_EQ(DescribeWarnings(*data), "");
+  PourMetrics m = MeasurePour(scene, *data);
+  EXPECT_EQ(m.balls_in_cup, 100);
+  // Two more seconds held still: nothing leaves, nothing sinks through the bottom, no warning.
+  for (int s = 0; s < 1000; ++s) mj_step(&scene.model(), data.get());
+  EXPECT_EQ(DescribeWarnings(*data), "");
+  m = MeasurePour(scene, *data);
+  EXPECT_EQ(m.balls_in_cup, 100);
+  EXPECT_EQ(m.balls_spilled, 0);
+  Eigen::Vector3d cup;
+  Eigen::Matrix3d rotation;
+  scene.CupFrame(*data, cup, rotation);
+  for (int body : scene.ball_bodies()) {
+    const Eigen::Vector3d local =
+        rotation.transpose() * (Eigen::Map<const Eigen::Vector3d>(data->xpos + 3 * body) - cup);
+    EXPECT_GT(local.z(), spec.pour.ball_radius_m * 0.8) << "ball sank into the bottom";
+    EXPECT_LT(std::hypot(local.x(), local.y()),
+              spec.pour.cup_inner_radius_m - 0.8 * spec.pour.ball_radius_m)
+        << "ball sank into a wall";
+  }
+}
+
+TEST(Scene, SizesAreTightAndTheSecondSizeElementKeepsThem) {
+  const SceneSpec spec;
+  for (Carrier carrier : {Carrier::kFloatingHands, Carrier::kPr2}) {
+    const Scene scene(spec, SampleLayout(spec, 1), carrier);
+    EXPECT_EQ(scene.model().nconmax, 500);
+    EXPECT_EQ(scene.model().njmax, 1600);
+    EXPECT_EQ(scene.model().nstack, 100 * 1600 + 20000);
+  }
+}
+
+TEST(Scene, InitialStateIsDeterministic) {
+  SceneSpec spec;
+  spec.pour.ball_count = 40;
+  const Scene scene(spec, SampleLayout(spec, 3));
+  MjDataPtr a = scene.MakeInitialState();
+  MjDataPtr b = scene.MakeInitialState();
+  for (int i = 0; i < scene.model().nq; ++i) ASSERT_EQ(a->qpos[i], b->qpos[i]) << i;
+}
+
+TEST(Scene, BadSpecIsRejectedBeforeBuilding) {
+  SceneSpec spec;
+  spec.pour.cup_wall_count = 3;
+  EXPECT_THAT([&] { Scene scene(spec, SceneLayout()); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("SceneSpec.pour.cup_wall_count: expected >= 6, got 3")));
+}
+
+}  // namespace
+}  // namespace ltldmp::sim

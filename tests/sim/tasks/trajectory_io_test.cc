@@ -1,0 +1,125 @@
+#include "sim/tasks/trajectory_io.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace ltldmp::sim {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+PoseTrajectory Sample() {
+  PoseTrajectory t;
+  t.duration_s = 0.1;
+  t.poses.resize(3, 6);
+  t.poses << 0.1, 0.2, 0.3, 0.0, 0.0, -1.5707963267948966,  //
+      0.11, 0.21, 0.31, 0.1, 1e-17, -1.5,                   //
+      0.12, 0.22, 0.32, 2.356194490192345, -0.01, -1.4;
+  return t;
+}
+
+std::filesystem::path ScratchDir(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("ltldmp_trajectory_io_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(TrajectoryCsv, RoundTripIsBitExact) {
+  const PoseTrajectory t = Sample();
+  const std::string text = FormatTrajectoryCsv(t);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "t,x,y,z,roll,pitch,yaw");
+  const PoseTrajectory back = ParseTrajectoryCsv(text, "demo.csv");
+  EXPECT_EQ(back.duration_s, t.duration_s);
+  EXPECT_EQ(back.poses, t.poses);
+
+  const std::filesystem::path path = ScratchDir("csv") / "demo.csv";
+  WriteTrajectoryCsv(t, path);
+  EXPECT_EQ(ReadTrajectoryCsv(path).poses, t.poses);
+}
+
+TEST(TrajectoryCsv, NonNumericFieldNamesFileLineAndColumn) {
+  const std::string text = "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n0.05,0,abc,0,0,0,0\n";
+  EXPECT_THAT(
+      [&] { ParseTrajectoryCsv(text, "demo.csv"); },
+      ThrowsMessage<TrajectoryFormatError>("demo.csv:3: column 'y': expected a number, got 'abc'"));
+}
+
+TEST(TrajectoryCsv, NanIsRejectedWithItsPlace) {
+  const std::string text = "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n0.05,0,0,0,nan,0,0\n";
+  EXPECT_THAT([&] { ParseTrajectoryCsv(text, "demo.csv"); },
+              ThrowsMessage<TrajectoryFormatError>(
+                  "demo.csv:3: column 'roll': expected a finite number, got 'nan'"));
+}
+
+TEST(TrajectoryCsv, WrongColumnCountIsRejected) {
+  const std::string text = "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0\n";
+  EXPECT_THAT([&] { ParseTrajectoryCsv(text, "demo.csv"); },
+              ThrowsMessage<TrajectoryFormatError>(HasSubstr(
+                  "demo.csv:2: row: expected 7 comma-separated fields (t,x,y,z,roll,pitch,yaw), "
+                  "got 6 fields")));
+}
+
+TEST(TrajectoryCsv, WrongHeaderAndBadTimesAreRejected) {
+  EXPECT_THAT([] { ParseTrajectoryCsv("x,y\n", "a.csv"); },
+              ThrowsMessage<TrajectoryFormatError>(
+                  "a.csv:1: header: expected 't,x,y,z,roll,pitch,yaw', got 'x,y'"));
+  EXPECT_THAT(
+      [] { ParseTrajectoryCsv("t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n0,1,0,0,0,0,0\n", "a.csv"); },
+      ThrowsMessage<TrajectoryFormatError>(
+          HasSubstr("a.csv:3: column 't': expected strictly increasing times, got 0 after 0")));
+  EXPECT_THAT(
+      [] { ParseTrajectoryCsv("t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n", "a.csv"); },
+      ThrowsMessage<TrajectoryFormatError>("a.csv: rows: expected at least 2 samples, got 1"));
+  EXPECT_THAT(
+      [] {
+        ParseTrajectoryCsv(
+            "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.3,0,0,0,0,0,0\n", "a.csv");
+      },
+      ThrowsMessage<TrajectoryFormatError>(HasSubstr("evenly spaced samples")));
+}
+
+TEST(TrajectoryCsv, MissingFileNamesThePath) {
+  EXPECT_THAT([] { ReadTrajectoryCsv("/nonexistent/demo.csv"); },
+              ThrowsMessage<TrajectoryFormatError>(HasSubstr("/nonexistent/demo.csv")));
+}
+
+TEST(TrajectoryCsv, WritingNonFiniteValuesIsRefused) {
+  PoseTrajectory t = Sample();
+  t.poses(1, 2) = std::nan("");
+  EXPECT_THAT([&] { FormatTrajectoryCsv(t); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("finite")));
+}
+
+TEST(AuthorsDemo, RoundTripWritesStartStateAndRollout) {
+  const std::filesystem::path dir = ScratchDir("authors");
+  const PoseTrajectory t = Sample();
+  WriteAuthorsDemo(t, dir, 3);
+  ASSERT_TRUE(std::filesystem::exists(dir / "start-state-3.txt"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "rollout-3.txt"));
+  const PoseTrajectory back = ReadAuthorsDemo(dir, 3, t.duration_s);
+  EXPECT_EQ(back.poses, t.poses);
+  EXPECT_EQ(back.duration_s, t.duration_s);
+}
+
+TEST(AuthorsDemo, StartStateThatDisagreesWithTheRolloutIsReported) {
+  const std::filesystem::path dir = ScratchDir("authors_bad");
+  WriteAuthorsDemo(Sample(), dir, 0);
+  std::ofstream(dir / "start-state-0.txt") << "9 0.2 0.3 0 0 -1.5707963267948966\n";
+  EXPECT_THAT([&] { ReadAuthorsDemo(dir, 0, 0.1); },
+              ThrowsMessage<TrajectoryFormatError>(HasSubstr(
+                  "start-state-0.txt:1: field 1: expected the first row of rollout-0.txt, got 9")));
+  std::ofstream(dir / "rollout-0.txt") << "1 2 3 4 5 6\n1 2 x 4 5 6\n";
+  EXPECT_THAT([&] { ReadAuthorsDemo(dir, 0, 0.1); },
+              ThrowsMessage<TrajectoryFormatError>(
+                  HasSubstr("rollout-0.txt:2: column 'field 3': expected a number, got 'x'")));
+}
+
+}  // namespace
+}  // namespace ltldmp::sim
