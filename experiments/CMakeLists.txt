@@ -11,6 +11,7 @@ add_library(ltldmp_experiments
   learning_settings.cc
   let_constant.cc
   parse_text.cc
+  sim_command.cc
   trace_csv.cc
   two_d/two_d_kind.cc
   two_d/two_d_run.cc

@@ -8,6 +8,7 @@
 #include "experiments/robot/robot_kind.h"
 #include "experiments/runner/demo_kind.h"
 #include "experiments/runner/run_command.h"
+#include "experiments/sim_command.h"
 #include "experiments/two_d/two_d_kind.h"
 
 namespace ltldmp::experiments {
@@ -48,6 +49,7 @@ std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
   app->footer("Run 'ltldmp SUBCOMMAND --help' for the options of a subcommand.");
   // One registration call per subcommand.
   AddCheckCommand(*app, runner);
+  AddSimCommands(*app, runner);
   runner::AddRunCommand(*app, runner, &ExperimentKinds());
   figures::AddFiguresCommand(*app, runner, &ExperimentKinds());
   return app;

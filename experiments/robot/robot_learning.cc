@@ -76,9 +76,19 @@ Eigen::VectorXd RobotInputs(RobotTask task, const Eigen::MatrixXd& demonstration
 
 std::string DefaultSpec(RobotTask task) {
   if (task == RobotTask::kPour) {
-    // Roll 0.1 pi = 18 degrees: a full cup starts to lose balls near 30 degrees. Over the
-    // container = within 6 cm horizontally of its centre.
-    return "G(norm(p[0:2] - container[0:2]) > 0.06 -> p[3] <= 0.1)";
+    // "Don't tip the cup until you are over the container": unless the tool is within 6 cm of
+    // the container's centre horizontally and 15 cm above its bottom (the cup hangs 5 cm below
+    // the tool; the rim is 10 cm high), the roll stays under 0.1 pi = 18 degrees (a full cup
+    // starts to lose balls near 30). The paper's formula has the same shape (far or below ->
+    // upright). Three conjuncts make the motion one the arm can follow, found by executing it
+    // (DESIGN.md leaves this open): near the container stay above its rim (a refined motion
+    // otherwise passed under it and the arm hit the container), at most 2 cm per sample
+    // (0.4 m/s) and a roll rate of at most 0.03 pi per sample (108 degrees/s); without them the
+    // refined pours tracked 6-11 cm off and spilled 19-83 of 100 balls.
+    return "G((norm(p[0:2] - container[0:2]) > 0.06 | p[2] < container[2] + 0.15) -> "
+           "p[3] <= 0.1) & "
+           "G(norm(p[0:2] - container[0:2]) < 0.2 -> p[2] >= container[2] + 0.12) & "
+           "G(norm(d(p[0:3])) <= 0.02) & G(abs(d(p[3])) <= 0.03)";
   }
   // Clearance 0.15 m from the bowl's centre; the green cube visited within 1 cm.
   return "G(norm(p[0:3] - bowl) >= 0.15) & F(norm(p[0:3] - green) <= 0.01)";

@@ -45,8 +45,8 @@ Eigen::VectorXd RobotInputs(RobotTask task, const Eigen::MatrixXd& demonstration
                             const std::vector<std::pair<std::string, Eigen::Vector3d>>& objects);
 
 /// The default specification of a task, in the learned space (p[0:3] metres, p[3:6] angle/pi):
-/// pour "don't tip the cup until it is over the container": while the tool is more than
-/// `close_m` from the container horizontally, the roll stays at most `tip` (in units of pi);
+/// pour "don't tip the cup until it is over the container" (plus staying above the rim near the
+/// container and speed / roll-rate limits the arm can follow; the .cc says why);
 /// reach "always keep clear of the bowl and eventually visit the green cube".
 std::string DefaultSpec(RobotTask task);
 

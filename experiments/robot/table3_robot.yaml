@@ -3,8 +3,10 @@
 # that one demonstration, executed on the simulated PR-2 (IK + MuJoCo). Modes: demo (the
 # demonstration itself), unconstrained, constrained, refined (constrained, then Ceres).
 #   ltldmp run experiments/robot/table3_robot.yaml --jobs 2
-# Specs (experiments/robot/robot_learning.h, learned space: metres, angles / pi):
-#   pour  G(norm(p[0:2] - container[0:2]) > 0.06 -> p[3] <= 0.1)
+# Specs (experiments/robot/robot_learning.cc DefaultSpec; learned space: metres, angles / pi):
+#   pour  G((norm(p[0:2] - container[0:2]) > 0.06 | p[2] < container[2] + 0.15) -> p[3] <= 0.1)
+#         & G(norm(p[0:2] - container[0:2]) < 0.2 -> p[2] >= container[2] + 0.12)
+#         & G(norm(d(p[0:3])) <= 0.02) & G(abs(d(p[3])) <= 0.03)
 #   reach G(norm(p[0:3] - bowl) >= 0.15) & F(norm(p[0:3] - green) <= 0.01)
 name: table3_robot
 description: Paper Table III on the simulated PR-2, 2 tasks x 4 modes x 20 seeds.

@@ -175,7 +175,7 @@ Scene::Scene(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier)
   // njmax squared (~1 GB at 4600) although the solver used at most 15k doubles, so the stack
   // is set to 100 doubles per row. Running out is a warning that stops an episode.
   const int nconmax = pour ? 4 * p.ball_count + 100 : 100;
-  const int njmax = pour ? 14 * p.ball_count + 200 : 400;
+  const int njmax = pour ? 24 * p.ball_count + 400 : 400;
   const std::string stack = "<size nstack=\"" + std::to_string(100 * njmax + 20000) + "\"/>\n";
 
   std::string head, bodies, tail;

@@ -3,3 +3,7 @@
 add_executable(ltl_benchmark ltl_benchmark.cc)
 target_link_libraries(ltl_benchmark PRIVATE ltldmp::learn benchmark::benchmark)
 ltldmp_target_defaults(ltl_benchmark)
+
+add_executable(sim_benchmark sim_benchmark.cc)
+target_link_libraries(sim_benchmark PRIVATE ltldmp::sim benchmark::benchmark)
+ltldmp_target_defaults(sim_benchmark)

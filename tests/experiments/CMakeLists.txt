@@ -5,6 +5,7 @@ add_executable(ltldmp_experiments_test
   cli_test.cc
   examples_test.cc
   let_constant_test.cc
+  sim_command_test.cc
   trace_csv_test.cc
   two_d/two_d_run_test.cc
   figures/figures_command_test.cc

@@ -33,7 +33,7 @@ TEST(RunCommandLine, NoSubcommandIsAUsageError) {
   EXPECT_EQ(result.exit_code, kExitUsageError);
   EXPECT_EQ(result.out, "");
   EXPECT_EQ(result.err,
-            "error: expected a subcommand (check, run), got none\nRun 'ltldmp --help' for the usage.\n");
+            "error: expected a subcommand (check, sim, demo, run, figures), got none\nRun 'ltldmp --help' for the usage.\n");
 }
 
 TEST(RunCommandLine, UnknownSubcommandIsAUsageError) {

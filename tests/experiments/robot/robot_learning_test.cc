@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "learn/ltl/compile.h"
@@ -14,13 +15,14 @@ namespace {
 using ::testing::HasSubstr;
 
 Eigen::MatrixXd StraightPour(int samples, double tip_start) {
-  // Moves from (0.5, 0.4, 0.0) to (0.5, -0.3, 0.1); roll 0 until `tip_start` of the way, then
-  // up to 0.75 pi.
+  // Moves 20 cm above the container's bottom from (0.5, 0.4) to above the container at
+  // (0.5, -0.3) during the first 60% of the time, then holds; the roll goes from 0 to 0.75 pi
+  // over the last 40% of the time, starting at `tip_start`.
   Eigen::MatrixXd poses(samples, 6);
   for (int t = 0; t < samples; ++t) {
     const double u = static_cast<double>(t) / (samples - 1);
-    poses.row(t) << 0.5, 0.4 - 0.7 * u, 0.1 * u,
-        u < tip_start ? 0.0 : 0.75 * M_PI * (u - tip_start) / (1 - tip_start), 0, -M_PI / 2;
+    const double tip = std::clamp((u - tip_start) / 0.4, 0.0, 1.0);
+    poses.row(t) << 0.5, 0.4 - 0.7 * std::min(u / 0.6, 1.0), 0.2, 0.75 * M_PI * tip, 0, -M_PI / 2;
   }
   return poses;
 }
@@ -66,7 +68,7 @@ TEST(DefaultSpec, PourIsViolatedByEarlyTippingAndMetByLateTipping) {
       DefaultSpec(RobotTask::kPour), RobotLayout(RobotTask::kPour).MakeSignature());
   learn::ltl::Evaluator evaluator(formula);
   for (const auto& [tip_start, satisfied] :
-       std::vector<std::pair<double, bool>>{{0.2, false}, {0.95, true}}) {
+       std::vector<std::pair<double, bool>>{{0.2, false}, {0.6, true}}) {
     SCOPED_TRACE(tip_start);
     const Eigen::MatrixXd demo = ToLearned(StraightPour(100, tip_start));
     const Eigen::VectorXd inputs =

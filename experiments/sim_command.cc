@@ -1,0 +1,343 @@
+#include "experiments/sim_command.h"
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <utility>
+
+#include "experiments/robot/scene_config.h"
+#include "sim/tasks/trajectory_io.h"
+
+namespace ltldmp::experiments {
+namespace {
+
+// Issues listed in the text output; the JSON lists all of them.
+constexpr size_t kMaxTextIssues = 10;
+
+int Fail(std::ostream& err, const std::string& message, int code) {
+  err << "error: " << message << "\n";
+  return code;
+}
+
+std::string Json17(double value) {
+  if (!std::isfinite(value)) return "null";  // JSON has no NaN or Infinity
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
+  return buffer;
+}
+
+// Four significant digits: enough to read, metrics differ in the first two.
+std::string Readable(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.4g", value);
+  return buffer;
+}
+
+std::string JsonString(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"':
+        quoted += "\\\"";
+        break;
+      case '\\':
+        quoted += "\\\\";
+        break;
+      case '\n':
+        quoted += "\\n";
+        break;
+      case '\t':
+        quoted += "\\t";
+        break;
+      case '\r':
+        quoted += "\\r";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buffer[8];
+          std::snprintf(buffer, sizeof(buffer), "\\u%04x", static_cast<unsigned>(c));
+          quoted += buffer;
+        } else {
+          quoted += c;
+        }
+    }
+  }
+  return quoted + "\"";
+}
+
+const char* Bool(bool value) { return value ? "true" : "false"; }
+
+const char* CarrierName(sim::Carrier carrier) {
+  return carrier == sim::Carrier::kPr2 ? "pr2" : "floating_hands";
+}
+
+const char* StyleName(sim::PourStyle style) {
+  return style == sim::PourStyle::kTipEarly ? "tip_early" : "careful";
+}
+
+double StartOffset(const sim::SceneLayout& layout, const sim::PoseTrajectory& trajectory) {
+  return (trajectory.poses.row(0).head<3>().transpose() - layout.left_start.head<3>()).norm();
+}
+
+double RealtimeFactor(const sim::EpisodeResult& result) {
+  return result.wall_seconds > 0 ? result.sim_seconds / result.wall_seconds : 0.0;
+}
+
+void PrintText(const SimArgs& args, const sim::SceneSpec& spec, const sim::SceneLayout& layout,
+               const sim::PoseTrajectory& trajectory, const sim::EpisodeResult& result,
+               std::ostream& out) {
+  out << "task        " << sim::TaskName(spec.task) << " (" << args.scene_path << "), seed "
+      << args.seed << ", carrier " << CarrierName(args.carrier) << "\n"
+      << "trajectory  " << args.trajectory_path << ": " << trajectory.poses.rows()
+      << " samples over " << Readable(trajectory.duration_s) << " s, starts "
+      << Readable(StartOffset(layout, trajectory)) << " m from the scene's start\n";
+  if (spec.task == sim::Task::kPour) {
+    const sim::PourMetrics& pour = result.pour;
+    out << "balls       " << pour.balls_total << ": " << pour.balls_in_container
+        << " in the container, " << pour.balls_spilled << " spilled, " << pour.balls_in_cup
+        << " in the cup\n";
+  } else {
+    const sim::ReachMetrics& reach = result.reach;
+    out << "target      final distance " << Readable(reach.final_target_distance_m)
+        << " m to the red cube: " << (reach.reached_target ? "reached" : "not reached") << "\n"
+        << "bowl        min distance " << Readable(reach.min_bowl_distance_m)
+        << " m to its centre, clearance " << Readable(reach.bowl_clearance_m) << " m\n"
+        << "green       closest approach " << Readable(reach.min_green_distance_m)
+        << " m: " << (reach.visited_green ? "visited" : "not visited") << "\n";
+  }
+  out << "tracking    max error " << Readable(result.max_tracking_error_m) << " m\n"
+      << "run         "
+      << (result.completed ? std::string("completed") : "stopped: " + result.stop_reason) << "\n"
+      << "issues      " << (result.issues.empty() ? "none" : std::to_string(result.issues.size()))
+      << "\n";
+  for (size_t i = 0; i < result.issues.size() && i < kMaxTextIssues; ++i) {
+    out << "  sample " << result.issues[i].sample << ": " << result.issues[i].what << "\n";
+  }
+  if (result.issues.size() > kMaxTextIssues) {
+    out << "  ... and " << result.issues.size() - kMaxTextIssues << " more (see --json)\n";
+  }
+  out << "time        " << Readable(result.sim_seconds) << " s simulated in "
+      << Readable(result.wall_seconds) << " s wall (" << Readable(RealtimeFactor(result))
+      << "x real time)\n";
+}
+
+// A Validate() message names a struct field; on the command line the user typed an option.
+std::string WithOption(const char* option, const std::string& message) {
+  return std::string(option) + ": " + message;
+}
+
+}  // namespace
+
+std::string FormatEpisodeJson(const sim::SceneSpec& spec, const sim::SceneLayout& layout,
+                              sim::Carrier carrier, const sim::PoseTrajectory& trajectory,
+                              const sim::EpisodeResult& result) {
+  std::ostringstream json;
+  json << "{\"task\":" << JsonString(sim::TaskName(spec.task)) << ",\"seed\":" << layout.seed
+       << ",\"carrier\":" << JsonString(CarrierName(carrier))
+       << ",\"samples\":" << trajectory.poses.rows()
+       << ",\"duration_s\":" << Json17(trajectory.duration_s);
+  if (spec.task == sim::Task::kPour) {
+    const sim::PourMetrics& pour = result.pour;
+    json << ",\"balls_total\":" << pour.balls_total
+         << ",\"balls_in_container\":" << pour.balls_in_container
+         << ",\"balls_spilled\":" << pour.balls_spilled
+         << ",\"balls_in_cup\":" << pour.balls_in_cup;
+  } else {
+    const sim::ReachMetrics& reach = result.reach;
+    json << ",\"final_target_distance_m\":" << Json17(reach.final_target_distance_m)
+         << ",\"reached_target\":" << Bool(reach.reached_target)
+         << ",\"min_bowl_distance_m\":" << Json17(reach.min_bowl_distance_m)
+         << ",\"bowl_clearance_m\":" << Json17(reach.bowl_clearance_m)
+         << ",\"min_green_distance_m\":" << Json17(reach.min_green_distance_m)
+         << ",\"visited_green\":" << Bool(reach.visited_green);
+  }
+  json << ",\"start_offset_m\":" << Json17(StartOffset(layout, trajectory))
+       << ",\"max_tracking_error_m\":" << Json17(result.max_tracking_error_m)
+       << ",\"completed\":" << Bool(result.completed) << ",\"stop_reason\":"
+       << (result.completed ? std::string("null") : JsonString(result.stop_reason))
+       << ",\"issues\":[";
+  for (size_t i = 0; i < result.issues.size(); ++i) {
+    json << (i == 0 ? "" : ",") << "{\"sample\":" << result.issues[i].sample
+         << ",\"what\":" << JsonString(result.issues[i].what) << "}";
+  }
+  json << "],\"sim_seconds\":" << Json17(result.sim_seconds)
+       << ",\"wall_seconds\":" << Json17(result.wall_seconds)
+       << ",\"realtime_factor\":" << Json17(RealtimeFactor(result)) << "}";
+  return json.str();
+}
+
+int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
+  sim::EpisodeOptions options;
+  options.hold_after_s = args.hold_s;
+  try {
+    options.Validate();
+  } catch (const std::exception& e) {
+    return Fail(err, WithOption("--hold", e.what()), kExitUsageError);
+  }
+  try {
+    const sim::SceneSpec spec = robot::LoadSceneConfig(args.scene_path);
+    // Read before the scene is built (which takes a while), so a typo fails fast.
+    const sim::PoseTrajectory trajectory = sim::ReadTrajectoryCsv(args.trajectory_path);
+    const sim::SceneLayout layout = sim::SampleLayout(spec, args.seed);
+    const sim::Scene scene(spec, layout, args.carrier);
+    const sim::EpisodeResult result = sim::RunEpisode(scene, trajectory, options);
+    if (args.json) {
+      out << FormatEpisodeJson(spec, layout, args.carrier, trajectory, result) << "\n";
+    } else {
+      PrintText(args, spec, layout, trajectory, result, out);
+    }
+    return kExitSuccess;
+  } catch (const std::exception& e) {
+    // ConfigError and TrajectoryFormatError carry file:line(:col); MujocoError the scene file.
+    return Fail(err, e.what(), kExitInputError);
+  }
+}
+
+int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
+  if (args.index < 0) {
+    return Fail(err, "--index: expected >= 0, got " + std::to_string(args.index), kExitUsageError);
+  }
+  try {
+    const sim::SceneSpec spec = robot::LoadSceneConfig(args.scene_path);
+    const sim::SceneLayout layout = sim::SampleLayout(spec, args.seed);
+    sim::DemonstratorOptions options;
+    options.pour_style = args.style;
+    const sim::PoseTrajectory demo = sim::ScriptedDemonstration(spec, layout, args.seed, options);
+    sim::WriteTrajectoryCsv(demo, args.out_path);
+    out << "wrote " << args.out_path << ": " << sim::TaskName(spec.task) << " demonstration, seed "
+        << args.seed;
+    if (spec.task == sim::Task::kPour) out << ", style " << StyleName(args.style);
+    out << ", " << demo.poses.rows() << " samples over " << Readable(demo.duration_s) << " s\n";
+    if (!args.authors_dir.empty()) {
+      sim::WriteAuthorsDemo(demo, args.authors_dir, args.index);
+      const std::filesystem::path dir(args.authors_dir);
+      const std::string suffix = std::to_string(args.index) + ".txt";
+      out << "wrote " << (dir / ("start-state-" + suffix)).string() << " and "
+          << (dir / ("rollout-" + suffix)).string() << " (authors' format)\n";
+    }
+    return kExitSuccess;
+  } catch (const std::exception& e) {
+    return Fail(err, e.what(), kExitInputError);
+  }
+}
+
+void AddSimCommands(CLI::App& app, CommandRunner* runner) {
+  // ---- sim ----
+  auto sim_args = std::make_shared<SimArgs>();
+  CLI::App* sim_command = app.add_subcommand(
+      "sim",
+      "Run a tool trajectory in a pour or reach scene (MuJoCo, PR-2 or floating hands) and print "
+      "the task metrics, tracking error, issues and timing.");
+  sim_command
+      ->add_option("--scene", sim_args->scene_path,
+                   "Scene YAML, e.g. scenes/pour.yaml or scenes/reach.yaml.")
+      ->required()
+      ->type_name("FILE.yaml");
+  sim_command
+      ->add_option("--trajectory", sim_args->trajectory_path,
+                   "Trajectory CSV with the header t,x,y,z,roll,pitch,yaw: left tool poses in the "
+                   "torso frame (m, rad), t from 0 evenly spaced; any number of rows >= 2.")
+      ->required()
+      ->type_name("FILE.csv");
+  sim_command->add_option("--seed", sim_args->seed, "Seed of the scene layout.")
+      ->type_name("S")
+      ->default_str("0");
+  sim_command
+      ->add_option_function<std::string>(
+          "--carrier",
+          [sim_args](const std::string& name) {
+            sim_args->carrier = name == "pr2" ? sim::Carrier::kPr2 : sim::Carrier::kFloatingHands;
+          },
+          "What carries the tool: 'pr2' (the left arm through IK and position servos) or "
+          "'floating_hands' (a mocap hand that follows the trajectory exactly).")
+      ->type_name("pr2|floating_hands")
+      ->default_str("pr2")
+      ->check(
+          [](const std::string& name) -> std::string {
+            if (name == "pr2" || name == "floating_hands") return {};
+            return "expected 'pr2' or 'floating_hands', got '" + name + "'";
+          },
+          "");
+  sim_command
+      ->add_option("--hold", sim_args->hold_s,
+                   "Time the last pose is held before the metrics, s >= 0 (lets flying balls "
+                   "land).")
+      ->type_name("S")
+      ->default_str("1");
+  sim_command->add_flag("--json", sim_args->json,
+                        "Print one JSON object on one line (numbers with 17 significant digits).");
+  sim_command->footer(
+      "Example, the round trip with a scripted demonstration:\n"
+      "  ltldmp demo --scene scenes/pour.yaml --seed 3 --out demo.csv\n"
+      "  ltldmp sim --scene scenes/pour.yaml --seed 3 --trajectory demo.csv\n"
+      "\n"
+      "Exit status: 0 the episode ran (also when a MuJoCo warning stopped it: 'completed' is "
+      "then false with the reason), 1 bad input (scene file, trajectory file), 2 bad command "
+      "line.");
+  sim_command->callback([sim_args, runner] {
+    *runner = [sim_args](std::ostream& out, std::ostream& err) {
+      return RunSim(*sim_args, out, err);
+    };
+  });
+
+  // ---- demo ----
+  auto demo_args = std::make_shared<DemoArgs>();
+  CLI::App* demo_command = app.add_subcommand(
+      "demo",
+      "Write the scripted demonstration of a scene (a teleoperator-like tool path at the "
+      "scene's sample rate) as a trajectory CSV.");
+  demo_command
+      ->add_option("--scene", demo_args->scene_path,
+                   "Scene YAML, e.g. scenes/pour.yaml or scenes/reach.yaml.")
+      ->required()
+      ->type_name("FILE.yaml");
+  demo_command
+      ->add_option("--out", demo_args->out_path,
+                   "Output CSV (t,x,y,z,roll,pitch,yaw, torso frame), the input of 'ltldmp sim'.")
+      ->required()
+      ->type_name("FILE.csv");
+  demo_command
+      ->add_option("--seed", demo_args->seed, "Seed of the scene layout and of the demonstrator.")
+      ->type_name("S")
+      ->default_str("0");
+  demo_command
+      ->add_option_function<std::string>(
+          "--style",
+          [demo_args](const std::string& name) {
+            demo_args->style =
+                name == "careful" ? sim::PourStyle::kCareful : sim::PourStyle::kTipEarly;
+          },
+          "Pour: 'tip_early' tips the cup before it is over the container (balls spill, the "
+          "paper's failure case); 'careful' tips only over the container. Ignored for reach.")
+      ->type_name("tip_early|careful")
+      ->default_str("tip_early")
+      ->check(
+          [](const std::string& name) -> std::string {
+            if (name == "tip_early" || name == "careful") return {};
+            return "expected 'tip_early' or 'careful', got '" + name + "'";
+          },
+          "");
+  CLI::Option* authors_dir =
+      demo_command
+          ->add_option("--authors-dir", demo_args->authors_dir,
+                       "Also write start-state-<I>.txt and rollout-<I>.txt (the authors' demo "
+                       "folder format) into this folder, created if missing.")
+          ->type_name("DIR");
+  demo_command->add_option("--index", demo_args->index, "Index I of the authors' files, >= 0.")
+      ->type_name("I")
+      ->default_str("0")
+      ->needs(authors_dir);
+  demo_command->footer(
+      "Exit status: 0 written, 1 bad input (scene file, unwritable output), 2 bad command line.");
+  demo_command->callback([demo_args, runner] {
+    *runner = [demo_args](std::ostream& out, std::ostream& err) {
+      return RunDemo(*demo_args, out, err);
+    };
+  });
+}
+
+}  // namespace ltldmp::experiments
