@@ -12,6 +12,7 @@ add_executable(ltldmp_experiments_test
   figures/figures_config_test.cc
   figures/results_folder_test.cc
   robot/robot_learning_test.cc
+  robot/camera_inputs_test.cc
   robot/robot_run_test.cc
 )
 target_link_libraries(ltldmp_experiments_test PRIVATE ltldmp::experiments GTest::gmock
