@@ -1,6 +1,7 @@
 # ltldmp::render: off-screen rendering of MuJoCo scenes through OSMesa, PNG frames, MP4 video
 # through the ffmpeg program, and colour+depth perception (issue 5).
 add_library(ltldmp_render
+  episode_video.cc
   osmesa_context.cc
   perception.cc
   png.cc

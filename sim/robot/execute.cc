@@ -162,6 +162,7 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
       error = e.what();
       return false;
     }
+    if (options.step_observer) options.step_observer(model, data);
     return true;
   };
   // After a stretch of steps: record a MuJoCo error or new warning as an issue at `sample`.

@@ -25,6 +25,11 @@ struct PoseTrajectory {
   Eigen::MatrixXd poses;    ///< T x 6: x y z (m), roll pitch yaw (rad), torso frame; T >= 2
 };
 
+/// Called after every physics step (model, data); must not change the simulation (it only
+/// gets const access). Position-dependent fields (xpos, site_xpos) are those mj_step2 left:
+/// computed at the start of the step.
+using StepObserver = std::function<void(const mjModel&, const mjData&)>;
+
 /// How a trajectory is executed.
 struct ExecutionOptions {
   Arm arm = Arm::kLeft;
@@ -39,6 +44,9 @@ struct ExecutionOptions {
   /// Add joint damping * planned joint velocity to the applied forces, so the damping of the
   /// servo does not make the arm lag the plan.
   bool damping_feedforward = true;
+  /// If set, called after every physics step (settling and trajectory), e.g. to grab video
+  /// frames. Empty (the default): nothing is called. Results are bit-identical either way.
+  StepObserver step_observer;
   /// Throws std::invalid_argument naming the first bad field.
   void Validate() const;
 };

@@ -69,7 +69,7 @@ void Measure(const Scene& scene, const mjData& data, const std::vector<Eigen::Ve
 
 // Holds the last pose for `steps` steps; false (with a reason) on a MuJoCo warning.
 bool Hold(const Scene& scene, mjData* d, long steps, int last_sample,
-          std::vector<Eigen::Vector3d>* path, EpisodeResult& result) {
+          std::vector<Eigen::Vector3d>* path, const StepObserver& observer, EpisodeResult& result) {
   const mjModel& m = scene.model();
   for (long s = 0; s < steps; ++s) {
     const Clock::time_point step_start = Clock::now();
@@ -80,6 +80,7 @@ bool Hold(const Scene& scene, mjData* d, long steps, int last_sample,
       mj_kinematics(&m, d);
       path->push_back(ToolPose(scene, *d).head<3>());
     }
+    if (observer) observer(m, *d);
     const std::string warnings = DescribeWarnings(*d);
     if (!warnings.empty()) {
       result.issues.push_back({last_sample, "MuJoCo warning: " + warnings});
@@ -99,6 +100,15 @@ EpisodeResult RunPr2(const Scene& scene, const PoseTrajectory& trajectory,
   mjData* d = data_ptr.get();
   ExecutionOptions execution = options.execution;
   execution.arm = Arm::kLeft;
+  if (options.step_observer) {
+    options.step_observer(m, *d);
+    const StepObserver& own = options.execution.step_observer;
+    const StepObserver& episode = options.step_observer;
+    execution.step_observer = [&own, &episode](const mjModel& model, const mjData& data) {
+      if (own) own(model, data);
+      episode(model, data);
+    };
+  }
   std::vector<Eigen::Vector3d> path;
   const double time_before = d->time;
   const ExecutionResult executed =
@@ -118,8 +128,8 @@ EpisodeResult RunPr2(const Scene& scene, const PoseTrajectory& trajectory,
         executed.issues.empty() ? "the executor stopped" : executed.issues.back().what;
   } else {
     const long hold_steps = std::lround(options.hold_after_s / m.opt.timestep);
-    result.completed =
-        Hold(scene, d, hold_steps, static_cast<int>(trajectory.poses.rows() - 1), nullptr, result);
+    result.completed = Hold(scene, d, hold_steps, static_cast<int>(trajectory.poses.rows() - 1),
+                            nullptr, options.step_observer, result);
   }
   if (path.empty()) path.push_back(ToolPose(scene, *d).head<3>());
   Measure(scene, *d, path, result);
@@ -169,6 +179,7 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
   };
   record_sample(0);
   path.push_back(ToolPose(scene, *d).head<3>());
+  if (options.step_observer) options.step_observer(m, *d);
 
   result.completed = true;
   for (long s = 1; s <= move_steps; ++s) {
@@ -194,6 +205,7 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
     result.sim_seconds += timestep;
     mj_kinematics(&m, d);  // site positions of the state after the step, for recording
     path.push_back(ToolPose(scene, *d).head<3>());
+    if (options.step_observer) options.step_observer(m, *d);
 
     const std::string warnings = DescribeWarnings(*d);
     if (!warnings.empty()) {
@@ -212,7 +224,8 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
   }
   result.executed.conservativeResize(recorded, 6);
   if (result.completed) {
-    result.completed = Hold(scene, d, hold_steps, static_cast<int>(samples - 1), &path, result);
+    result.completed = Hold(scene, d, hold_steps, static_cast<int>(samples - 1), &path,
+                            options.step_observer, result);
   }
   Measure(scene, *d, path, result);
   result.wall_seconds = Seconds(start);

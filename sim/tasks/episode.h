@@ -19,6 +19,11 @@ struct EpisodeOptions {
   double hold_after_s = 1.0;
   /// How the PR-2 executes the trajectory (Carrier::kPr2; the arm is always the left one).
   ExecutionOptions execution;
+  /// If set, called once for the initial state and after every physics step of the trajectory
+  /// and of the hold (with the PR-2 also of the executor's settling, through
+  /// execution.step_observer, which is called too if set), e.g. to grab video frames. It only
+  /// sees const data: metrics and executed path are bit-identical with and without it.
+  StepObserver step_observer;
   /// Throws std::invalid_argument naming the bad field.
   void Validate() const;
 };

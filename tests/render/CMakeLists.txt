@@ -5,6 +5,7 @@ if(NOT LTLDMP_FFPROBE)
   message(FATAL_ERROR "the render tests need ffprobe; on Debian 12: apt-get install ffmpeg")
 endif()
 add_executable(ltldmp_render_test
+  episode_video_test.cc
   osmesa_context_test.cc
   perception_test.cc
   png_test.cc

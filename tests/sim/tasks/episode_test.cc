@@ -187,6 +187,67 @@ TEST(RunEpisodePr2, ReachDemonstrationReachesTheRedCubeThroughTheBowl) {
   ASSERT_EQ(r.executed.rows(), spec.episode_samples);
 }
 
+TEST(RunEpisode, StepObserverSeesEveryStepAndChangesNothing) {
+  SceneSpec spec;
+  spec.pour.ball_count = 30;
+  const SceneLayout layout = SampleLayout(spec, 4);
+  const Scene scene(spec, layout);
+  const PoseTrajectory demo = ScriptedDemonstration(spec, layout, 9);
+  const EpisodeResult plain = RunEpisode(scene, demo);
+  EpisodeOptions options;
+  long calls = 0;
+  double last_time = -1;
+  bool increasing = true;
+  options.step_observer = [&](const mjModel&, const mjData& data) {
+    ++calls;
+    if (!(data.time > last_time)) increasing = false;
+    last_time = data.time;
+  };
+  const EpisodeResult observed = RunEpisode(scene, demo, options);
+  const double dt = spec.timestep_s;
+  EXPECT_EQ(calls, 1 + std::lround(demo.duration_s / dt) + std::lround(options.hold_after_s / dt));
+  EXPECT_TRUE(increasing);
+  EXPECT_EQ(plain.executed, observed.executed);
+  EXPECT_EQ(plain.tracking_error_m, observed.tracking_error_m);
+  EXPECT_EQ(plain.pour.balls_in_container, observed.pour.balls_in_container);
+  EXPECT_EQ(plain.pour.balls_spilled, observed.pour.balls_spilled);
+  EXPECT_EQ(plain.pour.balls_in_cup, observed.pour.balls_in_cup);
+  EXPECT_EQ(plain.sim_seconds, observed.sim_seconds);
+}
+
+TEST(RunEpisodePr2, StepObserverSeesEveryStepIncludingTheExecutorsAndChangesNothing) {
+  SceneSpec spec;
+  spec.pour.ball_count = 20;
+  const SceneLayout layout = SampleLayout(spec, 4);
+  const Scene scene(spec, layout, Carrier::kPr2);
+  const PoseTrajectory demo = ScriptedDemonstration(spec, layout, 9);
+  EpisodeOptions options;
+  options.hold_after_s = 0.5;
+  const EpisodeResult plain = RunEpisode(scene, demo, options);
+  long calls = 0;
+  long executor_calls = 0;
+  double first_time = -1;
+  double last_time = -1;
+  options.execution.step_observer = [&](const mjModel&, const mjData&) { ++executor_calls; };
+  options.step_observer = [&](const mjModel&, const mjData& data) {
+    if (calls++ == 0) first_time = data.time;
+    last_time = data.time;
+  };
+  const EpisodeResult observed = RunEpisode(scene, demo, options);
+  const double dt = spec.timestep_s;
+  const long executor_steps =
+      std::lround(options.execution.settle_s / dt) + std::lround(demo.duration_s / dt);
+  EXPECT_EQ(executor_calls, executor_steps);
+  EXPECT_EQ(calls, 1 + executor_steps + std::lround(options.hold_after_s / dt));
+  EXPECT_NEAR(last_time - first_time, observed.sim_seconds, 1e-9);
+  EXPECT_EQ(plain.executed, observed.executed);
+  EXPECT_EQ(plain.tracking_error_m, observed.tracking_error_m);
+  EXPECT_EQ(plain.pour.balls_in_container, observed.pour.balls_in_container);
+  EXPECT_EQ(plain.pour.balls_spilled, observed.pour.balls_spilled);
+  EXPECT_EQ(plain.pour.balls_in_cup, observed.pour.balls_in_cup);
+  EXPECT_EQ(plain.sim_seconds, observed.sim_seconds);
+}
+
 TEST(EpisodeOptions, NegativeHoldIsRejected) {
   EpisodeOptions options;
   options.hold_after_s = -1;

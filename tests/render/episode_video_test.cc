@@ -1,0 +1,273 @@
+#include "render/episode_video.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "render/png.h"
+#include "sim/tasks/demonstrator.h"
+
+#ifndef LTLDMP_FFPROBE
+#error "LTLDMP_FFPROBE must be defined by the build"
+#endif
+
+namespace ltldmp::render {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "ltldmp_episode_video_test_" + std::to_string(::getpid()) + "_" +
+         name;
+}
+
+// Fields of `ffprobe -count_frames` for the first video stream.
+std::map<std::string, std::string> Probe(const std::string& path) {
+  const std::string command = std::string(LTLDMP_FFPROBE) +
+                              " -v error -count_frames -select_streams v:0 -show_entries "
+                              "stream=codec_name,width,height,nb_read_frames"
+                              " -of default=noprint_wrappers=1 '" +
+                              path + "' 2>&1";
+  std::map<std::string, std::string> fields;
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+  if (!pipe) return fields;
+  std::array<char, 512> line;
+  while (std::fgets(line.data(), line.size(), pipe.get()) != nullptr) {
+    std::string text(line.data());
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    const size_t eq = text.find('=');
+    if (eq != std::string::npos) fields[text.substr(0, eq)] = text.substr(eq + 1);
+  }
+  return fields;
+}
+
+// A 1 s pour with 10 balls and floating hands: fast enough for a unit test.
+struct ShortPour {
+  sim::SceneSpec spec;
+  sim::SceneLayout layout;
+  std::unique_ptr<sim::Scene> scene;
+  sim::PoseTrajectory planned;
+  ShortPour() {
+    spec.pour.ball_count = 10;
+    spec.episode_duration_s = 1.0;
+    spec.episode_samples = 21;
+    layout = sim::SampleLayout(spec, 3);
+    scene = std::make_unique<sim::Scene>(spec, layout);
+    sim::DemonstratorOptions demo;
+    demo.pour_style = sim::PourStyle::kCareful;
+    planned = sim::ScriptedDemonstration(spec, layout, 3, demo);
+  }
+};
+
+EpisodeVideoOptions SmallVideo(const std::string& path) {
+  EpisodeVideoOptions video;
+  video.path = path;
+  video.width = 320;
+  video.height = 240;
+  video.fps = 30;
+  video.caption = "pour | test | seed 3";
+  video.speed = VideoOptions::Speed::kUltrafast;
+  return video;
+}
+
+TEST(RecordEpisode, ShortPourGivesAnH264VideoWithOneFramePerPeriodAndTheSameResult) {
+  const ShortPour pour;
+  sim::EpisodeOptions episode;
+  episode.hold_after_s = 0.5;
+  const std::string path = TempPath("short.mp4");
+  EpisodeVideoOptions video = SmallVideo(path);
+  int verdict_calls = 0;
+  video.verdict = [&](const sim::EpisodeResult&) {
+    ++verdict_calls;
+    return std::string("ok");
+  };
+  EpisodeVideoStats stats;
+  const sim::EpisodeResult recorded = RecordEpisode(*pour.scene, pour.planned, episode, video,
+                                                    PourRegions(*pour.scene, 0.08), &stats);
+  const sim::EpisodeResult plain = sim::RunEpisode(*pour.scene, pour.planned, episode);
+
+  EXPECT_TRUE(recorded.completed) << recorded.stop_reason;
+  EXPECT_EQ(recorded.executed, plain.executed);
+  EXPECT_EQ(recorded.tracking_error_m, plain.tracking_error_m);
+  EXPECT_EQ(recorded.max_tracking_error_m, plain.max_tracking_error_m);
+  EXPECT_EQ(recorded.sim_seconds, plain.sim_seconds);
+  EXPECT_EQ(recorded.pour.balls_in_container, plain.pour.balls_in_container);
+  EXPECT_EQ(recorded.pour.balls_spilled, plain.pour.balls_spilled);
+  EXPECT_EQ(recorded.pour.balls_in_cup, plain.pour.balls_in_cup);
+  EXPECT_EQ(recorded.issues.size(), plain.issues.size());
+  EXPECT_EQ(verdict_calls, 1);
+
+  const int expected_frames = static_cast<int>(std::floor(1.5 * 30)) + 1;  // 46
+  EXPECT_NEAR(stats.frames, expected_frames, 1);
+  const std::map<std::string, std::string> probe = Probe(path);
+  ASSERT_EQ(probe.count("nb_read_frames"), 1u) << "ffprobe could not read " << path;
+  EXPECT_NEAR(std::stoi(probe.at("nb_read_frames")), expected_frames, 1);
+  EXPECT_EQ(std::stoi(probe.at("nb_read_frames")), stats.frames);
+  EXPECT_EQ(probe.at("codec_name"), "h264");
+  EXPECT_EQ(probe.at("width"), "320");
+  EXPECT_EQ(probe.at("height"), "240");
+  EXPECT_GT(stats.render_s, 0);
+  EXPECT_GT(stats.physics_s, 0);
+  std::remove(path.c_str());
+}
+
+TEST(RecordEpisode, EndHoldRepeatsTheLastFrame) {
+  const ShortPour pour;
+  sim::EpisodeOptions episode;
+  episode.hold_after_s = 0;
+  const std::string path = TempPath("end_hold.mp4");
+  EpisodeVideoOptions video = SmallVideo(path);
+  video.fps = 10;
+  video.end_hold_s = 1.0;
+  EpisodeVideoStats stats;
+  RecordEpisode(*pour.scene, pour.planned, episode, video, {}, &stats);
+  const int expected_frames = 11 + 10;  // floor(1.0 s * 10 fps) + 1, then 1 s at 10 fps
+  EXPECT_NEAR(stats.frames, expected_frames, 1);
+  const std::map<std::string, std::string> probe = Probe(path);
+  ASSERT_EQ(probe.count("nb_read_frames"), 1u) << "ffprobe could not read " << path;
+  EXPECT_EQ(std::stoi(probe.at("nb_read_frames")), stats.frames);
+  std::remove(path.c_str());
+}
+
+TEST(EpisodeVideoOptions, NegativeEndHoldIsRejected) {
+  EpisodeVideoOptions video = SmallVideo("/tmp/x.mp4");
+  video.end_hold_s = -1;
+  EXPECT_THAT([&] { video.Validate(); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  "EpisodeVideoOptions.end_hold_s: expected a value >= 0 s, got -1"));
+}
+
+// Pixel (column, row) where world point `p` appears through camera `camera_id`; MuJoCo cameras
+// look along their -z axis with +y up.
+Eigen::Vector2d Project(const mjModel& model, const mjData& data, int camera_id, int width,
+                        int height, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d position(data.cam_xpos + 3 * camera_id);
+  const Eigen::Matrix3d rotation =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data.cam_xmat + 9 * camera_id);
+  const Eigen::Vector3d c = rotation.transpose() * (p - position);
+  const double f = 0.5 * height / std::tan(0.5 * model.cam_fovy[camera_id] * M_PI / 180.0);
+  return Eigen::Vector2d(0.5 * width + f * c.x() / -c.z(), 0.5 * height - f * c.y() / -c.z());
+}
+
+TEST(WriteEpisodeStill, PlannedPathIsBlueWhereItsPointsProject) {
+  const ShortPour pour;
+  const sim::MjDataPtr data = pour.scene->MakeInitialState();
+  const Path planned = PlannedToolPath(*pour.scene, pour.planned);
+  ASSERT_EQ(planned.points.size(), static_cast<size_t>(pour.planned.poses.rows()));
+  Decorations decorations;
+  decorations.paths.push_back(planned);
+  const std::string with_path = TempPath("with_path.png");
+  const std::string without_path = TempPath("without_path.png");
+  WriteEpisodeStill(*pour.scene, *data, "overview", with_path, decorations);
+  WriteEpisodeStill(*pour.scene, *data, "overview", without_path);
+  const RgbImage a = ReadPng(with_path);
+  const RgbImage b = ReadPng(without_path);
+  ASSERT_EQ(a.width, 640);
+  ASSERT_EQ(a.height, 480);
+
+  const mjModel& model = pour.scene->model();
+  const int camera = FindCamera(model, "overview");
+  int checked = 0;
+  int blue = 0;
+  // Points of the second half of the plan: away from the hand that starts at the first one.
+  for (size_t i = planned.points.size() / 2; i < planned.points.size(); ++i) {
+    const Eigen::Vector2d pixel =
+        Project(model, *data, camera, a.width, a.height, planned.points[i]);
+    const int u = static_cast<int>(std::lround(pixel.x()));
+    const int v = static_cast<int>(std::lround(pixel.y()));
+    if (u < 2 || v < 2 || u >= a.width - 2 || v >= a.height - 2) continue;
+    ++checked;
+    bool found = false;
+    for (int dv = -2; dv <= 2 && !found; ++dv) {
+      for (int du = -2; du <= 2 && !found; ++du) {
+        const size_t k = 3 * (static_cast<size_t>(v + dv) * a.width + (u + du));
+        const int r = a.rgb[k], g = a.rgb[k + 1], bl = a.rgb[k + 2];
+        const bool changed =
+            a.rgb[k] != b.rgb[k] || a.rgb[k + 1] != b.rgb[k + 1] || a.rgb[k + 2] != b.rgb[k + 2];
+        found = changed && bl > r + 60 && bl > g + 30;
+      }
+    }
+    if (found) ++blue;
+  }
+  ASSERT_GT(checked, 5);
+  EXPECT_GE(blue, checked * 3 / 4) << blue << " of " << checked << " projected points are blue";
+  std::remove(with_path.c_str());
+  std::remove(without_path.c_str());
+}
+
+TEST(EpisodeVideoOptions, OddWidthIsRejectedWithTheField) {
+  EpisodeVideoOptions video = SmallVideo("/tmp/x.mp4");
+  video.width = 321;
+  EXPECT_THAT([&] { video.Validate(); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  "EpisodeVideoOptions.width: expected an even number >= 2, got 321"));
+}
+
+TEST(EpisodeVideoOptions, PathWithoutMp4IsRejected) {
+  EpisodeVideoOptions video = SmallVideo("/tmp/x.avi");
+  EXPECT_THAT([&] { video.Validate(); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  "EpisodeVideoOptions.path: expected a file name ending in .mp4, got "
+                  "'/tmp/x.avi'"));
+}
+
+TEST(RecordEpisode, UnknownCameraIsRejectedWithTheSceneCameras) {
+  const ShortPour pour;
+  EpisodeVideoOptions video = SmallVideo(TempPath("camera.mp4"));
+  video.camera = "side";
+  EXPECT_THAT(
+      [&] { RecordEpisode(*pour.scene, pour.planned, {}, video); },
+      ::testing::ThrowsMessage<std::invalid_argument>(AllOf(
+          HasSubstr("EpisodeVideoOptions.camera"), HasSubstr("'side'"), HasSubstr("overview"))));
+}
+
+TEST(RecordEpisode, UnwritablePathIsRejectedWithThePath) {
+  const ShortPour pour;
+  const EpisodeVideoOptions video = SmallVideo("/nonexistent_ltldmp_dir/episode.mp4");
+  EXPECT_THAT([&] { RecordEpisode(*pour.scene, pour.planned, {}, video); },
+              ::testing::ThrowsMessage<std::runtime_error>(
+                  HasSubstr("/nonexistent_ltldmp_dir/episode.mp4")));
+}
+
+TEST(ResultCounts, PourCountsNameSpilledPouredAndLeft) {
+  const ShortPour pour;
+  sim::EpisodeResult result;
+  result.completed = true;
+  result.pour.balls_spilled = 1;
+  result.pour.balls_in_container = 8;
+  result.pour.balls_in_cup = 1;
+  EXPECT_EQ(ResultCounts(*pour.scene, result), "spilled 1 | poured 8 | left 1");
+  result.completed = false;
+  result.stop_reason = "MuJoCo warning";
+  EXPECT_EQ(ResultCounts(*pour.scene, result),
+            "spilled 1 | poured 8 | left 1 | stopped: MuJoCo warning");
+}
+
+TEST(PourRegions, ZoneSitsAboveTheContainerRim) {
+  const ShortPour pour;
+  const std::vector<Region> regions = PourRegions(*pour.scene, 0.08, 0.2);
+  ASSERT_EQ(regions.size(), 1u);
+  const Eigen::Vector3d container = pour.layout.world_from_torso + pour.layout.container;
+  const double rim = pour.spec.pour.container_inner_size.z();
+  EXPECT_EQ(regions[0].shape, Region::Shape::kBox);
+  EXPECT_NEAR((regions[0].center - (container + Eigen::Vector3d(0, 0, rim + 0.1))).norm(), 0,
+              1e-12);
+  EXPECT_NEAR((regions[0].half_size - Eigen::Vector3d(0.08, 0.08, 0.1)).norm(), 0, 1e-12);
+  EXPECT_THAT([&] { ReachRegions(*pour.scene, 0.1); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  "ReachRegions: expected a reach scene, got a pour scene"));
+}
+
+}  // namespace
+}  // namespace ltldmp::render
