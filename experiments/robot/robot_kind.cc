@@ -30,6 +30,7 @@ RobotConfig ToConfig(const runner::Settings& s) {
   config.train_scenes = static_cast<int>(s.GetInt("train_scenes"));
   config.test_scenes = static_cast<int>(s.GetInt("test_scenes"));
   config.spec = s.GetString("spec");
+  config.camera_inputs = s.GetString("inputs") == "camera";
   const LearningConfig learning = ReadLearningSettings(s);
   config.hidden = learning.hidden;
   config.dmp = learning.dmp;
@@ -52,6 +53,9 @@ void Validate(const runner::Settings& s) {
   at_least("test_scenes", 0);
   ValidateLearningSettings(s);
   if (!(s.GetDouble("hold_after_s") >= 0)) s.Reject("hold_after_s", "a number >= 0");
+  if (s.GetString("inputs") == "camera" && s.GetString("carrier") != "pr2") {
+    s.Reject("inputs", "ground_truth with floating hands (the head camera is on the PR-2)");
+  }
   const RobotTask task = ParseRobotTask(s.GetString("task"));
   // The scene file is read here too, so a bad or mismatched one stops the sweep before any run.
   sim::SceneSpec scene;
@@ -131,6 +135,8 @@ runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext
       Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.min_green_distance_m; }));
   add("visited",
       Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.visited_green ? 1.0 : 0.0; }));
+  add("perception_error_m",
+      Mean(scenes, [](const ExecutedScene& e) { return e.perception_error_m; }));
   add("tracking_error_m",
       Mean(scenes, [](const ExecutedScene& e) { return e.episode.max_tracking_error_m; }));
   add("completed",
@@ -196,6 +202,10 @@ runner::ExperimentKind RobotKind() {
        "unseen scenes to execute (0: execute the training scene)", {}},
       {"spec", SettingType::kString, "",
        "formula over p (learned space), start, goal and the objects; empty: the task's", {}},
+      {"inputs", SettingType::kString, "ground_truth",
+       "object positions fed to the network: the simulator's (ground_truth) or estimated from "
+       "the PR-2 head camera's colour and depth images (camera; needs carrier pr2)",
+       {"ground_truth", "camera"}},
       {"pour_style", SettingType::kString, "tip_early",
        "scripted demonstrator: tip_early (the paper's failure) or careful",
        {"tip_early", "careful"}},
@@ -209,7 +219,8 @@ runner::ExperimentKind RobotKind() {
                   "planned_satisfied",
                   "executed_exact",   "executed_satisfied", "balls_in_container",
                   "balls_spilled",    "balls_in_cup",      "target_distance_m", "reached",
-                  "bowl_distance_m",  "green_distance_m",  "visited",          "tracking_error_m",
+                  "bowl_distance_m",  "green_distance_m",  "visited",  "perception_error_m",
+                  "tracking_error_m",
                   "completed",        "sim_issues",        "first_issue",      "train_seconds",
                   "refine_seconds",   "sim_seconds",       "sim_wall_seconds", "realtime_factor"};
   kind.run = Run;

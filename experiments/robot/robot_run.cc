@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "experiments/robot/camera_inputs.h"
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
 #include "learn/train/imitation.h"
@@ -31,6 +32,7 @@ struct SceneData {
   sim::SceneLayout layout;
   sim::PoseTrajectory demonstration;
   train::Example example;  // learned space
+  double perception_error_m = 0;
 };
 
 SceneData MakeScene(const RobotConfig& config, std::uint64_t layout_seed) {
@@ -41,8 +43,14 @@ SceneData MakeScene(const RobotConfig& config, std::uint64_t layout_seed) {
       sim::ScriptedDemonstration(config.scene, data.layout, layout_seed, config.demonstrator);
   const RobotTask task = ToRobotTask(config.scene.task);
   data.example.demonstration = ToLearned(data.demonstration.poses);
-  data.example.inputs =
-      RobotInputs(task, data.example.demonstration, SceneObjects(task, data.layout));
+  std::vector<std::pair<std::string, Eigen::Vector3d>> objects = SceneObjects(task, data.layout);
+  if (config.camera_inputs) {
+    const sim::Scene physics(config.scene, data.layout, config.carrier);
+    const CameraInputs seen = EstimateSceneObjects(physics);
+    objects = RequireAllFound(seen);
+    data.perception_error_m = seen.max_error_m;
+  }
+  data.example.inputs = RobotInputs(task, data.example.demonstration, objects);
   return data;
 }
 
@@ -142,6 +150,7 @@ RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress) {
     const SceneData& scene = executed[i];
     ExecutedScene out;
     out.layout_seed = scene.layout_seed;
+    out.perception_error_m = scene.perception_error_m;
     out.demonstration = scene.demonstration;
     Eigen::MatrixXd learned = scene.example.demonstration;
     if (config.mode != RobotMode::kDemo) {

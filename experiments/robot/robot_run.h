@@ -46,6 +46,9 @@ struct RobotConfig {
   int train_scenes = 1;
   int test_scenes = 0;
   std::string spec;  // empty: DefaultSpec(task)
+  // Object positions from the PR-2's head camera (colour + depth, camera_inputs.h) instead of
+  // the simulator's ground truth, as the paper took them from the real robot's RGB-D camera.
+  bool camera_inputs = false;
   std::vector<int> hidden = {256, 256};
   learn::dmp::DmpOptions dmp;          // samples must equal scene.episode_samples
   learn::train::TrainOptions train;    // mode set from `mode`
@@ -62,6 +65,7 @@ struct ExecutedScene {
   double constraint_soft = 0;    // planned, soft (paper Lc)
   double constraint_exact = 0;   // planned, exact
   bool satisfied = false;        // planned
+  double perception_error_m = 0;  // camera inputs: largest object position error, else 0
   double executed_exact = 0;     // the executed tool path, exact
   bool executed_satisfied = false;
   sim::EpisodeResult episode;

@@ -102,6 +102,20 @@ TEST(RunRobot, BadSettingsAreRejectedWithTheirName) {
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("train_scenes")));
 }
 
+TEST(RunRobot, CameraInputsFindTheReachObjectsWithinACentimetre) {
+  RobotConfig config;
+  config.scene = LoadSceneConfig(std::filesystem::path(LTLDMP_SCENES_DIR) / "reach.yaml");
+  config.carrier = sim::Carrier::kPr2;
+  config.mode = RobotMode::kDemo;
+  config.camera_inputs = true;
+  config.seed = 1;
+  config.episode.hold_after_s = 0.1;
+  const RobotResult result = RunRobot(config);
+  ASSERT_EQ(result.executed.size(), 1u);
+  EXPECT_GT(result.executed[0].perception_error_m, 0.0);  // estimated, not copied
+  EXPECT_LT(result.executed[0].perception_error_m, 0.01);
+}
+
 TEST(ParseRobotMode, ListsTheModesForAnUnknownOne) {
   EXPECT_EQ(ParseRobotMode("refined"), RobotMode::kRefined);
   EXPECT_THAT([] { ParseRobotMode("careful"); },
