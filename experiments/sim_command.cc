@@ -9,7 +9,9 @@
 #include <sstream>
 #include <utility>
 
+#include "experiments/robot/robot_learning.h"
 #include "experiments/robot/scene_config.h"
+#include "render/episode_video.h"
 #include "sim/tasks/trajectory_io.h"
 
 namespace ltldmp::experiments {
@@ -184,7 +186,22 @@ int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
     const sim::PoseTrajectory trajectory = sim::ReadTrajectoryCsv(args.trajectory_path);
     const sim::SceneLayout layout = sim::SampleLayout(spec, args.seed);
     const sim::Scene scene(spec, layout, args.carrier);
-    const sim::EpisodeResult result = sim::RunEpisode(scene, trajectory, options);
+    sim::EpisodeResult result;
+    if (args.video_path.empty()) {
+      result = sim::RunEpisode(scene, trajectory, options);
+    } else {
+      render::EpisodeVideoOptions video;
+      video.path = args.video_path;
+      video.camera = args.camera;
+      video.caption = sim::TaskName(spec.task) + " | seed " + std::to_string(args.seed) + " | " +
+                      std::filesystem::path(args.trajectory_path).filename().string();
+      video.end_hold_s = 1.0;
+      const std::vector<render::Region> regions =
+          spec.task == sim::Task::kPour
+              ? render::PourRegions(scene, robot::kPourOverContainerRadiusM)
+              : render::ReachRegions(scene, robot::kReachBowlClearanceM);
+      result = render::RecordEpisode(scene, trajectory, options, video, regions);
+    }
     if (args.json) {
       out << FormatEpisodeJson(spec, layout, args.carrier, trajectory, result) << "\n";
     } else {
@@ -243,6 +260,12 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
                    "torso frame (m, rad), t from 0 evenly spaced; any number of rows >= 2.")
       ->required()
       ->type_name("FILE.csv");
+  sim_command->add_option("--video", sim_args->video_path,
+                          "Also write an MP4 (H.264) of the episode with the planned and executed "
+                          "tool paths, the constraint regions and the counts.")
+      ->type_name("FILE.mp4");
+  sim_command->add_option("--camera", sim_args->camera, "Camera of the video (overview, head_camera).")
+      ->default_str("overview");
   sim_command->add_option("--seed", sim_args->seed, "Seed of the scene layout.")
       ->type_name("S")
       ->default_str("0");

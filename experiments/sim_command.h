@@ -36,6 +36,8 @@ struct SimArgs {
   sim::Carrier carrier = sim::Carrier::kPr2;
   double hold_s = 1.0;  // time the last pose is held before the metrics (s, >= 0)
   bool json = false;    // one JSON object on one line instead of text
+  std::string video_path;             // non-empty: also write an MP4 of the episode
+  std::string camera = "overview";    // the video's camera
 };
 
 // Runs the episode. Returns kExitSuccess when the episode ran, also when MuJoCo stopped it

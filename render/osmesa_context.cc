@@ -1,5 +1,7 @@
 #include "render/osmesa_context.h"
 
+#include <cstdlib>
+
 #include <GL/osmesa.h>
 
 #include <stdexcept>
@@ -30,6 +32,10 @@ OsmesaContext::OsmesaContext(int width, int height) : width_(width), height_(hei
                                 "height in [1, " + std::to_string(kMaxSize) + "]");
   }
   impl_ = std::make_unique<Impl>();
+  // llvmpipe's worker threads cost more than they give on our frames (measured on the 5 s pour
+  // video, one core: 28 frames/s with LP_NUM_THREADS=0 against 18 with the default); a user's
+  // own setting wins. Read by Mesa when the first context is made.
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   // 24 depth bits, 8 stencil bits (MuJoCo's shadows and reflections use the stencil), no
   // accumulation buffer.
   impl_->context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);

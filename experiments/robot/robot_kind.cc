@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "experiments/learning_settings.h"
 #include "experiments/robot/robot_run.h"
@@ -31,6 +32,7 @@ RobotConfig ToConfig(const runner::Settings& s) {
   config.test_scenes = static_cast<int>(s.GetInt("test_scenes"));
   config.spec = s.GetString("spec");
   config.camera_inputs = s.GetString("inputs") == "camera";
+  config.video_camera = s.GetString("video_camera");
   const LearningConfig learning = ReadLearningSettings(s);
   config.hidden = learning.hidden;
   config.dmp = learning.dmp;
@@ -44,6 +46,24 @@ RobotConfig ToConfig(const runner::Settings& s) {
   return config;
 }
 
+// Whether the run's seed is listed in video_seeds ("0,3,7"); Reject()s a malformed list.
+bool WantsVideo(const runner::Settings& s) {
+  std::stringstream list(s.GetString("video_seeds"));
+  bool listed = false;
+  for (std::string item; std::getline(list, item, ',');) {
+    long long seed = -1;
+    try {
+      size_t used = 0;
+      seed = std::stoll(item, &used);
+      if (used != item.size()) seed = -1;
+    } catch (const std::exception&) {
+    }
+    if (seed < 0) s.Reject("video_seeds", "a comma-separated list of seeds >= 0 such as 0,3");
+    listed = listed || seed == s.GetInt("seed");
+  }
+  return listed;
+}
+
 void Validate(const runner::Settings& s) {
   auto at_least = [&](const char* name, std::int64_t minimum) {
     if (s.GetInt(name) < minimum) s.Reject(name, "an integer >= " + std::to_string(minimum));
@@ -53,6 +73,10 @@ void Validate(const runner::Settings& s) {
   at_least("test_scenes", 0);
   ValidateLearningSettings(s);
   if (!(s.GetDouble("hold_after_s") >= 0)) s.Reject("hold_after_s", "a number >= 0");
+  WantsVideo(s);  // checks the list
+  if (s.GetString("video_camera") == "head_camera" && s.GetString("carrier") != "pr2") {
+    s.Reject("video_camera", "overview with floating hands (the head camera is on the PR-2)");
+  }
   if (s.GetString("inputs") == "camera" && s.GetString("carrier") != "pr2") {
     s.Reject("inputs", "ground_truth with floating hands (the head camera is on the PR-2)");
   }
@@ -103,7 +127,8 @@ void WriteTrajectories(const RobotResult& result, const std::filesystem::path& d
 }
 
 runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext& context) {
-  const RobotConfig config = ToConfig(settings);
+  RobotConfig config = ToConfig(settings);
+  if (WantsVideo(settings)) config.video_dir = context.output_dir().string();
   const RobotResult result = RunRobot(config, [&](double fraction, const std::string& text) {
     context.ReportProgress(fraction, text);
   });
@@ -206,6 +231,10 @@ runner::ExperimentKind RobotKind() {
        "object positions fed to the network: the simulator's (ground_truth) or estimated from "
        "the PR-2 head camera's colour and depth images (camera; needs carrier pr2)",
        {"ground_truth", "camera"}},
+      {"video_seeds", SettingType::kString, "",
+       "comma-separated seeds whose runs also write files/<run>/episode.mp4 (empty: none)", {}},
+      {"video_camera", SettingType::kString, "overview", "camera of the videos",
+       {"overview", "head_camera"}},
       {"pour_style", SettingType::kString, "tip_early",
        "scripted demonstrator: tip_early (the paper's failure) or careful",
        {"tip_early", "careful"}},

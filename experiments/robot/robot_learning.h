@@ -50,4 +50,9 @@ Eigen::VectorXd RobotInputs(RobotTask task, const Eigen::MatrixXd& demonstration
 /// reach "always keep clear of the bowl and eventually visit the green cube".
 std::string DefaultSpec(RobotTask task);
 
+/// The default specs' regions, also drawn in videos: "over the container" is within this
+/// horizontal distance of its centre (m); the reach keeps this distance from the bowl's centre.
+inline constexpr double kPourOverContainerRadiusM = 0.06;
+inline constexpr double kReachBowlClearanceM = 0.15;
+
 }  // namespace ltldmp::experiments::robot

@@ -1,11 +1,13 @@
 #include "experiments/robot/robot_run.h"
 
 #include <chrono>
+#include <filesystem>
 #include <limits>
 #include <random>
 #include <stdexcept>
 
 #include "experiments/robot/camera_inputs.h"
+#include "render/episode_video.h"
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
 #include "learn/train/imitation.h"
@@ -184,7 +186,30 @@ RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress) {
     report(learn_share + (1 - learn_share) * i / executed.size(),
            "executing scene " + std::to_string(i + 1) + "/" + std::to_string(executed.size()));
     const sim::Scene physics(config.scene, scene.layout, config.carrier);
-    out.episode = sim::RunEpisode(physics, out.planned, config.episode);
+    if (config.video_dir.empty()) {
+      out.episode = sim::RunEpisode(physics, out.planned, config.episode);
+    } else {
+      render::EpisodeVideoOptions video;
+      video.path = (std::filesystem::path(config.video_dir) /
+                    (executed.size() == 1 ? std::string("episode.mp4")
+                                          : "episode-" + std::to_string(i) + ".mp4"))
+                       .string();
+      video.camera = config.video_camera;
+      video.caption = RobotTaskName(task) + " | " + RobotModeName(config.mode) + " | seed " +
+                      std::to_string(config.seed);
+      video.end_hold_s = 1.0;
+      video.verdict = [&](const sim::EpisodeResult& episode) -> std::string {
+        if (episode.executed.rows() != learned.rows()) return "spec: not evaluated (stopped)";
+        const bool ok =
+            evaluate(ToLearned(episode.executed), scene.example.inputs, config.train.ltl).satisfied;
+        return ok ? "spec: satisfied" : "spec: violated";
+      };
+      std::filesystem::create_directories(config.video_dir);
+      const std::vector<render::Region> regions =
+          task == RobotTask::kPour ? render::PourRegions(physics, kPourOverContainerRadiusM)
+                                   : render::ReachRegions(physics, kReachBowlClearanceM);
+      out.episode = render::RecordEpisode(physics, out.planned, config.episode, video, regions);
+    }
     if (out.episode.executed.rows() == learned.rows()) {
       const learn::ltl::Evaluation done =
           evaluate(ToLearned(out.episode.executed), scene.example.inputs, config.train.ltl);

@@ -49,6 +49,10 @@ struct RobotConfig {
   // Object positions from the PR-2's head camera (colour + depth, camera_inputs.h) instead of
   // the simulator's ground truth, as the paper took them from the real robot's RGB-D camera.
   bool camera_inputs = false;
+  // Non-empty: record every executed scene as an MP4 into this folder (episode.mp4, or
+  // episode-<i>.mp4 for several), seen from `video_camera`.
+  std::string video_dir;
+  std::string video_camera = "overview";
   std::vector<int> hidden = {256, 256};
   learn::dmp::DmpOptions dmp;          // samples must equal scene.episode_samples
   learn::train::TrainOptions train;    // mode set from `mode`

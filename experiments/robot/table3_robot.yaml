@@ -18,6 +18,7 @@ settings:
   gamma: 0.005
   soft: mean
   log_every: 20
+  video_seeds: "0"   # files/<run>/episode.mp4 for every mode of seed 0
 grid:
   task: [pour, reach]
   mode: [demo, unconstrained, constrained, refined]

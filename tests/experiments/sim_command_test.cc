@@ -184,6 +184,26 @@ TEST(SimCommand, FloatingHandsFollowTheReachDemoExactly) {
   EXPECT_THAT(result.out, HasSubstr("\"reached_target\":true"));
 }
 
+TEST(SimCommand, VideoWritesAnMp4AndTheSameMetrics) {
+  const ltldmp::test::ScratchDir dir;
+  const std::filesystem::path csv = dir.path() / "demo.csv";
+  WriteDemo(kReachScene, csv, 5);
+  const std::filesystem::path video = dir.path() / "reach.mp4";
+  const CliResult plain = RunCli({"sim", "--scene", kReachScene, "--trajectory", csv.string(),
+                                  "--seed", "5", "--carrier", "floating_hands", "--json"});
+  const CliResult recorded =
+      RunCli({"sim", "--scene", kReachScene, "--trajectory", csv.string(), "--seed", "5",
+              "--carrier", "floating_hands", "--json", "--video", video.string()});
+  ASSERT_EQ(recorded.exit_code, kExitSuccess) << recorded.err;
+  EXPECT_GT(std::filesystem::file_size(video), 1000u);
+  EXPECT_EQ(WithoutWallClock(recorded.out), WithoutWallClock(plain.out));
+  const CliResult bad = RunCli({"sim", "--scene", kReachScene, "--trajectory", csv.string(),
+                                "--carrier", "floating_hands", "--video", video.string(),
+                                "--camera", "ceiling"});
+  EXPECT_EQ(bad.exit_code, kExitInputError);
+  EXPECT_THAT(bad.err, HasSubstr("ceiling"));
+}
+
 TEST(SimCommand, TipEarlyPourSpillsMoreThanCareful) {
   const ltldmp::test::ScratchDir dir;
   const std::string scene = dir.Write("pour.yaml", kSmallPour).string();

@@ -173,5 +173,42 @@ TEST(RobotKind, ASceneFileOfTheOtherTaskIsRejected) {
   EXPECT_THAT(cli.err, HasSubstr("a pour scene file for task pour"));
 }
 
+TEST(RobotKind, VideoSeedsWriteAnEpisodeVideoForTheirRunsOnly) {
+  const ::ltldmp::test::ScratchDir scratch;
+  std::string scene = ReadFile(std::filesystem::path(LTLDMP_SCENES_DIR) / "pour.yaml");
+  scene.replace(scene.find("ball_count: 100"), 15, "ball_count: 6");
+  scene.replace(scene.find("episode_samples: 100"), 20, "episode_samples: 20");
+  scene.replace(scene.find("episode_duration_s: 5.0"), 23, "episode_duration_s: 1.0");
+  const auto scene_file = scratch.Write("small_pour.yaml", scene);
+  const auto config = scratch.Write("exp.yaml", "name: videos\nkind: robot\nsettings:\n  scene: " +
+                                                    scene_file.string() +
+                                                    "\n  carrier: floating_hands\n  mode: demo\n"
+                                                    "  hold_after_s: 0.1\n  video_seeds: \"1\"\n"
+                                                    "grid:\n  seed: [0, 1]\n");
+  const auto out = scratch.path() / "out";
+  const test::CliResult cli = test::RunCli({"run", config.string(), "--out", out.string()});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  std::vector<std::string> videos;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(out / "files")) {
+    if (entry.path().extension() == ".mp4") {
+      videos.push_back(entry.path().parent_path().filename().string());
+      EXPECT_GT(std::filesystem::file_size(entry.path()), 1000u);
+    }
+  }
+  ASSERT_EQ(videos.size(), 1u);
+  EXPECT_THAT(videos[0], HasSubstr("seed=1"));
+}
+
+TEST(RobotKind, AMalformedVideoSeedListIsRejected) {
+  const ::ltldmp::test::ScratchDir scratch;
+  const auto config = scratch.Write(
+      "exp.yaml", "name: bad\nkind: robot\nsettings:\n  video_seeds: \"0,x\"\ngrid:\n  mode: [demo]\n");
+  const test::CliResult cli =
+      test::RunCli({"run", config.string(), "--out", (scratch.path() / "out").string()});
+  EXPECT_NE(cli.exit_code, 0);
+  EXPECT_THAT(cli.err, HasSubstr("video_seeds"));
+  EXPECT_THAT(cli.err, HasSubstr("a comma-separated list of seeds"));
+}
+
 }  // namespace
 }  // namespace ltldmp::experiments::robot
