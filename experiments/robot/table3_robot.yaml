@@ -18,6 +18,10 @@ settings:
   gamma: 0.005
   soft: mean
   log_every: 20
+  # Refinement asks every order of the spec to hold by 1 cm (0.01 pi for angles), so that the
+  # executed motion, which lags the plan by 1-2 cm, still keeps the bowl clearance: measured on
+  # reach seeds 0-9, margin 1e-4 -> 3 of 10 executed motions satisfied, 0.01 -> 10 of 10.
+  refine_margin: 0.01
   video_seeds: "0"   # files/<run>/episode.mp4 for every mode of seed 0
 grid:
   task: [pour, reach]

@@ -7,6 +7,7 @@ settings:
   task: pour
   epochs: 200
   log_every: 50
+  refine_margin: 0.01
 grid:
   mode: [demo, unconstrained, constrained, refined]
   seed: {from: 0, count: 5}
