@@ -50,7 +50,9 @@ void ToHsv(uint8_t r8, uint8_t g8, uint8_t b8, double* hue_deg, double* saturati
   *hue_deg = h;
 }
 
-bool Matches(const ColorSegmentation& color, const uint8_t* px) {
+}  // namespace
+
+bool MatchesColor(const ColorSegmentation& color, const uint8_t* px) {
   if (color.space == ColorSegmentation::Space::kRgb) {
     for (int c = 0; c < 3; ++c) {
       if (std::abs(static_cast<int>(px[c]) - static_cast<int>(color.rgb[c])) >
@@ -67,8 +69,6 @@ bool Matches(const ColorSegmentation& color, const uint8_t* px) {
   difference = std::min(difference, 360.0 - difference);
   return difference <= color.hue_tolerance_deg;
 }
-
-}  // namespace
 
 void ColorSegmentation::Validate() const {
   Require(rgb_tolerance >= 0 && rgb_tolerance <= 255, "ColorSegmentation.rgb_tolerance",
@@ -149,7 +149,7 @@ Detection LocateByColor(const Frame& frame, const CameraPose& camera,
   std::vector<uint8_t> mask(pixels, 0);
   int colour_matches = 0;
   for (size_t k = 0; k < pixels; ++k) {
-    mask[k] = Matches(options.color, &frame.rgb[3 * k]) ? 1 : 0;
+    mask[k] = MatchesColor(options.color, &frame.rgb[3 * k]) ? 1 : 0;
     colour_matches += mask[k];
   }
   const int w = frame.width;

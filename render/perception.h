@@ -102,6 +102,10 @@ struct Detection {
   int pixel_count = 0;
 };
 
+/// Whether one RGB pixel (3 bytes) matches `color` (RGB tolerance or HSV hue window with
+/// minimum saturation and value).
+bool MatchesColor(const ColorSegmentation& color, const uint8_t* rgb);
+
 /// Locates the object of the given colour in `frame` (colour and depth, e.g. from Renderer) seen
 /// from `camera`. Throws std::invalid_argument for bad options or a frame without depth or with
 /// inconsistent sizes; an object that is not visible is a Detection with found == false.

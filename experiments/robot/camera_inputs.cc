@@ -17,46 +17,6 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Same conversion as render/perception.cc (hue in degrees, saturation and value in [0, 1]).
-void ToHsv(const uint8_t* px, double* hue_deg, double* saturation, double* value) {
-  const double r = px[0] / 255.0, g = px[1] / 255.0, b = px[2] / 255.0;
-  const double max = std::max({r, g, b});
-  const double min = std::min({r, g, b});
-  const double chroma = max - min;
-  *value = max;
-  *saturation = max > 0.0 ? chroma / max : 0.0;
-  double h = 0.0;
-  if (chroma > 0.0) {
-    if (max == r) {
-      h = std::fmod((g - b) / chroma, 6.0);
-    } else if (max == g) {
-      h = (b - r) / chroma + 2.0;
-    } else {
-      h = (r - g) / chroma + 4.0;
-    }
-  }
-  h *= 60.0;
-  if (h < 0.0) h += 360.0;
-  *hue_deg = h;
-}
-
-bool Matches(const render::ColorSegmentation& color, const uint8_t* px) {
-  if (color.space == render::ColorSegmentation::Space::kRgb) {
-    for (int c = 0; c < 3; ++c) {
-      if (std::abs(static_cast<int>(px[c]) - static_cast<int>(color.rgb[c])) >
-          color.rgb_tolerance) {
-        return false;
-      }
-    }
-    return true;
-  }
-  double hue, saturation, value;
-  ToHsv(px, &hue, &saturation, &value);
-  if (saturation < color.min_saturation || value < color.min_value) return false;
-  double difference = std::fabs(hue - color.hue_deg);
-  difference = std::min(difference, 360.0 - difference);
-  return difference <= color.hue_tolerance_deg;
-}
-
 // What is known about one task object.
 struct ObjectModel {
   std::string name;  // SceneObjects name
@@ -103,7 +63,7 @@ std::vector<int> Segment(const render::Frame& frame, double far_m,
   const int w = frame.width, h = frame.height;
   std::vector<uint8_t> mask(static_cast<size_t>(w) * h, 0);
   for (int i = 0; i < w * h; ++i) {
-    mask[i] = Matches(color, &frame.rgb[3 * static_cast<size_t>(i)]) && frame.depth_m[i] < far_m;
+    mask[i] = render::MatchesColor(color, &frame.rgb[3 * static_cast<size_t>(i)]) && frame.depth_m[i] < far_m;
   }
   if (options.erode) {
     std::vector<uint8_t> eroded(mask.size(), 0);
