@@ -170,7 +170,8 @@ Scene::Scene(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier)
       QuatFromRpy(layout_.left_start[3], layout_.left_start[4], layout_.left_start[5]);
 
   // Room for contacts: 100 settled balls made at most 278 contacts and 1118 constraint rows
-  // (a condim-3 contact has 4 pyramid rows). Tight on purpose: mjData holds an njmax x njmax
+  // (a condim-3 contact has 4 pyramid rows); 14 N + 200 rows overflowed (mjWARN_CNSTRFULL) when
+  // a fast pour pressed the balls into the walls, hence 24 N + 400. Tight on purpose: mjData holds an njmax x njmax
   // matrix (njmax 4600 cost 0.6 s per mj_makeData) and MuJoCo's default stack grows with
   // njmax squared (~1 GB at 4600) although the solver used at most 15k doubles, so the stack
   // is set to 100 doubles per row. Running out is a warning that stops an episode.

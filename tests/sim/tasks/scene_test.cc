@@ -94,9 +94,11 @@ TEST(Scene, SizesAreTightAndTheSecondSizeElementKeepsThem) {
   const SceneSpec spec;
   for (Carrier carrier : {Carrier::kFloatingHands, Carrier::kPr2}) {
     const Scene scene(spec, SampleLayout(spec, 1), carrier);
+    // 100 balls: 4 N + 100 contacts, 24 N + 400 constraint rows (14 N + 200 overflowed when a
+    // pour pressed the balls into the walls), 100 stack doubles per row.
     EXPECT_EQ(scene.model().nconmax, 500);
-    EXPECT_EQ(scene.model().njmax, 1600);
-    EXPECT_EQ(scene.model().nstack, 100 * 1600 + 20000);
+    EXPECT_EQ(scene.model().njmax, 2800);
+    EXPECT_EQ(scene.model().nstack, 100 * 2800 + 20000);
   }
 }
 
