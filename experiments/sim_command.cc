@@ -111,7 +111,15 @@ void PrintText(const SimArgs& args, const sim::SceneSpec& spec, const sim::Scene
         << "green       closest approach " << Readable(reach.min_green_distance_m)
         << " m: " << (reach.visited_green ? "visited" : "not visited") << "\n";
   }
-  out << "tracking    max error " << Readable(result.max_tracking_error_m) << " m\n"
+  double mean_error = 0;
+  for (double e : result.tracking_error_m) mean_error += e;
+  if (!result.tracking_error_m.empty()) mean_error /= static_cast<double>(result.tracking_error_m.size());
+  out << "tracking    max error " << Readable(result.max_tracking_error_m) << " m, mean "
+      << Readable(mean_error) << " m"
+      << (result.saturated_steps > 0
+              ? ", torque limits hit in " + std::to_string(result.saturated_steps) + " steps"
+              : std::string())
+      << "\n"
       << "run         "
       << (result.completed ? std::string("completed") : "stopped: " + result.stop_reason) << "\n"
       << "issues      " << (result.issues.empty() ? "none" : std::to_string(result.issues.size()))
@@ -159,6 +167,7 @@ std::string FormatEpisodeJson(const sim::SceneSpec& spec, const sim::SceneLayout
   }
   json << ",\"start_offset_m\":" << Json17(StartOffset(layout, trajectory))
        << ",\"max_tracking_error_m\":" << Json17(result.max_tracking_error_m)
+       << ",\"saturated_steps\":" << result.saturated_steps
        << ",\"completed\":" << Bool(result.completed) << ",\"stop_reason\":"
        << (result.completed ? std::string("null") : JsonString(result.stop_reason))
        << ",\"issues\":[";
@@ -175,6 +184,7 @@ std::string FormatEpisodeJson(const sim::SceneSpec& spec, const sim::SceneLayout
 int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
   sim::EpisodeOptions options;
   options.hold_after_s = args.hold_s;
+  options.execution.control.mode = args.controller;
   try {
     options.Validate();
   } catch (const std::exception& e) {
@@ -275,7 +285,8 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
           [sim_args](const std::string& name) {
             sim_args->carrier = name == "pr2" ? sim::Carrier::kPr2 : sim::Carrier::kFloatingHands;
           },
-          "What carries the tool: 'pr2' (the left arm through IK and position servos) or "
+          "What carries the tool: 'pr2' (the left arm through IK and its joint trajectory "
+          "controller) or "
           "'floating_hands' (a mocap hand that follows the trajectory exactly).")
       ->type_name("pr2|floating_hands")
       ->default_str("pr2")
@@ -283,6 +294,25 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
           [](const std::string& name) -> std::string {
             if (name == "pr2" || name == "floating_hands") return {};
             return "expected 'pr2' or 'floating_hands', got '" + name + "'";
+          },
+          "");
+  sim_command
+      ->add_option_function<std::string>(
+          "--controller",
+          [sim_args](const std::string& name) {
+            sim_args->controller = name == "position_servo" ? sim::ArmControl::kPositionServo
+                                                            : sim::ArmControl::kJointTrajectory;
+          },
+          "How the PR-2 arm follows the plan: 'joint_trajectory' (cubic spline through the IK "
+          "solutions, inverse-dynamics feed-forward, PID with the real PR-2's gains, torques "
+          "within the URDF's effort limits) or 'position_servo' (the earlier executor, for "
+          "comparison).")
+      ->type_name("joint_trajectory|position_servo")
+      ->default_str("joint_trajectory")
+      ->check(
+          [](const std::string& name) -> std::string {
+            if (name == "joint_trajectory" || name == "position_servo") return {};
+            return "expected 'joint_trajectory' or 'position_servo', got '" + name + "'";
           },
           "");
   sim_command

@@ -26,6 +26,9 @@ RobotConfig ToConfig(const runner::Settings& s) {
   config.scene = LoadSceneConfig(ScenePath(s));
   config.carrier = s.GetString("carrier") == "floating_hands" ? sim::Carrier::kFloatingHands
                                                               : sim::Carrier::kPr2;
+  config.episode.execution.control.mode = s.GetString("controller") == "position_servo"
+                                              ? sim::ArmControl::kPositionServo
+                                              : sim::ArmControl::kJointTrajectory;
   config.mode = ParseRobotMode(s.GetString("mode"));
   config.seed = static_cast<std::uint64_t>(s.GetInt("seed"));
   config.train_scenes = static_cast<int>(s.GetInt("train_scenes"));
@@ -164,6 +167,15 @@ runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext
       Mean(scenes, [](const ExecutedScene& e) { return e.perception_error_m; }));
   add("tracking_error_m",
       Mean(scenes, [](const ExecutedScene& e) { return e.episode.max_tracking_error_m; }));
+  add("tracking_error_mean_m", Mean(scenes, [](const ExecutedScene& e) {
+        const std::vector<double>& error = e.episode.tracking_error_m;
+        double sum = 0;
+        for (double v : error) sum += v;
+        return error.empty() ? 0.0 : sum / static_cast<double>(error.size());
+      }));
+  add("saturated_steps", Mean(scenes, [](const ExecutedScene& e) {
+        return static_cast<double>(e.episode.saturated_steps);
+      }));
   add("completed",
       Mean(scenes, [](const ExecutedScene& e) { return e.episode.completed ? 1.0 : 0.0; }));
   double issues = 0, sim_seconds = 0, wall_seconds = 0;
@@ -222,6 +234,11 @@ runner::ExperimentKind RobotKind() {
       {"carrier", SettingType::kString, "pr2",
        "who holds the cup / tool: the PR-2 (IK + physics) or floating hands (exact motion)",
        {"pr2", "floating_hands"}},
+      {"controller", SettingType::kString, "joint_trajectory",
+       "how the PR-2 arm follows the plan: joint_trajectory (spline, inverse-dynamics "
+       "feed-forward, PID with the real PR-2's gains) or position_servo (the earlier "
+       "executor, which lags fast plans)",
+       {"joint_trajectory", "position_servo"}},
       {"train_scenes", SettingType::kInt, "1", "scenes to train on (1: one-shot)", {}},
       {"test_scenes", SettingType::kInt, "0",
        "unseen scenes to execute (0: execute the training scene)", {}},
@@ -249,7 +266,7 @@ runner::ExperimentKind RobotKind() {
                   "executed_exact",   "executed_satisfied", "balls_in_container",
                   "balls_spilled",    "balls_in_cup",      "target_distance_m", "reached",
                   "bowl_distance_m",  "green_distance_m",  "visited",  "perception_error_m",
-                  "tracking_error_m",
+                  "tracking_error_m", "tracking_error_mean_m", "saturated_steps",
                   "completed",        "sim_issues",        "first_issue",      "train_seconds",
                   "refine_seconds",   "sim_seconds",       "sim_wall_seconds", "realtime_factor"};
   kind.run = Run;

@@ -1,7 +1,9 @@
 # Paper Table III in physics: for pour and reach, 20 seeds; per seed a new scene and a scripted
 # demonstration (pour: tips the cup early; reach: straight past the bowl), a network trained on
-# that one demonstration, executed on the simulated PR-2 (IK + MuJoCo). Modes: demo (the
-# demonstration itself), unconstrained, constrained, refined (constrained, then Ceres).
+# that one demonstration, executed on the simulated PR-2 (IK + joint trajectory controller +
+# MuJoCo) and, beside it, by floating hands that follow the plan exactly, so the table shows
+# what the arm changes. Modes: demo (the demonstration itself), unconstrained, constrained,
+# refined (constrained, then Ceres).
 #   ltldmp run experiments/robot/table3_robot.yaml --jobs 2
 # Specs (experiments/robot/robot_learning.cc DefaultSpec; learned space: metres, angles / pi):
 #   pour  G((norm(p[0:2] - container[0:2]) > 0.06 | p[2] < container[2] + 0.15) -> p[3] <= 0.1)
@@ -9,7 +11,7 @@
 #         & G(norm(d(p[0:3])) <= 0.02) & G(abs(d(p[3])) <= 0.03)
 #   reach G(norm(p[0:3] - bowl) >= 0.15) & F(norm(p[0:3] - green) <= 0.01)
 name: table3_robot
-description: Paper Table III on the simulated PR-2, 2 tasks x 4 modes x 20 seeds.
+description: Paper Table III on the simulated PR-2 and on floating hands, 2 tasks x 4 modes x 20 seeds x 2 carriers.
 kind: robot
 settings:
   epochs: 200
@@ -27,13 +29,15 @@ grid:
   task: [pour, reach]
   mode: [demo, unconstrained, constrained, refined]
   seed: {from: 0, count: 20}
+  carrier: [pr2, floating_hands]
 table:
-  group_by: [task, mode]
-  columns: [planned_imitation, planned_constraint_soft, planned_constraint_exact, executed_satisfied, balls_spilled,
-            balls_in_container, balls_in_cup, bowl_distance_m, green_distance_m, visited,
-            target_distance_m, tracking_error_m, realtime_factor]
+  group_by: [task, mode, carrier]
+  columns: [planned_imitation, planned_constraint_soft, planned_constraint_exact, executed_exact,
+            executed_satisfied, balls_spilled, balls_in_container, balls_in_cup, bowl_distance_m,
+            green_distance_m, visited, target_distance_m, tracking_error_m,
+            tracking_error_mean_m, saturated_steps, realtime_factor]
   reference:
-    - {task: pour, mode: unconstrained, planned_imitation: 0.0033, planned_constraint_soft: 0.0833}
-    - {task: pour, mode: constrained, planned_imitation: 0.0293, planned_constraint_soft: 0.0038}
-    - {task: reach, mode: unconstrained, planned_imitation: 0.0059, planned_constraint_soft: 0.1143}
-    - {task: reach, mode: constrained, planned_imitation: 0.0710, planned_constraint_soft: 0.0104}
+    - {task: pour, mode: unconstrained, carrier: pr2, planned_imitation: 0.0033, planned_constraint_soft: 0.0833}
+    - {task: pour, mode: constrained, carrier: pr2, planned_imitation: 0.0293, planned_constraint_soft: 0.0038}
+    - {task: reach, mode: unconstrained, carrier: pr2, planned_imitation: 0.0059, planned_constraint_soft: 0.1143}
+    - {task: reach, mode: constrained, carrier: pr2, planned_imitation: 0.0710, planned_constraint_soft: 0.0104}

@@ -6,17 +6,44 @@
 #include <stdexcept>
 
 #include "sim/mujoco_model.h"
+#include "sim/robot/dynamics_scratch.h"
+#include "sim/robot/joint_spline.h"
 
 namespace ltldmp::sim {
 namespace {
 
 Arm OtherArm(Arm arm) { return arm == Arm::kLeft ? Arm::kRight : Arm::kLeft; }
 
-MjDataPtr CopyOf(const mjModel& model, const mjData& data) {
-  MjDataPtr copy = MakeData(model);
-  mj_copyData(copy.get(), &model, &data);
-  return copy;
+// Gains of the old position servo: stiffness and the damping it added to the joints.
+ArmGains ServoGains(const ArmControllerOptions& options) {
+  ArmGains gains;
+  for (JointGains& g : gains) g = JointGains{options.servo_kp, options.servo_kd, 0.0, 0.0};
+  return gains;
 }
+
+// The worst torque saturation of a stretch of steps, for one SimIssue.
+struct Saturation {
+  long steps = 0;
+  int joint = -1;
+  double demanded = 0.0;
+  double limit = 0.0;
+  void Add(const ControlStep& step) {
+    if (step.saturated_joint < 0) return;
+    ++steps;
+    if (joint < 0 || std::abs(step.demanded) / step.limit > std::abs(demanded) / limit) {
+      joint = step.saturated_joint;
+      demanded = step.demanded;
+      limit = step.limit;
+    }
+  }
+  std::string Describe(Arm arm, long of_steps) const {
+    std::ostringstream text;
+    text << "torque limit: " << ArmJointNames(arm)[static_cast<size_t>(joint)] << " asked "
+         << demanded << " N m (effort limit " << limit << " N m) in " << steps << " of "
+         << of_steps << " steps";
+    return text.str();
+  }
+};
 
 // Sum of the warning counters, to notice new warnings during a run.
 long long WarningCount(const mjData& data) {
@@ -29,6 +56,7 @@ long long WarningCount(const mjData& data) {
 
 void ExecutionOptions::Validate() const {
   ik.Validate();
+  control.Validate();
   if (substeps < 0) {
     throw std::invalid_argument("ExecutionOptions.substeps: expected a value >= 0, got " +
                                 std::to_string(substeps));
@@ -76,10 +104,12 @@ void SetArmJoints(const mjModel& model, mjData& data, Arm arm, const Eigen::Vect
                                 (q.allFinite() ? "" : " (not all finite)"));
   }
   const ArmIk ik(model, arm);
+  const ArmController controller(model, arm);
   for (int i = 0; i < 7; ++i) {
     data.qpos[ik.qpos_index(i)] = q(i);
-    data.ctrl[ik.actuator_index(i)] = q(i);
+    data.ctrl[ik.actuator_index(i)] = 0.0;
   }
+  controller.Reset(data, q);
   mju_zero(data.qvel, model.nv);
   mj_forward(&model, &data);
 }
@@ -90,9 +120,10 @@ std::optional<SimIssue> MoveArmTo(const mjModel& model, mjData& data, const XyzR
   if (!pose.allFinite()) {
     throw std::invalid_argument("MoveArmTo: expected a finite pose");
   }
-  const ArmIk ik(model, options.arm, options.ik);
-  MjDataPtr scratch = CopyOf(model, data);
-  const IkResult result = ik.Solve(PoseFromXyzRpy(pose), ik.ArmQpos(data), *scratch);
+  DynamicsScratch scratch(model);
+  scratch.CopyPositions(data);
+  const ArmIk ik(scratch.model(), options.arm, options.ik);
+  const IkResult result = ik.Solve(PoseFromXyzRpy(pose), ik.ArmQpos(data), scratch.data());
   SetArmJoints(model, data, options.arm, result.q);
   if (!result.converged) return SimIssue{0, result.reason};
   return std::nullopt;
@@ -111,17 +142,18 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
   }
   const auto wall_start = std::chrono::steady_clock::now();
   const ArmIk ik(model, options.arm, options.ik);
-  const ArmIk other(model, OtherArm(options.arm));
   const Eigen::Index samples = trajectory.poses.rows();
 
   ExecutionResult result;
   result.joint_targets.resize(samples, 7);
+  DynamicsScratch scratch(model);
+  scratch.CopyPositions(data);
   {
-    MjDataPtr scratch = CopyOf(model, data);
+    const ArmIk scratch_ik(scratch.model(), options.arm, options.ik);
     Eigen::VectorXd q = ik.ArmQpos(data);
     for (Eigen::Index t = 0; t < samples; ++t) {
       const XyzRpy pose = trajectory.poses.row(t).transpose();
-      const IkResult solved = ik.Solve(PoseFromXyzRpy(pose), q, *scratch);
+      const IkResult solved = scratch_ik.Solve(PoseFromXyzRpy(pose), q, scratch.data());
       if (!solved.converged) result.issues.push_back({static_cast<int>(t), solved.reason});
       q = solved.q;
       result.joint_targets.row(t) = q.transpose();
@@ -143,30 +175,58 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
   const double start_time = data.time;
   long long warnings = WarningCount(data);
 
-  // One physics step towards q_des with planned velocity qd_des; false on a MuJoCo error.
+  const bool servo = options.control.mode == ArmControl::kPositionServo;
+  const ArmController controller(model, options.arm,
+                                 servo ? ServoGains(options.control)
+                                       : options.control.gains);
+  const ArmController other(model, OtherArm(options.arm));
+  ArmFeedforward feedforward(scratch, options.arm);
+  // The spline's knots sit at the recorded steps, so sample t is planned exactly where the
+  // executed pose is read.
+  Eigen::VectorXd knot_times(samples);
+  for (Eigen::Index t = 0; t < samples; ++t) knot_times(t) = static_cast<double>(sample_step[t]) * dt;
+  const JointSpline spline(knot_times, result.joint_targets);
+  Eigen::VectorXd q(7), qd(7), qdd(7), torque(7);
+  Eigen::VectorXd damping(7);
+  for (int i = 0; i < 7; ++i) damping(i) = model.dof_damping[controller.dof_index(i)];
+
+  // One physics step; `control` (called between mj_step1 and mj_step2) sets the executing
+  // arm's torques. False on a MuJoCo error.
   std::string error;
-  auto step = [&](const Eigen::VectorXd& q_des, const Eigen::VectorXd& qd_des) {
-    for (int i = 0; i < 7; ++i) data.ctrl[ik.actuator_index(i)] = q_des(i);
+  Saturation saturation;
+  long steps_in_stretch = 0;
+  auto step = [&](auto&& control) {
     try {
       mj_step1(&model, &data);
-      for (int i = 0; i < 7; ++i) {
-        const int dof = ik.dof_index(i);
-        data.qfrc_applied[dof] = data.qfrc_bias[dof];
-        if (options.damping_feedforward)
-          data.qfrc_applied[dof] += model.dof_damping[dof] * qd_des(i);
-        const int other_dof = other.dof_index(i);
-        data.qfrc_applied[other_dof] = data.qfrc_bias[other_dof];
+      const ControlStep applied = control();
+      saturation.Add(applied);
+      if (applied.saturated_joint >= 0) {
+        ++result.saturated_steps;
+        result.peak_effort_ratio =
+            std::max(result.peak_effort_ratio, std::abs(applied.demanded) / applied.limit);
       }
+      for (int i = 0; i < 7; ++i) {
+        result.peak_effort_ratio = std::max(
+            result.peak_effort_ratio, std::abs(applied.torque(i)) / controller.effort_limit(i));
+      }
+      other.Hold(data);
       mj_step2(&model, &data);
     } catch (const MujocoError& e) {
       error = e.what();
       return false;
     }
+    ++steps_in_stretch;
     if (options.step_observer) options.step_observer(model, data);
     return true;
   };
-  // After a stretch of steps: record a MuJoCo error or new warning as an issue at `sample`.
+  // After a stretch of steps: record saturation, then a MuJoCo error or new warning as issues
+  // at `sample`; true if the run must stop.
   auto trouble = [&](int sample) {
+    if (saturation.steps > 0) {
+      result.issues.push_back({sample, saturation.Describe(options.arm, steps_in_stretch)});
+    }
+    saturation = Saturation();
+    steps_in_stretch = 0;
     if (!error.empty()) {
       result.issues.push_back({sample, "MuJoCo error: " + error});
       return true;
@@ -193,22 +253,40 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
   bool ok = true;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
   const Eigen::VectorXd first = result.joint_targets.row(0).transpose();
+  controller.SetHoldTarget(data, first);
   const long settle_steps = std::lround(options.settle_s / dt);
-  for (long s = 0; s < settle_steps && ok; ++s) ok = step(first, zero);
+  for (long s = 0; s < settle_steps && ok; ++s) {
+    ok = step([&] { return controller.Apply(first, zero, zero, data); });
+  }
   if (trouble(-1)) ok = false;
   if (ok) record(0);
+  long step_index = 0;  // steps since the first sample
   for (Eigen::Index t = 1; t < samples && ok; ++t) {
     const Eigen::VectorXd from = result.joint_targets.row(t - 1).transpose();
     const Eigen::VectorXd to = result.joint_targets.row(t).transpose();
     const long substeps = sample_step[t] - sample_step[t - 1];
     const Eigen::VectorXd velocity = (to - from) / (static_cast<double>(substeps) * dt);
-    for (long s = 1; s <= substeps && ok; ++s) {
-      const double alpha = static_cast<double>(s) / static_cast<double>(substeps);
-      ok = step((1.0 - alpha) * from + alpha * to, velocity);
+    for (long s = 1; s <= substeps && ok; ++s, ++step_index) {
+      if (servo) {
+        // As the old position actuators: the target at the end of the step, damping fed
+        // forward at the segment's velocity.
+        const double alpha = static_cast<double>(s) / static_cast<double>(substeps);
+        q = (1.0 - alpha) * from + alpha * to;
+        torque = damping.cwiseProduct(velocity);
+        ok = step([&] { return controller.Apply(q, velocity, torque, data); });
+      } else {
+        // The setpoint of the state the step starts from (time step_index * dt); Euler then
+        // lands on the plan at the step's end up to O(dt^2) per step.
+        spline.Evaluate(static_cast<double>(step_index) * dt, q, qd, qdd);
+        torque = feedforward.MotorTorques(q, qd, qdd);
+        ok = step([&] { return controller.Apply(q, qd, torque, data); });
+      }
     }
     if (trouble(static_cast<int>(t))) ok = false;
     if (ok) record(t);
   }
+  // From now on the arm holds the last sample's joints.
+  controller.SetHoldTarget(data, result.joint_targets.row(samples - 1).transpose());
   // Rows never reached repeat the last recorded pose (or the plan if nothing was recorded).
   for (Eigen::Index t = recorded; t < samples; ++t) {
     if (recorded > 0) {

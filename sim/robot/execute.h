@@ -1,10 +1,13 @@
 #pragma once
 // Executes a 6-D tool-frame trajectory (xyz + rpy in the torso frame, sim/robot/pose.h) with one
 // PR-2 arm on any compiled model that contains the generated robot (bare or a full scene):
-// damped-least-squares IK per sample warm-started along the path, joint position targets
-// interpolated at the physics rate, gravity compensation on the arm dofs (MuJoCo 2.2.2 has no
-// gravcomp), and a record of what the tool actually did. Simulation trouble (MuJoCo warnings,
-// MuJoCo errors, IK failures) is reported in the result, never thrown.
+// damped-least-squares IK per sample warm-started along the path (on a DynamicsScratch, never
+// on the simulation's data), then by default a joint trajectory controller: a C2 cubic spline
+// through the IK solutions (sim/robot/joint_spline.h) gives q, qd, qdd at every physics step,
+// the arm's inverse dynamics along it is fed forward and PID feedback with the real PR-2's
+// gains closes the loop, torques clamped to the URDF's effort limits (sim/robot/
+// arm_controller.h). The other arm holds its target. Simulation trouble (MuJoCo warnings and
+// errors, IK failures, torque saturation) is reported in the result, never thrown.
 
 #include <mujoco/mujoco.h>
 
@@ -14,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/robot/arm_controller.h"
 #include "sim/robot/arm_ik.h"
 #include "sim/robot/pose.h"
 
@@ -41,9 +45,8 @@ struct ExecutionOptions {
   /// Time the first sample's joint targets are held before the trajectory starts, s (>= 0):
   /// lets the arm (and anything it holds) come to rest.
   double settle_s = 0.2;
-  /// Add joint damping * planned joint velocity to the applied forces, so the damping of the
-  /// servo does not make the arm lag the plan.
-  bool damping_feedforward = true;
+  /// The controller (joint trajectory by default; the old position servo for comparison).
+  ArmControllerOptions control;
   /// If set, called after every physics step (settling and trajectory), e.g. to grab video
   /// frames. Empty (the default): nothing is called. Results are bit-identical either way.
   StepObserver step_observer;
@@ -63,21 +66,27 @@ struct ExecutionResult {
                                      ///< are the last recorded pose); rpy chosen near the plan's
   Eigen::VectorXd tracking_error_m;  ///< T: |executed xyz - planned xyz|
   double max_tracking_error_m = 0.0;
-  std::vector<SimIssue> issues;  ///< IK failures, warnings, errors, in order
+  std::vector<SimIssue> issues;  ///< IK failures, torque saturation, warnings, errors, in order
   bool completed = false;        ///< all samples simulated without a warning or error
   double sim_seconds = 0.0;      ///< simulated time including settling
   double wall_seconds = 0.0;
   Eigen::MatrixXd joint_targets;  ///< T x 7: IK solutions used as targets
+  /// Physics steps in which a motor of the executing arm asked more than its effort limit.
+  long saturated_steps = 0;
+  /// Largest |motor torque| / effort limit demanded over the run (1 = at the limit).
+  double peak_effort_ratio = 0.0;
 };
 
 /// Called after each sample is recorded: (sample index, model, data).
 using SampleObserver = std::function<void(int, const mjModel&, const mjData&)>;
 
 /// Executes `trajectory` with options.arm on `model` from `data`'s current state. The other
-/// arm keeps its current ctrl (joint targets) and is gravity-compensated too. Afterwards
-/// data.qfrc_applied of the 14 arm dofs holds the last step's compensation (other dofs are not
-/// touched). Use MoveArmTo / SetArmJoints first so the arm starts at the first pose and the
-/// other arm's ctrl holds it where it is (ctrl 0 would drive it to all-zero joints).
+/// arm holds its hold target (ArmController::Hold). Afterwards the executing arm's hold target
+/// is the last sample's joints, ctrl holds the last torques and data.qfrc_applied of the 14
+/// arm dofs the last counterbalance (other dofs are not touched). Use MoveArmTo / SetArmJoints
+/// first so the arm starts at the first pose and the other arm holds where it is. A demanded
+/// torque beyond an effort limit is clamped and reported as a SimIssue at its sample (the run
+/// goes on: the arm does what its motors can).
 /// Throws std::invalid_argument for a bad trajectory (T < 2, columns != 6, non-finite value:
 /// message names the sample and column; duration <= 0) or bad options, or if the model lacks
 /// the robot. IK that does not converge at a sample gives a SimIssue and the best q is used;
@@ -87,12 +96,14 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
                                   const SampleObserver& observer = nullptr);
 
 /// Puts options.arm at `pose` (torso frame) instantly: IK from the arm's current joints, then
-/// qpos and ctrl of the arm set to the solution, zero velocity, mj_forward. Returns a SimIssue
+/// qpos and the hold target of the arm set to the solution (SetArmJoints), zero velocity,
+/// mj_forward. Returns a SimIssue
 /// (sample 0) if IK did not converge (the best q is set anyway), std::nullopt on success.
 std::optional<SimIssue> MoveArmTo(const mjModel& model, mjData& data, const XyzRpy& pose,
                                   const ExecutionOptions& options);
 
-/// Sets one arm's joints (7 values, rad) in qpos and ctrl, zeroes all velocities, mj_forward.
+/// Sets one arm's joints (7 values, rad) in qpos and as its controller's hold target (integral
+/// cleared, ctrl 0), zeroes all velocities, mj_forward.
 /// Throws std::invalid_argument if q is not 7 finite values.
 void SetArmJoints(const mjModel& model, mjData& data, Arm arm, const Eigen::VectorXd& q);
 

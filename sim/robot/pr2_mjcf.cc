@@ -85,7 +85,7 @@ class Generator {
              << "<option timestep=\"" << Num(options_.timestep_s)
              << "\" solver=\"CG\" integrator=\"Euler\" gravity=\"0 0 -9.81\"/>\n"
              << "<size njmax=\"" << options_.njmax << "\" nconmax=\"" << options_.nconmax
-             << "\"/>\n";
+             << "\" nuserdata=\"" << kArmControllerUserdata << "\"/>\n";
     out.compiler_and_options = compiler.str();
 
     std::ostringstream defaults;
@@ -116,14 +116,13 @@ class Generator {
     for (Arm arm : {Arm::kLeft, Arm::kRight}) {
       for (const std::string& name : ArmJointNames(arm)) {
         const urdf::Joint& joint = *model_.getJoint(name);
-        actuators << "<position name=\"" << name << "\" joint=\"" << name << "\" kp=\""
-                  << Num(options_.arm_kp) << "\"";
-        if (joint.type == urdf::Joint::CONTINUOUS) {
-          actuators << " ctrllimited=\"false\"";
-        } else {
-          actuators << " ctrllimited=\"true\" ctrlrange=\"" << Num(joint.limits->lower) << " "
-                    << Num(joint.limits->upper) << "\"";
-        }
+        // Torque motors: the arm controller (sim/robot/arm_controller.h) computes the torques.
+        // The URDF's effort limit is the ctrl range, so MuJoCo never applies more.
+        const double effort = joint.limits ? joint.limits->effort : 0.0;
+        if (!(effort > 0.0)) Fail("arm joint '" + name + "' has no positive effort limit");
+        actuators << "<motor name=\"" << name << "\" joint=\"" << name
+                  << "\" gear=\"1\" ctrllimited=\"true\" ctrlrange=\"" << Num(-effort) << " "
+                  << Num(effort) << "\"";
         actuators << "/>\n";
       }
     }
@@ -329,7 +328,6 @@ void RobotMjcfOptions::Validate() const {
   Require(std::isfinite(head_tilt_rad), "head_tilt_rad", head_tilt_rad, "a finite angle");
   Require(std::isfinite(gripper_opening_m) && gripper_opening_m >= 0.0 && gripper_opening_m <= 0.09,
           "gripper_opening_m", gripper_opening_m, "a value in [0, 0.09] m");
-  Require(std::isfinite(arm_kp) && arm_kp > 0.0, "arm_kp", arm_kp, "a value > 0");
   Require(std::isfinite(arm_extra_damping) && arm_extra_damping >= 0.0, "arm_extra_damping",
           arm_extra_damping, "a value >= 0");
   Require(std::isfinite(arm_armature) && arm_armature >= 0.0, "arm_armature", arm_armature,

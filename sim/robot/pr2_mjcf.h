@@ -5,8 +5,8 @@
 // into the body transforms. The pieces of RobotMjcf are spliced into a scene's <mujoco>
 // document (sim/tasks) or assembled into a standalone robot by StandalonePr2Mjcf.
 //
-// Names in the generated model: bodies are the URDF link names, arm joints and their position
-// actuators carry the URDF joint names (e.g. "l_shoulder_pan_joint"), the tool frames are sites
+// Names in the generated model: bodies are the URDF link names, arm joints and their torque
+// motors (ctrl = N m, ctrlrange = the URDF's effort limit) carry the URDF joint names (e.g. "l_shoulder_pan_joint"), the tool frames are sites
 // "l_tool" / "r_tool" (at l/r_gripper_tool_frame), and the head camera is "head_camera". The
 // head camera sits at the URDF's wide_stereo_optical_frame (z forward, x right, y down) turned
 // by pi about its x axis, because a MuJoCo camera looks along its -z with y up: quat (0 1 0 0).
@@ -38,6 +38,11 @@ std::string ToolSiteName(Arm arm);
 /// Name of the torso body (the frame of 6-D poses): "torso_lift_link".
 inline constexpr const char* kTorsoBody = "torso_lift_link";
 
+/// Size of mjData.userdata in the generated model: the arm controller's state, 14 doubles per
+/// arm (7 hold targets, 7 integrated joint errors; sim/robot/arm_controller.h). Keeping it in
+/// mjData makes a copy of the data a complete copy of the simulation.
+inline constexpr int kArmControllerUserdata = 28;
+
 /// Name of the head camera in the generated model.
 inline constexpr const char* kHeadCamera = "head_camera";
 
@@ -56,11 +61,11 @@ struct RobotMjcfOptions {
   /// asin(gap / (2 * 0.09137)) (0.09137 m = finger length in the URDF), an approximation of the
   /// PR-2 gripper's linkage.
   double gripper_opening_m = 0.05;
-  /// Stiffness of the position actuators on the 14 arm joints, N m / rad (> 0).
-  double arm_kp = 600.0;
-  /// Added to the URDF damping of each arm joint, N m s / rad (>= 0); makes the position servo
-  /// well damped. The executor feeds the damping forward, so it costs no tracking lag.
-  double arm_extra_damping = 20.0;
+  /// Added to the URDF damping of each arm joint, N m s / rad (>= 0). 0 by default: the joint
+  /// trajectory controller damps with its own d gains, and passive damping would eat the
+  /// effort budget (20 N m s / rad, what the earlier position servos needed, costs the 10 N m
+  /// wrist motors their whole limit at 0.5 rad/s).
+  double arm_extra_damping = 0.0;
   /// Rotor inertia added to each arm joint (MuJoCo armature), kg m^2 (>= 0).
   double arm_armature = 0.05;
   /// Physics time step, s (> 0).
@@ -89,7 +94,7 @@ struct RobotMjcf {
   std::string defaults_and_assets;
   /// The robot's <body> tree (goes inside <worldbody>).
   std::string worldbody;
-  /// <position .../> elements, one per arm joint (go inside <actuator>).
+  /// <motor .../> elements, one per arm joint, ctrlrange = +-URDF effort (go inside <actuator>).
   std::string actuators;
   /// <exclude .../> elements (go inside <contact>); empty while contype/conaffinity suffice.
   std::string contact;

@@ -121,6 +121,7 @@ EpisodeResult RunPr2(const Scene& scene, const PoseTrajectory& trajectory,
     result.tracking_error_m.push_back(executed.tracking_error_m(i));
   }
   result.max_tracking_error_m = executed.max_tracking_error_m;
+  result.saturated_steps = executed.saturated_steps;
   for (const SimIssue& issue : executed.issues) result.issues.push_back({issue.sample, issue.what});
   result.completed = executed.completed;
   if (!executed.completed) {

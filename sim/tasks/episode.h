@@ -44,6 +44,9 @@ struct EpisodeResult {
   /// Distance between commanded and executed tool position per executed sample (m).
   std::vector<double> tracking_error_m;
   double max_tracking_error_m = 0;
+  /// PR-2: physics steps in which the arm's controller asked more than an effort limit (each
+  /// stretch is also an issue at its sample); 0 with floating hands.
+  long saturated_steps = 0;
   std::vector<EpisodeIssue> issues;
   double sim_seconds = 0;     // simulated time, incl. the hold
   double wall_seconds = 0;    // whole run, incl. the initial state
@@ -57,7 +60,8 @@ struct EpisodeResult {
 /// Runs `trajectory` (torso-frame tool poses, scene_spec.h) in `scene`. With floating hands the
 /// hand follows the trajectory exactly (linear in position, slerp in orientation between
 /// samples); the cup follows it through its weld; reach metrics use the tool at every physics
-/// step. With the PR-2 the left arm runs it through ExecuteTrajectory (IK, position servos);
+/// step. With the PR-2 the left arm runs it through ExecuteTrajectory (IK, joint trajectory
+/// controller by default, options.execution.control);
 /// reach metrics use the tool at the samples. Bad trajectories or options throw
 /// std::invalid_argument; MuJoCo warnings stop the run with a reason (completed = false).
 EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,

@@ -288,10 +288,7 @@ Scene::Scene(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier)
     hand_mocap_ = m.body_mocapid[Id(m, mjOBJ_BODY, "left_hand")];
   } else {
     torso_body_ = Id(m, mjOBJ_BODY, kTorsoBody);
-    for (Arm arm : {Arm::kLeft, Arm::kRight}) {
-      const ArmIk ik(m, arm);
-      for (int i = 0; i < 7; ++i) arm_dofs_.push_back(ik.dof_index(i));
-    }
+    for (Arm arm : {Arm::kLeft, Arm::kRight}) arm_controllers_.emplace_back(m, arm);
   }
   if (pour) {
     cup_body_ = Id(m, mjOBJ_BODY, "cup");
@@ -336,10 +333,10 @@ void Scene::Step(mjData* data) const {
     mj_step(model_.get(), data);
     return;
   }
-  // Position servos hold the arms; gravity is cancelled on their dofs as the executor does
-  // (MuJoCo 2.2.2 has no gravcomp), so nothing sags while the balls settle.
+  // The arm controllers hold the arms where MoveArmsToStart or the executor left them; their
+  // integral terms take up the balls' weight while they settle.
   mj_step1(model_.get(), data);
-  for (int dof : arm_dofs_) data->qfrc_applied[dof] = data->qfrc_bias[dof];
+  for (const ArmController& controller : arm_controllers_) controller.Hold(*data);
   mj_step2(model_.get(), data);
 }
 

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "sim/mujoco_model.h"
+#include "sim/robot/arm_controller.h"
 #include "sim/tasks/scene_spec.h"
 
 namespace ltldmp::sim {
@@ -78,8 +79,8 @@ class Scene {
   MjDataPtr MakeInitialState() const;
 
   /// One physics step with the arms held: mj_step for floating hands; for the PR-2 mj_step1 /
-  /// mj_step2 with the arm dofs' gravity and Coriolis forces cancelled (as sim/robot/execute.h
-  /// does), the arms holding their ctrl targets.
+  /// mj_step2 with both arms' controllers holding their hold targets (ArmController::Hold, as
+  /// sim/robot/execute.h holds the other arm).
   void Step(mjData* data) const;
 
  private:
@@ -98,7 +99,7 @@ class Scene {
   int green_cube_body_ = -1;
   int torso_body_ = -1;
   Eigen::Vector3d cup_offset_ = Eigen::Vector3d::Zero();
-  std::vector<int> arm_dofs_;  // PR-2: the 14 arm dofs
+  std::vector<ArmController> arm_controllers_;  // PR-2: left and right
 
   // PR-2: sets both arms' joints (and their position targets) so the tools are at the layout's
   // start / hold poses.

@@ -135,7 +135,8 @@ TEST(SimCommand, PrintsTheReachMetricsOfTheDemoWithThePr2) {
                                        "cube: (not )?reached\n(.|\n)*"));
   EXPECT_THAT(result.out, HasSubstr("bowl        min distance "));
   EXPECT_THAT(result.out, HasSubstr("green       closest approach "));
-  EXPECT_THAT(result.out, MatchesRegex("(.|\n)*tracking    max error [0-9.e-]+ m\n(.|\n)*"));
+  EXPECT_THAT(result.out, MatchesRegex("(.|\n)*tracking    max error [0-9.e-]+ m, mean "
+                                       "[0-9.e-]+ m\n(.|\n)*"));
   EXPECT_THAT(result.out, HasSubstr("run         completed\n"));
   EXPECT_THAT(result.out, MatchesRegex("(.|\n)*time        [0-9.e+-]+ s simulated in [0-9.e+-]+ s "
                                        "wall \\([0-9.e+-]+x real time\\)\n"));
@@ -159,7 +160,7 @@ TEST(SimCommand, JsonHasEveryReachFieldOnOneLine) {
                            ",\"min_green_distance_m\":" + number + ",\"visited_green\":" + boolean +
                            ",\"start_offset_m\":0"
                            ",\"max_tracking_error_m\":" +
-                           number +
+                           number + ",\"saturated_steps\":0" +
                            ",\"completed\":true,\"stop_reason\":null,\"issues\":\\[\\],"
                            "\"sim_seconds\":" +
                            number + ",\"wall_seconds\":" + number +
@@ -374,6 +375,34 @@ TEST(SimCommand, UnknownCarrierIsAUsageError) {
       RunCli({"sim", "--scene", kReachScene, "--trajectory", "t.csv", "--carrier", "pr3"});
   EXPECT_EQ(result.exit_code, kExitUsageError);
   EXPECT_THAT(result.err, HasSubstr("expected 'pr2' or 'floating_hands', got 'pr3'"));
+}
+
+TEST(SimCommand, UnknownControllerIsAUsageError) {
+  const CliResult result = RunCli(
+      {"sim", "--scene", kReachScene, "--trajectory", "t.csv", "--controller", "servo"});
+  EXPECT_EQ(result.exit_code, kExitUsageError);
+  EXPECT_THAT(result.err,
+              HasSubstr("expected 'joint_trajectory' or 'position_servo', got 'servo'"));
+}
+
+TEST(SimCommand, ThePositionServoLagsTheJointTrajectoryController) {
+  const ltldmp::test::ScratchDir dir;
+  const std::filesystem::path csv = dir.path() / "demo.csv";
+  WriteDemo(kReachScene, csv, 2);
+  double error[2];
+  const char* controllers[2] = {"joint_trajectory", "position_servo"};
+  for (int i = 0; i < 2; ++i) {
+    const CliResult result =
+        RunCli({"sim", "--scene", kReachScene, "--trajectory", csv.string(), "--seed", "2",
+                "--hold", "0", "--controller", controllers[i], "--json"});
+    ASSERT_EQ(result.exit_code, kExitSuccess) << result.err;
+    const std::string key = "\"max_tracking_error_m\":";
+    const size_t at = result.out.find(key);
+    ASSERT_NE(at, std::string::npos);
+    error[i] = std::stod(result.out.substr(at + key.size()));
+  }
+  EXPECT_LT(error[0], 0.001);
+  EXPECT_GT(error[1], 2.0 * error[0]);
 }
 
 TEST(SimCommand, NegativeHoldIsAUsageError) {

@@ -1,7 +1,9 @@
 # Tests of sim/robot/.
 add_executable(ltldmp_sim_robot_test
+  arm_controller_test.cc
   arm_ik_test.cc
   execute_test.cc
+  joint_spline_test.cc
   pose_test.cc
   pr2_mjcf_test.cc)
 target_link_libraries(ltldmp_sim_robot_test PRIVATE ltldmp::sim urdfdom::urdfdom_model

@@ -69,12 +69,50 @@ TEST(ExecuteTrajectory, TracksASmoothTrajectoryWithoutWarnings) {
   EXPECT_EQ(observed, 61);
   EXPECT_EQ(DescribeWarnings(*robot.data), "");
   EXPECT_EQ(result.executed.rows(), 61);
-  EXPECT_LT(result.max_tracking_error_m, 0.002);  // measured 0.79 mm
+  EXPECT_LT(result.max_tracking_error_m, 0.001);
+  EXPECT_EQ(result.saturated_steps, 0);
   // Orientation is tracked too (rpy of the record chosen near the plan's).
   EXPECT_LT((result.executed.rightCols(3) - trajectory.poses.rightCols(3)).cwiseAbs().maxCoeff(),
             0.05);
   EXPECT_NEAR(result.sim_seconds, 0.2 + 3.0, 1e-9);
   RecordProperty("max_tracking_error_m", std::to_string(result.max_tracking_error_m));
+}
+
+TEST(ExecuteTrajectory, TheJointTrajectoryControllerTracksBetterThanTheOldServo) {
+  const PoseTrajectory trajectory = SmoothTrajectory();
+  Robot a = PlacedRobot();
+  const ExecutionResult controller =
+      ExecuteTrajectory(*a.model, *a.data, trajectory, ExecutionOptions());
+  Robot b = PlacedRobot();
+  ExecutionOptions servo;
+  servo.control.mode = ArmControl::kPositionServo;
+  const ExecutionResult lagging = ExecuteTrajectory(*b.model, *b.data, trajectory, servo);
+  EXPECT_TRUE(lagging.completed);
+  EXPECT_GT(lagging.max_tracking_error_m, 3.0 * controller.max_tracking_error_m);
+  RecordProperty("servo_max_tracking_error_m", std::to_string(lagging.max_tracking_error_m));
+}
+
+TEST(ExecuteTrajectory, AFastTrajectoryReportsTorqueSaturationAtItsSamples) {
+  // The smooth motion squeezed into 0.3 s asks far more than the 10-30 N m motors give.
+  Robot robot = PlacedRobot();
+  PoseTrajectory trajectory = SmoothTrajectory();
+  trajectory.duration_s = 0.3;
+  const ExecutionResult result =
+      ExecuteTrajectory(*robot.model, *robot.data, trajectory, ExecutionOptions());
+  EXPECT_TRUE(result.completed);  // saturation is reported, not a stop
+  EXPECT_GT(result.saturated_steps, 0);
+  EXPECT_GT(result.peak_effort_ratio, 1.0);
+  int saturated = 0;
+  for (const SimIssue& issue : result.issues) {
+    if (issue.what.find("torque limit: l_") == 0) {
+      ++saturated;
+      EXPECT_GE(issue.sample, 1);
+      EXPECT_LE(issue.sample, 60);
+      EXPECT_THAT(issue.what, HasSubstr("N m (effort limit "));
+    }
+  }
+  EXPECT_GT(saturated, 0);
+  EXPECT_GT(result.max_tracking_error_m, 0.003);
 }
 
 TEST(ExecuteTrajectory, OtherArmHoldsItsPose) {
@@ -95,6 +133,8 @@ TEST(ExecuteTrajectory, TwoRunsAreBitIdentical) {
       ExecuteTrajectory(*b.model, *b.data, SmoothTrajectory(), ExecutionOptions());
   EXPECT_TRUE(first.executed == second.executed);
   for (int i = 0; i < a.model->nq; ++i) EXPECT_EQ(a.data->qpos[i], b.data->qpos[i]);
+  for (int i = 0; i < a.model->nu; ++i) EXPECT_EQ(a.data->ctrl[i], b.data->ctrl[i]);
+  for (int i = 0; i < a.model->nuserdata; ++i) EXPECT_EQ(a.data->userdata[i], b.data->userdata[i]);
 }
 
 TEST(ExecuteTrajectory, UnreachableSampleIsReportedAndTheRunContinues) {
@@ -169,6 +209,11 @@ TEST(ExecuteTrajectory, RejectsBadOptions) {
               ::testing::ThrowsMessage<std::invalid_argument>(
                   HasSubstr("ExecutionOptions.substeps: expected a value >= 0, got -2")));
   options = ExecutionOptions();
+  options.control.servo_kp = -3.0;
+  EXPECT_THAT([&] { options.Validate(); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("ArmControllerOptions.servo_kp: expected a value > 0, got -3")));
+  options = ExecutionOptions();
   options.ik.max_step_rad = 0.0;
   EXPECT_THAT([&] { options.Validate(); },
               ::testing::ThrowsMessage<std::invalid_argument>(
@@ -183,8 +228,9 @@ TEST(MoveArmTo, PutsTheToolAtThePoseAtRest) {
   const ArmIk ik(*model, Arm::kLeft);
   EXPECT_LT((ik.ToolPoseInTorso(*data).translation() - pose.head<3>()).norm(), 1e-4);
   for (int i = 0; i < model->nv; ++i) EXPECT_EQ(data->qvel[i], 0.0);
-  for (int i = 0; i < 7; ++i)
-    EXPECT_EQ(data->ctrl[ik.actuator_index(i)], data->qpos[ik.qpos_index(i)]);
+  const ArmController controller(*model, Arm::kLeft);
+  EXPECT_EQ(controller.HoldTarget(*data), ik.ArmQpos(*data));
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(data->ctrl[ik.actuator_index(i)], 0.0);
 }
 
 TEST(MoveArmTo, ReportsAnUnreachablePose) {

@@ -284,11 +284,6 @@ TEST(Pr2Mjcf, BadOptionsNameTheField) {
                   HasSubstr("RobotMjcfOptions.torso_lift_m: expected a value in [0, 0.33] m, "
                             "got 0.5")));
   options = RobotMjcfOptions();
-  options.arm_kp = -1.0;
-  EXPECT_THAT([&] { GeneratePr2Mjcf(options); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
-                  HasSubstr("RobotMjcfOptions.arm_kp: expected a value > 0, got -1")));
-  options = RobotMjcfOptions();
   options.head_tilt_rad = 2.0;
   EXPECT_THAT([&] { GeneratePr2Mjcf(options); },
               ::testing::ThrowsMessage<std::invalid_argument>(
