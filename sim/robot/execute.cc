@@ -242,6 +242,10 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
   result.tracking_error_m = Eigen::VectorXd::Zero(samples);
   Eigen::Index recorded = 0;
   auto record = [&](Eigen::Index t) {
+    // mj_step2 leaves the kinematics of the state the step started from; the pose of the state
+    // it reached is one step further along (at 1 m/s, 2 mm). mj_step1 recomputes all of it, so
+    // this changes nothing in the simulation.
+    mj_kinematics(&model, &data);
     const XyzRpy planned = trajectory.poses.row(t).transpose();
     const XyzRpy done = XyzRpyNear(ik.ToolPoseInTorso(data), planned);
     result.executed.row(t) = done.transpose();

@@ -77,7 +77,8 @@ struct ExecutionResult {
   double peak_effort_ratio = 0.0;
 };
 
-/// Called after each sample is recorded: (sample index, model, data).
+/// Called after each sample is recorded: (sample index, model, data). The data's kinematics
+/// (xpos, site_xpos, ...) are those of its current qpos (mj_kinematics was called).
 using SampleObserver = std::function<void(int, const mjModel&, const mjData&)>;
 
 /// Executes `trajectory` with options.arm on `model` from `data`'s current state. The other
