@@ -2,17 +2,20 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <urdf_model/model.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
 
 #include "sim/mujoco_model.h"
 
@@ -21,37 +24,74 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kPi = 3.14159265358979323846;
-const std::string kReferenceUrdf = LTLDMP_REFERENCE_DIR "/pr2.urdf";
+// Poses of the tool and camera frames computed once from the reference PR2 description and kept
+// in the repository; fixtures/README.md says how they were made.
+const std::string kFkFixture = LTLDMP_ROBOT_FIXTURES_DIR "/pr2_fk_reference.csv";
+constexpr int kFixtureArmConfigs = 100;
+constexpr int kFixtureHeadConfigs = 3;
 
-// Independent forward kinematics over urdfdom's parsed joints: the pose of `tip` in `base`,
-// walking parent joints up from the tip, with joint values from `q` (0 for joints not in it).
-Eigen::Isometry3d ChainPose(const urdf::ModelInterface& model, const std::string& base,
-                            const std::string& tip, const std::map<std::string, double>& q) {
+// One row of the fixture: the pose of `frame` in torso_lift_link at joint values `q`.
+struct FkReference {
+  int config = 0;
+  std::string frame;
+  std::map<std::string, double> q;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  urdf::LinkConstSharedPtr link = model.getLink(tip);
-  while (link && link->name != base) {
-    const urdf::JointSharedPtr joint = link->parent_joint;
-    if (!joint) throw std::runtime_error(tip + " is not below " + base);
-    const urdf::Pose& origin = joint->parent_to_joint_origin_transform;
-    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
-    step.translation() << origin.position.x, origin.position.y, origin.position.z;
-    step.linear() = Eigen::Quaterniond(origin.rotation.w, origin.rotation.x, origin.rotation.y,
-                                       origin.rotation.z)
-                        .toRotationMatrix();
-    const auto value = q.find(joint->name);
-    const double v = value == q.end() ? 0.0 : value->second;
-    const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
-    if (joint->type == urdf::Joint::REVOLUTE || joint->type == urdf::Joint::CONTINUOUS) {
-      step.rotate(Eigen::AngleAxisd(v, axis));
-    } else if (joint->type == urdf::Joint::PRISMATIC) {
-      step.translate(v * axis);
-    }
-    pose = step * pose;
-    link = model.getLink(joint->parent_link_name);
+};
+
+double ParseFixtureNumber(const std::string& text, int line) {
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end || !std::isfinite(value)) {
+    throw std::runtime_error(kFkFixture + ":" + std::to_string(line) +
+                             ": expected a finite number, got '" + text + "'");
   }
-  if (!link) throw std::runtime_error(tip + " is not below " + base);
-  return pose;
+  return value;
+}
+
+// Reads the fixture: header "config,frame,<joint names...>,x,y,z,r00,...,r22" (rotation matrix
+// row-major). Throws naming the file and line when it is missing or malformed, so the tests
+// fail rather than pass over an empty list.
+std::vector<FkReference> ReadFkFixture() {
+  std::ifstream in(kFkFixture);
+  if (!in) throw std::runtime_error("cannot open the FK fixture " + kFkFixture);
+  auto split = [](const std::string& line) {
+    std::vector<std::string> fields;
+    std::istringstream stream(line);
+    for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
+    return fields;
+  };
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = split(line);
+  constexpr int kPoseColumns = 12;
+  if (header.size() < 2 + kPoseColumns || header[0] != "config" || header[1] != "frame") {
+    throw std::runtime_error(kFkFixture + ":1: unexpected header '" + line + "'");
+  }
+  const std::size_t joints_end = header.size() - kPoseColumns;
+  std::vector<FkReference> rows;
+  for (int number = 2; std::getline(in, line); ++number) {
+    const std::vector<std::string> fields = split(line);
+    if (fields.size() != header.size()) {
+      throw std::runtime_error(kFkFixture + ":" + std::to_string(number) + ": expected " +
+                               std::to_string(header.size()) + " fields, got " +
+                               std::to_string(fields.size()));
+    }
+    FkReference row;
+    row.config = static_cast<int>(ParseFixtureNumber(fields[0], number));
+    row.frame = fields[1];
+    for (std::size_t c = 2; c < joints_end; ++c) {
+      row.q[header[c]] = ParseFixtureNumber(fields[c], number);
+    }
+    double pose[kPoseColumns];
+    for (int k = 0; k < kPoseColumns; ++k) {
+      pose[k] = ParseFixtureNumber(fields[joints_end + k], number);
+    }
+    row.pose.translation() << pose[0], pose[1], pose[2];
+    row.pose.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(pose + 3);
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 Eigen::Isometry3d Frame(const mjtNum* pos, const mjtNum* mat) {
@@ -113,74 +153,73 @@ TEST(Pr2Mjcf, ContinuousArmJointsAreUnlimitedAndRevoluteOnesKeepUrdfLimits) {
 }
 
 TEST(Pr2Mjcf, ToolFramesMatchTheReferenceUrdfAtRandomJointAngles) {
-  std::ifstream probe(kReferenceUrdf);
-  ASSERT_TRUE(probe.good()) << "the reference URDF is missing: expected it at " << kReferenceUrdf;
-  const urdf::ModelInterfaceSharedPtr reference = urdf::parseURDF(ReadFile(kReferenceUrdf));
-  ASSERT_TRUE(reference) << "urdfdom could not parse " << kReferenceUrdf;
-
+  const std::vector<FkReference> fixture = ReadFkFixture();
   const MjModelPtr model = LoadMjcfString(StandalonePr2Mjcf(RobotMjcfOptions()), "pr2");
   const MjDataPtr data = MakeData(*model);
   const int torso = mj_name2id(model.get(), mjOBJ_BODY, kTorsoBody);
-  std::mt19937 rng(20260604);
-  constexpr int kTrials = 100;
+  std::set<int> configs;
+  int compared = 0;
   double worst_position = 0.0, worst_angle = 0.0;
-  for (int trial = 0; trial < kTrials; ++trial) {
-    std::map<std::string, double> q;
+  for (const FkReference& row : fixture) {
+    const bool left = row.frame == "l_gripper_tool_frame";
+    if (!left && row.frame != "r_gripper_tool_frame") continue;
     for (Arm arm : {Arm::kLeft, Arm::kRight}) {
       for (const std::string& name : ArmJointNames(arm)) {
-        const urdf::JointConstSharedPtr joint = reference->getJoint(name);
-        ASSERT_TRUE(joint) << name;
-        const bool limited = joint->type == urdf::Joint::REVOLUTE;
-        std::uniform_real_distribution<double> u(limited ? joint->limits->lower : -kPi,
-                                                 limited ? joint->limits->upper : kPi);
-        q[name] = u(rng);
+        const auto value = row.q.find(name);
+        ASSERT_NE(value, row.q.end()) << "the FK fixture has no column " << name;
         const int id = mj_name2id(model.get(), mjOBJ_JOINT, name.c_str());
-        data->qpos[model->jnt_qposadr[id]] = q[name];
+        data->qpos[model->jnt_qposadr[id]] = value->second;
       }
     }
     mj_kinematics(model.get(), data.get());
     const Eigen::Isometry3d torso_frame = Frame(data->xpos + 3 * torso, data->xmat + 9 * torso);
-    for (Arm arm : {Arm::kLeft, Arm::kRight}) {
-      const std::string tip = std::string(ArmPrefix(arm)) + "_gripper_tool_frame";
-      const Eigen::Isometry3d expected = ChainPose(*reference, "torso_lift_link", tip, q);
-      const int site = mj_name2id(model.get(), mjOBJ_SITE, ToolSiteName(arm).c_str());
-      const Eigen::Isometry3d got =
-          torso_frame.inverse() * Frame(data->site_xpos + 3 * site, data->site_xmat + 9 * site);
-      const double position = (got.translation() - expected.translation()).norm();
-      const double angle = AngleBetween(got.linear(), expected.linear());
-      worst_position = std::max(worst_position, position);
-      worst_angle = std::max(worst_angle, angle);
-      EXPECT_LT(position, 1e-9) << tip << " trial " << trial;
-      EXPECT_LT(angle, 1e-9) << tip << " trial " << trial;
-    }
+    const int site =
+        mj_name2id(model.get(), mjOBJ_SITE, ToolSiteName(left ? Arm::kLeft : Arm::kRight).c_str());
+    const Eigen::Isometry3d got =
+        torso_frame.inverse() * Frame(data->site_xpos + 3 * site, data->site_xmat + 9 * site);
+    const double position = (got.translation() - row.pose.translation()).norm();
+    const double angle = AngleBetween(got.linear(), row.pose.linear());
+    worst_position = std::max(worst_position, position);
+    worst_angle = std::max(worst_angle, angle);
+    EXPECT_LT(position, 1e-9) << row.frame << " config " << row.config;
+    EXPECT_LT(angle, 1e-9) << row.frame << " config " << row.config;
+    configs.insert(row.config);
+    ++compared;
   }
+  // A truncated fixture must fail, not compare fewer poses.
+  EXPECT_EQ(configs.size(), static_cast<std::size_t>(kFixtureArmConfigs));
+  EXPECT_EQ(compared, 2 * kFixtureArmConfigs);
   std::ostringstream worst;
   worst << std::scientific << worst_position << " m, " << worst_angle << " rad";
   RecordProperty("worst_error", worst.str());
 }
 
 TEST(Pr2Mjcf, HeadCameraIsTheOpticalFrameTurnedToLookAlongMinusZ) {
-  const urdf::ModelInterfaceSharedPtr reference = urdf::parseURDF(ReadFile(kReferenceUrdf));
-  ASSERT_TRUE(reference) << "the reference URDF is missing or invalid: " << kReferenceUrdf;
-  RobotMjcfOptions options;
-  options.head_pan_rad = 0.3;
-  options.head_tilt_rad = 0.5;
-  const MjModelPtr model = LoadMjcfString(StandalonePr2Mjcf(options), "pr2");
-  const MjDataPtr data = MakeData(*model);
-  mj_forward(model.get(), data.get());  // cameras are placed by mj_camlight
-  const int torso = mj_name2id(model.get(), mjOBJ_BODY, kTorsoBody);
-  const int camera = mj_name2id(model.get(), mjOBJ_CAMERA, kHeadCamera);
-  const Eigen::Isometry3d got = Frame(data->xpos + 3 * torso, data->xmat + 9 * torso).inverse() *
-                                Frame(data->cam_xpos + 3 * camera, data->cam_xmat + 9 * camera);
-  const Eigen::Isometry3d optical =
-      ChainPose(*reference, "torso_lift_link", "wide_stereo_optical_frame",
-                {{"head_pan_joint", 0.3}, {"head_tilt_joint", 0.5}});
-  EXPECT_LT((got.translation() - optical.translation()).norm(), 1e-9);
-  // The camera looks along -z: that must be the optical frame's +z (its viewing direction).
-  EXPECT_LT((-got.linear().col(2) - optical.linear().col(2)).norm(), 1e-9);
-  // Camera y is up in the image, optical y is down.
-  EXPECT_LT((got.linear().col(1) + optical.linear().col(1)).norm(), 1e-9);
-  EXPECT_LT((got.linear().col(0) - optical.linear().col(0)).norm(), 1e-9);
+  int compared = 0;
+  for (const FkReference& row : ReadFkFixture()) {
+    if (row.frame != "wide_stereo_optical_frame") continue;
+    RobotMjcfOptions options;
+    options.head_pan_rad = row.q.at("head_pan_joint");
+    options.head_tilt_rad = row.q.at("head_tilt_joint");
+    SCOPED_TRACE("head pan " + std::to_string(options.head_pan_rad) + " rad, tilt " +
+                 std::to_string(options.head_tilt_rad) + " rad");
+    const MjModelPtr model = LoadMjcfString(StandalonePr2Mjcf(options), "pr2");
+    const MjDataPtr data = MakeData(*model);
+    mj_forward(model.get(), data.get());  // cameras are placed by mj_camlight
+    const int torso = mj_name2id(model.get(), mjOBJ_BODY, kTorsoBody);
+    const int camera = mj_name2id(model.get(), mjOBJ_CAMERA, kHeadCamera);
+    const Eigen::Isometry3d got = Frame(data->xpos + 3 * torso, data->xmat + 9 * torso).inverse() *
+                                  Frame(data->cam_xpos + 3 * camera, data->cam_xmat + 9 * camera);
+    const Eigen::Isometry3d& optical = row.pose;
+    EXPECT_LT((got.translation() - optical.translation()).norm(), 1e-9);
+    // The camera looks along -z: that must be the optical frame's +z (its viewing direction).
+    EXPECT_LT((-got.linear().col(2) - optical.linear().col(2)).norm(), 1e-9);
+    // Camera y is up in the image, optical y is down.
+    EXPECT_LT((got.linear().col(1) + optical.linear().col(1)).norm(), 1e-9);
+    EXPECT_LT((got.linear().col(0) - optical.linear().col(0)).norm(), 1e-9);
+    ++compared;
+  }
+  EXPECT_EQ(compared, kFixtureHeadConfigs);
 }
 
 TEST(Pr2Mjcf, DefaultHeadLooksDownAtTheWorkspaceInFront) {
