@@ -1,7 +1,8 @@
 # The pour scene (read by experiments/robot/scene_config.cc into sim::SceneSpec; keys are the
 # fields of SceneSpec / PourSpec in sim/tasks/scene_spec.h). Units: metres, radians, seconds,
 # kg/m^3. Poses are x y z roll pitch yaw of a tool frame in the PR-2's base_link, from the real
-# set-up (reference/README.md); ranges are {lo, hi} per coordinate, added by a seed.
+# set-up (noted with the reference PR2 description); ranges are {lo, hi} per coordinate, added
+# by a seed.
 task: pour
 torso_lift_m: 0.15
 episode_duration_s: 5.0
