@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs the whole test suite from a fresh clone: installs missing Debian packages, builds
+# Runs the whole test suite from a fresh clone: checks that no file names a path outside the
+# repository (scripts/check_standalone.sh), installs missing Debian packages, builds
 # with warnings as errors, runs every test, runs the learn tests again under AddressSanitizer
 # and UndefinedBehaviorSanitizer, and fuzzes the formula parser for 60 seconds.
 #   bash scripts/test.sh            everything
@@ -8,6 +9,7 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 root=$(ltldmp_root)
 cd "$root"
+bash scripts/check_standalone.sh
 ltldmp_ensure_packages "${LTLDMP_PACKAGES[@]}" "${LTLDMP_TEST_PACKAGES[@]}"
 
 echo "== 1/3 build and test (Release, -Werror)"
