@@ -19,7 +19,7 @@ class App;
 namespace ltldmp::experiments {
 
 struct CheckArgs {
-  std::string formula;              // formula text (DESIGN.md "LTL loss")
+  std::string formula;              // formula text (docs/ltl.md)
   std::string trace_path;           // trace CSV (see trace_csv.h)
   std::vector<std::string> lets;    // "NAME=v1,v2,..." constants (see let_constant.h)
   learn::ltl::LossOptions options;  // gamma, normalization, zeta, false_loss

@@ -1,5 +1,5 @@
 # Paper Table I in the setting of the authors' code, which the paper's numbers appear to come
-# from (DESIGN.md "2-D tasks"): avoid G(norm(p - o2) > 0.1) and slow G(norm(d(p)) < 0.01)
+# from (docs/specs.md): avoid G(norm(p - o2) > 0.1) and slow G(norm(d(p)) < 0.01)
 # (spec_variant: authors), mean-distance imitation loss, 1024 hidden units, 300 epochs, eta 1.
 #   ltldmp run experiments/paper/table1_one_shot_authors.yaml
 name: table1_one_shot_authors

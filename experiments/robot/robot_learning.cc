@@ -81,7 +81,7 @@ std::string DefaultSpec(RobotTask task) {
     // the tool; the rim is 10 cm high), the roll stays under 0.1 pi = 18 degrees (a full cup
     // starts to lose balls near 30). The paper's formula has the same shape (far or below ->
     // upright). Three conjuncts make the motion one the arm can follow, found by executing it
-    // (DESIGN.md leaves this open): near the container stay above its rim (a refined motion
+    // (the paper leaves this open): near the container stay above its rim (a refined motion
     // otherwise passed under it and the arm hit the container), at most 2 cm per sample
     // (0.4 m/s) and a roll rate of at most 0.03 pi per sample (108 degrees/s); without them the
     // refined pours tracked 6-11 cm off and spilled 19-83 of 100 balls.

@@ -1,6 +1,6 @@
 #pragma once
 // Dynamic Movement Primitives, per dimension, integrated with the explicit Euler scheme of the
-// authors' code (DESIGN.md "DMP"). For fixed constants a rollout is affine in the weights:
+// authors' code (docs/dmp.md). For fixed constants a rollout is affine in the weights:
 //   Y = a y0^T + b g^T + B W S,
 // with a, b (T) the responses to the start and the goal, B (T x N) the response to each basis
 // weight (the same for every dimension), W (N x D) the weights and S = I for the modified form

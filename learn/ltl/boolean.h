@@ -1,6 +1,6 @@
 #pragma once
 // The Boolean verdict of a formula as written (not its negation normal form), straight from
-// the finite-trace semantics of DESIGN.md; the reference the losses are tested against.
+// the finite-trace semantics of docs/ltl.md; the reference the losses are tested against.
 // Internal to learn/ltl: use Evaluator::Satisfied.
 
 #include <cstdint>

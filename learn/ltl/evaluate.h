@@ -26,7 +26,7 @@ struct LossOptions {
   // Robustness margin for the soft loss (the one training and refinement minimise): the
   // orders `<=`, `<`, `>=`, `>` count as violated until they hold by `margin`, e.g.
   // max(a - b + margin, 0) for a <= b, so minimising pushes motions strictly inside the
-  // constraint. 0 is DESIGN.md's loss. The exact loss and the verdict never use it.
+  // constraint. 0 is docs/ltl.md's loss. The exact loss and the verdict never use it.
   double margin = 0.0;
   // Throws std::invalid_argument naming the field: gamma and margin must be finite and >= 0,
   // zeta and false_loss finite and > 0 (a zero would make violated formulas look satisfied).

@@ -199,7 +199,7 @@ inline S Positive(const S& x) {
   return x > S(0.0) ? x : S(0.0);
 }
 
-// Loss of a comparison node at sample t (DESIGN.md "Loss ... Atoms").
+// Loss of a comparison node at sample t (docs/ltl.md, "The loss").
 template <typename S>
 S AtomLoss(NodeKind kind, const Values<S>& a, const Values<S>& b, int t,
            const LossOptions& options, double margin) {

@@ -1,5 +1,5 @@
 #pragma once
-// Text -> parse tree for the temporal-logic syntax of DESIGN.md ("LTL loss"):
+// Text -> parse tree for the temporal-logic syntax of docs/ltl.md ("Language"):
 //   atoms      term (< <= == != >= >) term, true, false
 //   unary      ! X WX G F G[a,b] F[a,b]         (words: not next always eventually)
 //   binary     U W R U[a,b] R[a,b], right assoc  (word: until)

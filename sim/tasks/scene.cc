@@ -18,7 +18,7 @@ namespace {
 constexpr char kBallContact[] = "contype=\"1\" conaffinity=\"5\"";
 constexpr char kHeldContact[] = "contype=\"4\" conaffinity=\"1\"";
 constexpr char kSolref[] = "solref=\"0.005 1\"";
-// The tool frame in the PR-2 palm link (reference/pr2.urdf, l/r_gripper_tool_joint).
+// The tool frame in the PR-2 palm link (models/pr2/pr2.urdf, l/r_gripper_tool_joint).
 constexpr double kToolInPalm = 0.18;
 
 std::string Num(double v) {

@@ -11,7 +11,7 @@
 namespace ltldmp::sim {
 namespace {
 
-// PR-2 fixed offsets (reference/pr2.urdf): base_footprint -> base_link -> torso_lift_link.
+// PR-2 fixed offsets (models/pr2/pr2.urdf): base_footprint -> base_link -> torso_lift_link.
 constexpr double kBaseLinkHeight = 0.051;
 constexpr double kTorsoLiftMax = 0.33;
 

@@ -6,10 +6,10 @@
 //
 // Frames: `world` has its origin at the PR-2's base_footprint, z up. The PR-2 base_link is
 // 0.051 m above it and the torso frame (torso_lift_link) is base_link + (-0.05, 0, 0.739675 +
-// torso_lift_m), without rotation (reference/pr2.urdf). Trajectories and layouts are 6-D tool
+// torso_lift_m), without rotation (models/pr2/pr2.urdf). Trajectories and layouts are 6-D tool
 // poses in the torso frame: x, y, z in metres, then roll, pitch, yaw in radians with
 // R = Rz(yaw) * Ry(pitch) * Rx(roll) (URDF convention). Ranges in the YAML are in base_link,
-// like the poses of the real set-up (reference/README.md).
+// like the poses of the real set-up (scenes/README.md).
 
 #include <Eigen/Core>
 #include <cmath>
@@ -53,7 +53,7 @@ struct PourSpec {
   // Container frame (centre of the bottom's top face) in the right tool frame (m): held by
   // its wall facing the robot's right, 3 cm below the rim.
   Eigen::Vector3d container_in_tool = Eigen::Vector3d(0.113, 0, -0.07);
-  // Held poses in base_link (m, rad), reference/README.md; the pour tips the cup to
+  // Held poses in base_link (m, rad), the real set-up's; the pour tips the cup to
   // `pour_roll_rad` about the tool's x axis.
   Pose6 left_start_base = (Pose6() << 0.532, 0.4, 0.777, 0, 0, -M_PI / 2).finished();
   Pose6 right_hold_base = (Pose6() << 0.524, -0.4, 0.884, 0, 0, M_PI / 2).finished();

@@ -205,7 +205,7 @@ void Register(const std::string& name, const Case& c) {
 }
 
 void RegisterAll() {
-  // The paper's specifications (DESIGN.md, "2-D tasks"), in our syntax.
+  // The paper's specifications (docs/specs.md), in our syntax.
   const std::vector<std::pair<std::string, std::string>> specs = {
       {"avoid", "G(norm(p - o2)^2 >= 0.1)"},
       {"patrol", "F(p == o2) & F(p == o3)"},

@@ -1,5 +1,5 @@
-// Tests of learn/ltl/boolean: the Boolean verdict (LTL on finite traces, DESIGN.md "LTL
-// loss"). An independent oracle written here straight from the definitions (for formulas over
+// Tests of learn/ltl/boolean: the Boolean verdict (LTL on finite traces, docs/ltl.md). An
+// independent oracle written here straight from the definitions (for formulas over
 // the scalar signal q) is compared with Evaluator::Satisfied on thousands of random cases;
 // negation duality on random formulas over every operator; and hand-made cases.
 
@@ -75,7 +75,7 @@ Range WindowAt(const Window& w, int i, int length) {
   return {static_cast<long long>(i) + w.lo, std::min<long long>(i + hi, length - 1)};
 }
 
-// Truth value of `f` at every sample (index i of the result), from DESIGN.md:
+// Truth value of `f` at every sample (index i of the result), from docs/ltl.md:
 //   X f at the last sample is false, WX f true; G, F over [i, T) or the window;
 //   f U g: g at some k in the window and f at every j in [i, k); f W g = (f U g) | G f;
 //   f R g: at every k in the window, g at k or f at some j in [i, k).

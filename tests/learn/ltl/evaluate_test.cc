@@ -2,7 +2,7 @@
 // (the paper's 2-D specs, PR-2 pour and reach specs, the `mean`/`sum` normalisations, next and
 // until on finite traces, windows, zeta and false_loss), batches, and numerical stability on
 // long traces with large losses. Expected values are computed here from the definitions in
-// DESIGN.md "LTL loss"; the tolerance is stated with each check (kTol unless noted).
+// docs/ltl.md; the tolerance is stated with each check (kTol unless noted).
 
 #include "learn/ltl/evaluate.h"
 
@@ -29,7 +29,7 @@ constexpr double kTol = 1e-12;
 
 using Real = long double;
 
-// Soft max / min of DESIGN.md, in long double, shifted by the extremum.
+// Soft max / min of docs/ltl.md, in long double, shifted by the extremum.
 Real SoftMax(const std::vector<Real>& x, Real gamma, SoftNormalization normalization) {
   Real m = x[0];
   for (Real v : x) m = std::max(m, v);
@@ -377,7 +377,7 @@ TEST(SoftNormalization, MeanPutsAFloorOfGammaLnTUnderEventually) {
   EXPECT_EQ(e.exact_loss, 0);
   // -gamma ln((1 + 99 exp(-200)) / 100) = gamma ln(100) to ~1e-87.
   EXPECT_NEAR(e.loss, 0.005 * std::log(100.0), 1e-9);
-  EXPECT_NEAR(e.loss, 0.0230, 5e-5);  // DESIGN.md: 0.023 for T = 100
+  EXPECT_NEAR(e.loss, 0.0230, 5e-5);  // docs/ltl.md: 0.023 for T = 100
   // With `sum`, the soft min of the same is gamma ln(1 + 99 exp(-200)) below 0: 0.
   EXPECT_NEAR(EvalQ("F(q <= 0)", q, 0, Options(0.005, SoftNormalization::kSum)).loss, 0, 1e-12);
 }

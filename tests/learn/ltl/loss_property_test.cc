@@ -43,7 +43,7 @@ Range WindowAt(const Window& w, int i, int length) {
 }
 
 // Bound(f, positive)[i] / gamma: how far the soft loss of f (or of !f when !positive) at i can
-// be from the exact one, in units of gamma, following the negation normal form of DESIGN.md.
+// be from the exact one, in units of gamma, following the negation normal form of docs/ltl.md.
 class SoftBound {
  public:
   explicit SoftBound(int length) : n_(length) {}

@@ -1,4 +1,4 @@
-// Tests of learn/ltl/parser: the grammar of DESIGN.md "LTL loss" (precedence, associativity,
+// Tests of learn/ltl/parser: the grammar of docs/ltl.md (precedence, associativity,
 // word aliases, n-ary chains, terms, parenthesised terms vs formulas), the round trip with
 // ToString on random trees, and the error messages (column, caret, what was expected).
 

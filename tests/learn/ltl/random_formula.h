@@ -1,6 +1,6 @@
 #pragma once
 // Test support for learn/ltl: a seeded generator of random parse trees (every formula and
-// term operator of DESIGN.md "LTL loss") over a fixed test signature, and of random traces
+// term operator of docs/ltl.md) over a fixed test signature, and of random traces
 // for it, plus small helpers the property tests share (term dimensions, trace conversion).
 //
 // The test signature: signals p (2-D) and q (scalar); constants o (2-D) and c (scalar).
