@@ -20,9 +20,12 @@ settings:
   gamma: 0.005
   soft: mean
   log_every: 20
-  # Refinement asks every order of the spec to hold by 1 cm (0.01 pi for angles), so that the
-  # executed motion, which lags the plan by 1-2 cm, still keeps the bowl clearance: measured on
-  # reach seeds 0-9, margin 1e-4 -> 3 of 10 executed motions satisfied, 0.01 -> 10 of 10.
+  # Refinement asks every order of the spec to hold by 1 cm (0.01 pi for angles). The margin is
+  # not for tracking lag (the joint trajectory controller tracks within millimetres) but for the
+  # optimiser: Ceres stops where the imitation loss balances a small LTL loss, so with margin
+  # 1e-3 the refined plans kept exact losses of 0.003-0.006 (pour, 0 of 5 seeds satisfied) and
+  # 0.0004-0.005 (reach, 2 of 5); with 0.01 every plan of those seeds satisfied its spec
+  # (measured on seeds 0-4 with the PR-2).
   refine_margin: 0.01
   video_seeds: "0"   # files/<run>/episode.mp4 for every mode of seed 0
 grid:
