@@ -1,6 +1,10 @@
 #include "sim/mujoco_model.h"
 
+#include <sys/mman.h>
+
+#include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <sstream>
@@ -14,6 +18,27 @@ thread_local std::string last_warning;
 // which hold no resources at the points where 2.2.2 raises errors during loading or stepping.
 void ThrowingErrorHandler(const char* message) { throw MujocoError(message); }
 void KeepingWarningHandler(const char* message) { last_warning = message; }
+
+// MuJoCo's big blocks (mjData's buffer: with the pour's constraint room tens of MB, zeroed by
+// mj_makeData and copied whole by mj_copyData) go on transparent huge pages: on the
+// development VM a fresh 80 MB block took 940 ms to zero with 4 KiB pages (one page fault per
+// 4 KiB) and 24-600 ms with 2 MiB pages. Small blocks are aligned and padded to 64 bytes as
+// MuJoCo's own mju_malloc does. All come from the C heap, so free() releases any of them, also
+// blocks MuJoCo allocated (with free()-compatible memory) before these hooks were installed.
+constexpr size_t kHugePage = size_t{2} << 20;
+constexpr size_t kHugeFrom = size_t{4} << 20;
+
+void* HugePageMalloc(size_t size) {
+  const size_t align = size < kHugeFrom ? 64 : kHugePage;
+  const size_t rounded = (std::max<size_t>(size, 1) + align - 1) / align * align;
+  void* block = nullptr;
+  if (posix_memalign(&block, align, rounded) != 0) return nullptr;
+  // Advice only: where transparent huge pages are off this stays 4 KiB pages.
+  if (align == kHugePage) madvise(block, rounded, MADV_HUGEPAGE);
+  return block;
+}
+
+void HeapFree(void* block) { std::free(block); }
 
 struct VfsDeleter {
   void operator()(mjVFS* vfs) const {
@@ -29,6 +54,8 @@ void InstallMujocoHandlers() {
   std::call_once(once, [] {
     mju_user_error = ThrowingErrorHandler;
     mju_user_warning = KeepingWarningHandler;
+    mju_user_malloc = HugePageMalloc;
+    mju_user_free = HeapFree;
   });
 }
 

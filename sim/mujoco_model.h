@@ -28,7 +28,9 @@ class MujocoError : public std::runtime_error {
 };
 
 /// Installs handlers so that mju_error throws MujocoError (instead of exiting the process) and
-/// mju_warning text is kept for LastMujocoWarning(). Idempotent; called by every loader.
+/// mju_warning text is kept for LastMujocoWarning(); MuJoCo's blocks of 4 MB and more (mjData
+/// buffers) are put on transparent huge pages, which makes zeroing them many times faster.
+/// Idempotent; called by every loader.
 void InstallMujocoHandlers();
 
 /// The text of the most recent mju_warning on this thread, "" if none; ClearMujocoWarning resets.

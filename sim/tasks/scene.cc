@@ -169,23 +169,30 @@ Scene::Scene(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier)
   const Eigen::Quaterniond left_quat =
       QuatFromRpy(layout_.left_start[3], layout_.left_start[4], layout_.left_start[5]);
 
-  // Room for contacts: 100 settled balls made at most 278 contacts and 1118 constraint rows
-  // (a condim-3 contact has 4 pyramid rows); 14 N + 200 rows overflowed (mjWARN_CNSTRFULL) when
-  // a fast pour pressed the balls into the walls, hence 24 N + 400. Tight on purpose: mjData holds an njmax x njmax
-  // matrix (njmax 4600 cost 0.6 s per mj_makeData) and MuJoCo's default stack grows with
-  // njmax squared (~1 GB at 4600) although the solver used at most 15k doubles, so the stack
-  // is set to 100 doubles per row. Running out is a warning that stops an episode.
+  // Room for contacts and constraint rows. The scripted pours (20 seeds, both carriers,
+  // tip-early and careful) peaked at 2.85 contacts per ball (285 with 100 balls), a fast learned
+  // pour at over 4 per ball (it overflowed 1600 rows = 400 contacts), hence 4 N + 100 contacts.
+  // A condim-3 contact takes 4 pyramid rows and the rest is small (6 weld rows, at most 14 arm
+  // joint limits), so 4 rows per contact + 50 is all the rows the contacts can ever need:
+  // contacts run out first, and running out of either is a MuJoCo warning that stops an
+  // episode. Tight on purpose: mjData holds njmax x njmax and njmax x nv arrays (the old
+  // 24 N + 400 rows made ~135 MB per mjData with 100 balls).
   const int nconmax = pour ? 4 * p.ball_count + 100 : 100;
-  const int njmax = pour ? 24 * p.ball_count + 400 : 400;
-  const std::string stack = "<size nstack=\"" + std::to_string(100 * njmax + 20000) + "\"/>\n";
+  const int njmax = pour ? 4 * nconmax + 50 : 400;
+  const int nstack = 100 * njmax + 20000;
+  // The document is compiled with tiny njmax / nconmax and the real sizes are set on the
+  // compiled model: MuJoCo's compiler builds a throw-away mjData of the document's size (8 % of
+  // a pour's CPU time with the full size), and sizes are only read when an mjData is made.
+  const int compile_njmax = 64, compile_nconmax = 16;
+  const std::string stack = "<size nstack=\"" + std::to_string(nstack) + "\"/>\n";
 
   std::string head, bodies, tail;
   if (carrier_ == Carrier::kPr2) {
     RobotMjcfOptions robot_options;
     robot_options.torso_lift_m = spec_.torso_lift_m;
     robot_options.timestep_s = spec_.timestep_s;
-    robot_options.njmax = njmax;
-    robot_options.nconmax = nconmax;
+    robot_options.njmax = compile_njmax;
+    robot_options.nconmax = compile_nconmax;
     const Eigen::Vector3d tool(kToolInPalm, 0, 0);
     if (pour) {
       robot_options.attachments["l_gripper_palm_link"] =
@@ -202,7 +209,8 @@ Scene::Scene(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier)
     if (!robot.contact.empty()) tail += "<contact>\n" + robot.contact + "</contact>\n";
   } else {
     head = "<option timestep=\"" + Num(spec_.timestep_s) + "\"/>\n<size njmax=\"" +
-           std::to_string(njmax) + "\" nconmax=\"" + std::to_string(nconmax) + "\"/>\n" + stack;
+           std::to_string(compile_njmax) + "\" nconmax=\"" + std::to_string(compile_nconmax) +
+           "\"/>\n" + stack;
     const std::string hand_geom =
         "<geom type=\"sphere\" size=\"0.01\" rgba=\"0.9 0.6 0.1 1\" contype=\"0\" "
         "conaffinity=\"0\"/>\n";
@@ -281,6 +289,9 @@ Scene::Scene(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier)
   InsertBefore(doc, "</mujoco>", tail, path);
   mjcf_ = doc;
   model_ = LoadMjcfString(mjcf_, "scene " + TaskName(spec_.task), LTLDMP_SCENES_DIR);
+  model_->njmax = njmax;
+  model_->nconmax = nconmax;
+  model_->nstack = nstack;
 
   const mjModel& m = *model_;
   tool_site_ = Id(m, mjOBJ_SITE, "l_tool");

@@ -44,7 +44,8 @@ class Scene {
   const SceneLayout& layout() const { return layout_; }
   Carrier carrier() const { return carrier_; }
   const mjModel& model() const { return *model_; }
-  /// The whole MJCF document that was compiled.
+  /// The whole MJCF document that was compiled. Its <size> njmax / nconmax are tiny compile-time
+  /// values; model() carries the real room for contacts and constraint rows (scene.cc).
   const std::string& mjcf() const { return mjcf_; }
 
   /// Site at the left tool frame ("l_tool").

@@ -12,7 +12,8 @@
 // settling the balls), realtime_factor_cpu the same per CPU second of this process (on a
 // shared, loaded machine the wall clock also counts time spent waiting for a core); contacts =
 // active contacts in the stepped state; spilled / reached = the episode's outcome (a check that the
-// benchmark runs something meaningful).
+// benchmark runs something meaningful); BM_PourEpisodeBalls repeats the PR-2 pour episode with
+// 100, 200 and 400 balls (one iteration each) and reports data_mb, the size of one mjData.
 
 #include <benchmark/benchmark.h>
 
@@ -149,6 +150,41 @@ BENCHMARK_CAPTURE(BM_Episode, pour, Task::kPour)
     ->Arg(0)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond);
+// The pour episode of BM_Episode (PR-2) with Arg balls in the cup: how time and the size of the
+// episode's mjData (data_mb, MuJoCo's buffer) grow with the ball count.
+void BM_PourEpisodeBalls(benchmark::State& state) {
+  SceneSpec spec = Spec(Task::kPour);
+  spec.pour.ball_count = static_cast<int>(state.range(0));
+  const SceneLayout layout = SampleLayout(spec, kSeed);
+  const Scene scene(spec, layout, Carrier::kPr2);
+  const PoseTrajectory demo = ScriptedDemonstration(spec, layout, kSeed);
+  double sim_seconds = 0;
+  double wall_seconds = 0;
+  double cpu_seconds = 0;
+  EpisodeResult result;
+  for (auto _ : state) {
+    const std::clock_t cpu_start = std::clock();
+    result = RunEpisode(scene, demo);
+    cpu_seconds += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    sim_seconds += result.sim_seconds;
+    wall_seconds += result.wall_seconds;
+  }
+  state.counters["realtime_factor"] = wall_seconds > 0 ? sim_seconds / wall_seconds : 0.0;
+  state.counters["realtime_factor_cpu"] = cpu_seconds > 0 ? sim_seconds / cpu_seconds : 0.0;
+  state.counters["settle_s"] = result.settle_seconds;
+  state.counters["completed"] = result.completed ? 1 : 0;
+  state.counters["spilled"] = result.pour.balls_spilled;
+  state.counters["in_container"] = result.pour.balls_in_container;
+  state.counters["data_mb"] = static_cast<double>(MakeData(scene.model())->nbuffer) / 1e6;
+}
+BENCHMARK(BM_PourEpisodeBalls)
+    ->ArgName("balls")
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
 BENCHMARK_CAPTURE(BM_Episode, reach, Task::kReach)
     ->ArgName("floating")
     ->Arg(0)

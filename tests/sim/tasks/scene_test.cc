@@ -90,16 +90,33 @@ TEST(Scene, BallsSettleInTheStillCupAndStayThere) {
   }
 }
 
-TEST(Scene, SizesAreTightAndTheSecondSizeElementKeepsThem) {
-  const SceneSpec spec;
-  for (Carrier carrier : {Carrier::kFloatingHands, Carrier::kPr2}) {
-    const Scene scene(spec, SampleLayout(spec, 1), carrier);
-    // 100 balls: 4 N + 100 contacts, 24 N + 400 constraint rows (14 N + 200 overflowed when a
-    // pour pressed the balls into the walls), 100 stack doubles per row.
-    EXPECT_EQ(scene.model().nconmax, 500);
-    EXPECT_EQ(scene.model().njmax, 2800);
-    EXPECT_EQ(scene.model().nstack, 100 * 2800 + 20000);
+TEST(Scene, SizesFollowTheBallCount) {
+  for (int balls : {20, 100}) {
+    SceneSpec spec;
+    spec.pour.ball_count = balls;
+    for (Carrier carrier : {Carrier::kFloatingHands, Carrier::kPr2}) {
+      ClearMujocoWarning();
+      const Scene scene(spec, SampleLayout(spec, 1), carrier);
+      // 4 N + 100 contacts (scripted pours peak at 2.85 per ball, fast learned ones above 4), 4
+      // pyramid rows per contact + 50; the stack measured at 15350 doubles with 100 balls.
+      EXPECT_EQ(scene.model().nconmax, 4 * balls + 100);
+      EXPECT_EQ(scene.model().njmax, 4 * scene.model().nconmax + 50);
+      EXPECT_EQ(scene.model().nstack, 100 * scene.model().njmax + 20000);
+      // Compiling with tiny sizes warns about nothing.
+      EXPECT_EQ(LastMujocoWarning(), "");
+    }
   }
+}
+
+TEST(Scene, PourDataStaysSmall) {
+  // One mjData of the 100-ball pour: 82 MB with 4 N + 100 contacts and 4 rows per contact
+  // (njmax x njmax and njmax x nv arrays); the old 24 N + 400 rows made 135 MB. Fails if the
+  // sizes grow back.
+  const SceneSpec spec;
+  const Scene scene(spec, SampleLayout(spec, 1), Carrier::kPr2);
+  MjDataPtr data = MakeData(scene.model());
+  EXPECT_LE(data->nbuffer, 85'000'000);
+  EXPECT_LE(scene.model().njmax, 21 * spec.pour.ball_count);
 }
 
 TEST(Scene, InitialStateIsDeterministic) {
