@@ -179,12 +179,11 @@ Scene::Scene(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier)
   // 24 N + 400 rows made ~135 MB per mjData with 100 balls).
   const int nconmax = pour ? 4 * p.ball_count + 100 : 100;
   const int njmax = pour ? 4 * nconmax + 50 : 400;
-  const int nstack = 100 * njmax + 20000;
   // The document is compiled with tiny njmax / nconmax and the real sizes are set on the
   // compiled model: MuJoCo's compiler builds a throw-away mjData of the document's size (8 % of
   // a pour's CPU time with the full size), and sizes are only read when an mjData is made.
   const int compile_njmax = 64, compile_nconmax = 16;
-  const std::string stack = "<size nstack=\"" + std::to_string(nstack) + "\"/>\n";
+  const std::string stack = "<size nstack=\"200000\"/>\n";  // compiling only; see below
 
   std::string head, bodies, tail;
   if (carrier_ == Carrier::kPr2) {
@@ -291,7 +290,11 @@ Scene::Scene(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier)
   model_ = LoadMjcfString(mjcf_, "scene " + TaskName(spec_.task), LTLDMP_SCENES_DIR);
   model_->njmax = njmax;
   model_->nconmax = nconmax;
-  model_->nstack = nstack;
+  // The CG solver's stack: every pour step used exactly 25 doubles per dof (maxuse_stack 15350
+  // with the PR-2 and 100 balls, 15150 / 30150 with floating hands and 100 / 200 balls, all
+  // 20 scripted seeds), so twice that plus some. Newton would need ~3 nv^2 (1.9 M doubles with
+  // 100 balls) and stops with MuJoCo's "Stack overflow" error, not silently.
+  model_->nstack = 50 * model_->nv + 10000;
 
   const mjModel& m = *model_;
   tool_site_ = Id(m, mjOBJ_SITE, "l_tool");

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -98,10 +99,10 @@ TEST(Scene, SizesFollowTheBallCount) {
       ClearMujocoWarning();
       const Scene scene(spec, SampleLayout(spec, 1), carrier);
       // 4 N + 100 contacts (scripted pours peak at 2.85 per ball, fast learned ones above 4), 4
-      // pyramid rows per contact + 50; the stack measured at 15350 doubles with 100 balls.
+      // pyramid rows per contact + 50; the CG solver's stack measured at 25 doubles per dof.
       EXPECT_EQ(scene.model().nconmax, 4 * balls + 100);
       EXPECT_EQ(scene.model().njmax, 4 * scene.model().nconmax + 50);
-      EXPECT_EQ(scene.model().nstack, 100 * scene.model().njmax + 20000);
+      EXPECT_EQ(scene.model().nstack, 50 * scene.model().nv + 10000);
       // Compiling with tiny sizes warns about nothing.
       EXPECT_EQ(LastMujocoWarning(), "");
     }
@@ -117,6 +118,18 @@ TEST(Scene, PourDataStaysSmall) {
   MjDataPtr data = MakeData(scene.model());
   EXPECT_LE(data->nbuffer, 85'000'000);
   EXPECT_LE(scene.model().njmax, 21 * spec.pour.ball_count);
+}
+
+TEST(MujocoMemory, BigBlocksAreOnHugePageBoundariesSmallOnesOn64Bytes) {
+  InstallMujocoHandlers();  // mjData buffers of the pour scene go through these hooks
+  void* big = mju_malloc(size_t{5} << 20);
+  void* small = mju_malloc(24);
+  ASSERT_NE(big, nullptr);
+  ASSERT_NE(small, nullptr);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(big) % (std::uintptr_t{2} << 20), 0u);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small) % 64, 0u);
+  mju_free(big);
+  mju_free(small);
 }
 
 TEST(Scene, InitialStateIsDeterministic) {
