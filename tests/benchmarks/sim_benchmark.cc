@@ -116,18 +116,16 @@ void BM_StepPourScene(benchmark::State& state) {
 }
 BENCHMARK(BM_StepPourScene)->Unit(benchmark::kMicrosecond);
 
-// A whole episode of the scripted demonstration (tip early for the pour): initial state,
-// trajectory, 1 s hold, metrics. Arg: 0 = PR-2, 1 = floating hands.
-void BM_Episode(benchmark::State& state, Task task) {
-  const Carrier carrier = state.range(0) == 0 ? Carrier::kPr2 : Carrier::kFloatingHands;
-  const Setup setup(task, carrier);
+// Runs the episode once per benchmark iteration; sets the timing counters (realtime factor per
+// wall and per CPU second, settling time, completed) and returns the last result.
+EpisodeResult TimeEpisodes(benchmark::State& state, const Scene& scene, const PoseTrajectory& demo) {
   double sim_seconds = 0;
   double wall_seconds = 0;
   double cpu_seconds = 0;
   EpisodeResult result;
   for (auto _ : state) {
     const std::clock_t cpu_start = std::clock();
-    result = RunEpisode(*setup.scene, setup.demo);
+    result = RunEpisode(scene, demo);
     cpu_seconds += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     sim_seconds += result.sim_seconds;
     wall_seconds += result.wall_seconds;
@@ -136,6 +134,15 @@ void BM_Episode(benchmark::State& state, Task task) {
   state.counters["realtime_factor_cpu"] = cpu_seconds > 0 ? sim_seconds / cpu_seconds : 0.0;
   state.counters["settle_s"] = result.settle_seconds;
   state.counters["completed"] = result.completed ? 1 : 0;
+  return result;
+}
+
+// A whole episode of the scripted demonstration (tip early for the pour): initial state,
+// trajectory, 1 s hold, metrics. Arg: 0 = PR-2, 1 = floating hands.
+void BM_Episode(benchmark::State& state, Task task) {
+  const Carrier carrier = state.range(0) == 0 ? Carrier::kPr2 : Carrier::kFloatingHands;
+  const Setup setup(task, carrier);
+  const EpisodeResult result = TimeEpisodes(state, *setup.scene, setup.demo);
   state.counters["max_tracking_error_mm"] = 1000 * result.max_tracking_error_m;
   if (task == Task::kPour) {
     state.counters["spilled"] = result.pour.balls_spilled;
@@ -158,21 +165,7 @@ void BM_PourEpisodeBalls(benchmark::State& state) {
   const SceneLayout layout = SampleLayout(spec, kSeed);
   const Scene scene(spec, layout, Carrier::kPr2);
   const PoseTrajectory demo = ScriptedDemonstration(spec, layout, kSeed);
-  double sim_seconds = 0;
-  double wall_seconds = 0;
-  double cpu_seconds = 0;
-  EpisodeResult result;
-  for (auto _ : state) {
-    const std::clock_t cpu_start = std::clock();
-    result = RunEpisode(scene, demo);
-    cpu_seconds += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-    sim_seconds += result.sim_seconds;
-    wall_seconds += result.wall_seconds;
-  }
-  state.counters["realtime_factor"] = wall_seconds > 0 ? sim_seconds / wall_seconds : 0.0;
-  state.counters["realtime_factor_cpu"] = cpu_seconds > 0 ? sim_seconds / cpu_seconds : 0.0;
-  state.counters["settle_s"] = result.settle_seconds;
-  state.counters["completed"] = result.completed ? 1 : 0;
+  const EpisodeResult result = TimeEpisodes(state, scene, demo);
   state.counters["spilled"] = result.pour.balls_spilled;
   state.counters["in_container"] = result.pour.balls_in_container;
   state.counters["data_mb"] = static_cast<double>(MakeData(scene.model())->nbuffer) / 1e6;

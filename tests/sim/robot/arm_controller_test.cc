@@ -45,6 +45,23 @@ ArmState RandomState(const mjModel& model, Arm arm, std::mt19937_64& rng) {
   return s;
 }
 
+// mj_forward's qacc of the arm's dofs from a fresh data at the state s with only `force`
+// (7 values, N m) applied to the arm's dofs (ctrl 0, no feedback).
+Eigen::VectorXd ForwardAcceleration(Robot& robot, Arm arm, const ArmState& s,
+                                    const Eigen::VectorXd& force) {
+  const ArmIk ik(*robot.model, arm);
+  mj_resetData(robot.model.get(), robot.data.get());
+  for (int i = 0; i < 7; ++i) {
+    robot.data->qpos[ik.qpos_index(i)] = s.q(i);
+    robot.data->qvel[ik.dof_index(i)] = s.qd(i);
+    robot.data->qfrc_applied[ik.dof_index(i)] = force(i);
+  }
+  mj_forward(robot.model.get(), robot.data.get());
+  Eigen::VectorXd qacc(7);
+  for (int i = 0; i < 7; ++i) qacc(i) = robot.data->qacc[ik.dof_index(i)];
+  return qacc;
+}
+
 void SetState(const mjModel& model, mjData& data, Arm arm, const ArmState& s) {
   const ArmIk ik(model, arm);
   for (int i = 0; i < 7; ++i) {
@@ -59,18 +76,12 @@ TEST(ArmFeedforward, InverseDynamicsReproducesThePlannedAccelerationUnderMjForwa
   std::mt19937_64 rng(7);
   for (Arm arm : {Arm::kLeft, Arm::kRight}) {
     ArmFeedforward feedforward(scratch, arm);
-    const ArmIk ik(*robot.model, arm);
     for (int trial = 0; trial < kTrials; ++trial) {
       const ArmState s = RandomState(*robot.model, arm, rng);
-      const Eigen::VectorXd torque = feedforward.InverseDynamics(s.q, s.qd, s.qdd);
-      // The simulation's own data, no feedback: only the torques act (ctrl 0).
-      mj_resetData(robot.model.get(), robot.data.get());
-      SetState(*robot.model, *robot.data, arm, s);
-      for (int i = 0; i < 7; ++i) robot.data->qfrc_applied[ik.dof_index(i)] = torque(i);
-      mj_forward(robot.model.get(), robot.data.get());
+      const Eigen::VectorXd qacc =
+          ForwardAcceleration(robot, arm, s, feedforward.InverseDynamics(s.q, s.qd, s.qdd));
       for (int i = 0; i < 7; ++i) {
-        EXPECT_NEAR(robot.data->qacc[ik.dof_index(i)], s.qdd(i), 1e-8)
-            << "trial " << trial << " joint " << i;
+        EXPECT_NEAR(qacc(i), s.qdd(i), 1e-8) << "trial " << trial << " joint " << i;
       }
     }
   }
@@ -82,23 +93,16 @@ TEST(ArmFeedforward, InverseDynamicsAgreesWithFiniteDifferencesOfMjForward) {
   Robot robot;
   DynamicsScratch scratch(*robot.model);
   ArmFeedforward feedforward(scratch, Arm::kLeft);
-  const ArmIk ik(*robot.model, Arm::kLeft);
   std::mt19937_64 rng(8);
   constexpr double kEps = 1e-3;  // N m; qacc is linear in the force, so only rounding matters
   for (int trial = 0; trial < 5; ++trial) {
     const ArmState s = RandomState(*robot.model, Arm::kLeft, rng);
     Eigen::MatrixXd minv(7, 7);
     for (int j = 0; j < 7; ++j) {
-      Eigen::VectorXd qacc[2];
-      for (int side = 0; side < 2; ++side) {
-        mj_resetData(robot.model.get(), robot.data.get());
-        SetState(*robot.model, *robot.data, Arm::kLeft, s);
-        robot.data->qfrc_applied[ik.dof_index(j)] = side == 0 ? -kEps : kEps;
-        mj_forward(robot.model.get(), robot.data.get());
-        qacc[side].resize(7);
-        for (int i = 0; i < 7; ++i) qacc[side](i) = robot.data->qacc[ik.dof_index(i)];
-      }
-      minv.col(j) = (qacc[1] - qacc[0]) / (2 * kEps);
+      const Eigen::VectorXd push = kEps * Eigen::VectorXd::Unit(7, j);
+      minv.col(j) = (ForwardAcceleration(robot, Arm::kLeft, s, push) -
+                     ForwardAcceleration(robot, Arm::kLeft, s, -push)) /
+                    (2 * kEps);
     }
     const Eigen::MatrixXd mass = minv.inverse();
     const Eigen::VectorXd base = feedforward.InverseDynamics(s.q, s.qd, s.qdd);
