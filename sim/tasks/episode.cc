@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/robot/joint_spline.h"
 #include "sim/robot/pose.h"
 
 namespace ltldmp::sim {
@@ -16,10 +17,6 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
-Eigen::Quaterniond QuatOf(const Eigen::Matrix<double, 1, 6>& pose) {
-  return Eigen::Quaterniond(RotationFromRpy(pose[3], pose[4], pose[5]));
 }
 
 // Tool pose in the torso frame from the l_tool site.
@@ -161,6 +158,13 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
   const int mocap = scene.hand_mocap();
   const Eigen::Vector3d torso = scene.layout().world_from_torso;
 
+  // The hand follows the same kind of path as the PR-2's joints: a C2 cubic spline through the
+  // samples (here of the 6-D pose), starting and ending at rest. Piecewise-linear motion would
+  // jerk the cup at every 20 Hz sample and throw balls the arm never throws.
+  Eigen::VectorXd sample_times(samples);
+  for (Eigen::Index i = 0; i < samples; ++i) sample_times(i) = static_cast<double>(i) * dt_sample;
+  const JointSpline hand_path(sample_times, poses);
+  Eigen::VectorXd hand(6), hand_velocity(6), hand_acceleration(6);
   std::vector<Eigen::Vector3d> path;  // tool position (torso frame) at every step
   path.reserve(static_cast<size_t>(move_steps + hold_steps + 1));
   result.executed.resize(samples, 6);
@@ -187,11 +191,9 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
     // Command for the end of this step: the trajectory at time s * timestep, clamped.
     const double t = std::min(static_cast<double>(s) * timestep, trajectory.duration_s);
     const double u = t / dt_sample;
-    const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(u), samples - 2);
-    const double a = std::clamp(u - static_cast<double>(k), 0.0, 1.0);
-    const Eigen::Vector3d p =
-        (1 - a) * poses.row(k).head<3>().transpose() + a * poses.row(k + 1).head<3>().transpose();
-    const Eigen::Quaterniond q = QuatOf(poses.row(k)).slerp(a, QuatOf(poses.row(k + 1)));
+    hand_path.Evaluate(t, hand, hand_velocity, hand_acceleration);
+    const Eigen::Vector3d p = hand.head<3>();
+    const Eigen::Quaterniond q(RotationFromRpy(hand(3), hand(4), hand(5)));
     const Eigen::Vector3d pw = torso + p;
     commanded = p;
     for (int c = 0; c < 3; ++c) d->mocap_pos[3 * mocap + c] = pw[c];
