@@ -136,7 +136,7 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
   options.Validate();
   if (model.opt.integrator != mjINT_EULER) {
     throw std::invalid_argument(
-        "ExecuteTrajectory: expected a model with the Euler integrator (gravity compensation "
+        "ExecuteTrajectory: expected a model with the Euler integrator (the controller "
         "uses mj_step1/mj_step2), got integrator " +
         std::to_string(model.opt.integrator));
   }

@@ -80,8 +80,13 @@ class Generator {
     CheckRequired();
     RobotMjcf out;
     std::ostringstream compiler;
+    // The bounds give the URDF's massless frame links a little mass; they apply to every body
+    // of the document, so boundinertia stays below what scene objects really have: a 7.5 mm,
+    // 1.8 g ball has 4.0e-8 kg m^2, and the earlier 1e-6 made the PR-2's balls 25 times harder
+    // to spin than the floating hands' (the tip-early pour then spilled 18 of 100 balls with the
+    // arm and 50 with floating hands). URDF inertias are all >= 8.4e-6.
     compiler << "<compiler angle=\"radian\" balanceinertia=\"true\" boundmass=\"0.001\" "
-                "boundinertia=\"1e-6\" fusestatic=\"false\" inertiafromgeom=\"auto\"/>\n"
+                "boundinertia=\"1e-9\" fusestatic=\"false\" inertiafromgeom=\"auto\"/>\n"
              << "<option timestep=\"" << Num(options_.timestep_s)
              << "\" solver=\"CG\" integrator=\"Euler\" gravity=\"0 0 -9.81\"/>\n"
              << "<size njmax=\"" << options_.njmax << "\" nconmax=\"" << options_.nconmax

@@ -93,7 +93,7 @@ void BM_IkAlongPourDemo(benchmark::State& state) {
 }
 BENCHMARK(BM_IkAlongPourDemo)->ArgName("warm")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
-// One Scene::Step (mj_step1/2 with the arm gravity compensation) of the pour scene, PR-2 and
+// One Scene::Step (mj_step1/2 with both arm controllers holding) of the pour scene, PR-2 and
 // 100 balls resting in the upright cup.
 void BM_StepPourScene(benchmark::State& state) {
   const Setup setup(Task::kPour, Carrier::kPr2);

@@ -244,7 +244,7 @@ TEST(SimCommand, PrintsTheBallCountsOfAPour) {
 }
 
 TEST(SimCommand, CarefulDemoPoursIntoTheContainerWithThePr2) {
-  // The round trip demo -> sim with the robot: IK, servos and the cup in the gripper.
+  // The round trip demo -> sim with the robot: IK, the arm controller and the cup in the gripper.
   const ltldmp::test::ScratchDir dir;
   const std::string scene = dir.Write("pour.yaml", kSmallPour).string();
   const std::filesystem::path csv = dir.path() / "demo.csv";

@@ -130,7 +130,8 @@ TEST(RunEpisode, NanInTheTrajectoryIsRejectedWithItsPlace) {
                                                  AllOf(HasSubstr("sample 3"), HasSubstr("pitch"))));
 }
 
-// The same episodes on the PR-2: the left arm carries the cup through IK and position servos,
+// The same episodes on the PR-2: the left arm carries the cup through IK and its joint
+// trajectory controller,
 // the right arm holds the container.
 TEST(RunEpisodePr2, CarefulScriptedPourPutsAlmostAllBallsInTheContainer) {
   const SceneSpec spec;

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -47,6 +48,27 @@ TEST(Scene, PourSceneKnowsCupBallsAndContainer) {
   EXPECT_EQ(cup_geoms, 17);
   EXPECT_EQ(scene.model().opt.solver, mjSOL_CG);
   EXPECT_EQ(scene.model().opt.timestep, spec.timestep_s);
+}
+
+TEST(Scene, BallsHaveTheirOwnMassAndInertiaWithEitherCarrier) {
+  // A solid sphere: m = 4/3 pi r^3 rho, I = 2/5 m r^2 about every axis. The PR-2's compiler
+  // bounds apply to the whole document; they once raised the balls' inertia 25-fold, so the
+  // same pour spilled 18 balls with the arm and 50 with floating hands.
+  SceneSpec spec;
+  spec.pour.ball_count = 5;
+  const double r = spec.pour.ball_radius_m;
+  const double mass = 4.0 / 3.0 * M_PI * r * r * r * spec.pour.ball_density_kg_m3;
+  const double inertia = 0.4 * mass * r * r;
+  for (Carrier carrier : {Carrier::kPr2, Carrier::kFloatingHands}) {
+    const Scene scene(spec, SampleLayout(spec, 1), carrier);
+    for (int body : scene.ball_bodies()) {
+      EXPECT_NEAR(scene.model().body_mass[body], mass, 1e-12 * mass);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(scene.model().body_inertia[3 * body + k], inertia, 1e-9 * inertia)
+            << (carrier == Carrier::kPr2 ? "pr2" : "floating hands");
+      }
+    }
+  }
 }
 
 TEST(Scene, ReachSceneKnowsItsObjects) {
