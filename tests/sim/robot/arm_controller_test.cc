@@ -116,6 +116,31 @@ TEST(ArmFeedforward, InverseDynamicsAgreesWithFiniteDifferencesOfMjForward) {
   }
 }
 
+TEST(ArmFeedforward, MotorTorquesAreInverseDynamicsLessBiasPlusImplicitDamping) {
+  Robot robot;
+  DynamicsScratch scratch(*robot.model);
+  DynamicsScratch reference_scratch(*robot.model);
+  std::mt19937_64 rng(10);
+  for (Arm arm : {Arm::kLeft, Arm::kRight}) {
+    ArmFeedforward feedforward(scratch, arm);
+    ArmFeedforward reference(reference_scratch, arm);
+    const ArmIk ik(*robot.model, arm);
+    for (int trial = 0; trial < kTrials; ++trial) {
+      const ArmState s = RandomState(*robot.model, arm, rng);
+      // Bias (gravity + Coriolis) at the state: mj_forward's qfrc_bias on a fresh data.
+      ForwardAcceleration(robot, arm, s, Eigen::VectorXd::Zero(7));
+      Eigen::VectorXd expected = reference.InverseDynamics(s.q, s.qd, s.qdd);
+      for (int i = 0; i < 7; ++i) {
+        const int dof = ik.dof_index(i);
+        expected(i) += robot.model->opt.timestep * robot.model->dof_damping[dof] * s.qdd(i) -
+                       robot.data->qfrc_bias[dof];
+      }
+      const Eigen::VectorXd torque = feedforward.MotorTorques(s.q, s.qd, s.qdd);
+      EXPECT_LT((torque - expected).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+    }
+  }
+}
+
 TEST(ArmController, OneEulerStepOnThePlanLandsOnThePlannedVelocity) {
   // On the plan the PID adds nothing, so feed-forward alone must realise qdd through MuJoCo's
   // Euler step, whose joint damping is implicit.
