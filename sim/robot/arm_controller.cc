@@ -174,56 +174,56 @@ ArmFeedforward::ArmFeedforward(DynamicsScratch& scratch, Arm arm) : scratch_(scr
   }
 }
 
-Eigen::VectorXd ArmFeedforward::InverseDynamics(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                                const Eigen::Ref<const Eigen::VectorXd>& qd,
-                                                const Eigen::Ref<const Eigen::VectorXd>& qdd) {
+void ArmFeedforward::SetPlannedState(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                     const Eigen::Ref<const Eigen::VectorXd>& qdd) {
   CheckSize(q, "ArmFeedforward", "q");
   CheckSize(qd, "ArmFeedforward", "qd");
   CheckSize(qdd, "ArmFeedforward", "qdd");
-  const mjModel& m = scratch_.model();
   mjData& d = scratch_.data();
   for (int i = 0; i < 7; ++i) {
     d.qpos[qpos_[i]] = q(i);
     d.qvel[dof_[i]] = qd(i);
     d.qacc[dof_[i]] = qdd(i);
   }
+}
+
+Eigen::VectorXd ArmFeedforward::InverseDynamics(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                                const Eigen::Ref<const Eigen::VectorXd>& qdd) {
+  SetPlannedState(q, qd, qdd);
+  const mjModel& m = scratch_.model();
+  mjData& d = scratch_.data();
   mj_inverse(&m, &d);
   Eigen::VectorXd torque(7);
   for (int i = 0; i < 7; ++i) torque(i) = d.qfrc_inverse[dof_[i]];
   return torque;
 }
 
-Eigen::VectorXd ArmFeedforward::MotorTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                             const Eigen::Ref<const Eigen::VectorXd>& qd,
-                                             const Eigen::Ref<const Eigen::VectorXd>& qdd) {
-  CheckSize(q, "ArmFeedforward", "q");
-  CheckSize(qd, "ArmFeedforward", "qd");
-  CheckSize(qdd, "ArmFeedforward", "qdd");
+void ArmFeedforward::MotorTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                  const Eigen::Ref<const Eigen::VectorXd>& qdd,
+                                  Eigen::VectorXd& torque) {
   // The same quantity as InverseDynamics - qfrc_bias, without mj_inverse's other stages (mass
   // matrix factorisation, constraints, sensors over every ball of the scene): the recursive
   // Newton-Euler pass with and without the planned acceleration differ by M(q) qdd; the rotor
   // armature and the joint damping (passive, so the motors must supply it) are per dof. A test
   // checks it against mj_inverse.
+  SetPlannedState(q, qd, qdd);
   const mjModel& m = scratch_.model();
   mjData& d = scratch_.data();
-  for (int i = 0; i < 7; ++i) {
-    d.qpos[qpos_[i]] = q(i);
-    d.qvel[dof_[i]] = qd(i);
-    d.qacc[dof_[i]] = qdd(i);
-  }
   mj_kinematics(&m, &d);
   mj_comPos(&m, &d);
   mj_comVel(&m, &d);
   mj_rne(&m, &d, 1, d.qfrc_inverse);
   mj_rne(&m, &d, 0, d.qfrc_bias);
-  Eigen::VectorXd torque(7);
+  torque.resize(7);
   for (int i = 0; i < 7; ++i) {
     const int dof = dof_[i];
     // Euler treats joint damping implicitly: it realises (M + timestep D)^-1 force.
     torque(i) = d.qfrc_inverse[dof] - d.qfrc_bias[dof] + m.dof_armature[dof] * qdd(i) +
                 m.dof_damping[dof] * (qd(i) + m.opt.timestep * qdd(i));
   }
-  return torque;
 }
 
 }  // namespace ltldmp::sim

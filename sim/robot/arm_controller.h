@@ -141,12 +141,19 @@ class ArmFeedforward {
   /// The motors' share of it for ArmController::Apply: InverseDynamics - qfrc_bias(q, qd) (the
   /// counterbalance applies the bias of the actual state) + timestep * damping * qdd, because
   /// MuJoCo's Euler integrator treats joint damping implicitly and so realises
-  /// (M + timestep * D)^-1 force instead of M^-1 force.
-  Eigen::VectorXd MotorTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
-                               const Eigen::Ref<const Eigen::VectorXd>& qd,
-                               const Eigen::Ref<const Eigen::VectorXd>& qdd);
+  /// (M + timestep * D)^-1 force instead of M^-1 force. Written into `torque` (resized to 7),
+  /// so the per-step call allocates nothing.
+  void MotorTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& qd,
+                    const Eigen::Ref<const Eigen::VectorXd>& qdd, Eigen::VectorXd& torque);
 
  private:
+  // Puts the arm of the scratch at (q, qd, qdd); throws std::invalid_argument unless each has
+  // 7 finite values.
+  void SetPlannedState(const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& qd,
+                       const Eigen::Ref<const Eigen::VectorXd>& qdd);
+
   DynamicsScratch& scratch_;
   int qpos_[7];
   int dof_[7];

@@ -270,19 +270,18 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
     const Eigen::VectorXd to = result.joint_targets.row(t).transpose();
     const long substeps = sample_step[t] - sample_step[t - 1];
     const Eigen::VectorXd velocity = (to - from) / (static_cast<double>(substeps) * dt);
+    if (servo) torque = damping.cwiseProduct(velocity);  // the old servo's damping feed-forward
     for (long s = 1; s <= substeps && ok; ++s, ++step_index) {
       if (servo) {
-        // As the old position actuators: the target at the end of the step, damping fed
-        // forward at the segment's velocity.
+        // As the old position actuators: the target at the end of the step.
         const double alpha = static_cast<double>(s) / static_cast<double>(substeps);
         q = (1.0 - alpha) * from + alpha * to;
-        torque = damping.cwiseProduct(velocity);
         ok = step([&] { return controller.Apply(q, velocity, torque, data); });
       } else {
         // The setpoint of the state the step starts from (time step_index * dt); Euler then
         // lands on the plan at the step's end up to O(dt^2) per step.
         spline.Evaluate(static_cast<double>(step_index) * dt, q, qd, qdd);
-        torque = feedforward.MotorTorques(q, qd, qdd);
+        feedforward.MotorTorques(q, qd, qdd, torque);
         ok = step([&] { return controller.Apply(q, qd, torque, data); });
       }
     }

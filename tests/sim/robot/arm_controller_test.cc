@@ -135,7 +135,8 @@ TEST(ArmFeedforward, MotorTorquesAreInverseDynamicsLessBiasPlusImplicitDamping) 
         expected(i) += robot.model->opt.timestep * robot.model->dof_damping[dof] * s.qdd(i) -
                        robot.data->qfrc_bias[dof];
       }
-      const Eigen::VectorXd torque = feedforward.MotorTorques(s.q, s.qd, s.qdd);
+      Eigen::VectorXd torque;
+      feedforward.MotorTorques(s.q, s.qd, s.qdd, torque);
       EXPECT_LT((torque - expected).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
     }
   }
@@ -160,8 +161,9 @@ TEST(ArmController, OneEulerStepOnThePlanLandsOnThePlannedVelocity) {
     other.Reset(*robot.data, other.HoldTarget(*robot.data));
     controller.Reset(*robot.data, s.q);
     mj_step1(robot.model.get(), robot.data.get());
-    const ControlStep applied = controller.Apply(
-        s.q, s.qd, feedforward.MotorTorques(s.q, s.qd, s.qdd), *robot.data);
+    Eigen::VectorXd torque;
+    feedforward.MotorTorques(s.q, s.qd, s.qdd, torque);
+    const ControlStep applied = controller.Apply(s.q, s.qd, torque, *robot.data);
     ASSERT_EQ(applied.saturated_joint, -1) << "trial " << trial;
     other.Hold(*robot.data);
     mj_step2(robot.model.get(), robot.data.get());
