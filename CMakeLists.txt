@@ -96,6 +96,7 @@ function(ltldmp_target_defaults target)
   endif()
 endfunction()
 
+add_subdirectory(base)
 add_subdirectory(learn)
 if(NOT LTLDMP_ONLY_LEARN)
   add_subdirectory(sim)

@@ -1,10 +1,10 @@
 # ltldmp::learn: the method (temporal-logic loss, DMPs, network, training, refinement).
-# Depends on Eigen and Ceres only: never on MuJoCo, rendering or YAML. Each subfolder adds
+# Depends on base/, Eigen and Ceres only: never on MuJoCo, rendering or YAML. Each subfolder adds
 # its sources to this one library.
 add_library(ltldmp_learn)
 add_library(ltldmp::learn ALIAS ltldmp_learn)
 target_include_directories(ltldmp_learn PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ltldmp_learn PUBLIC Eigen3::Eigen Ceres::ceres)
+target_link_libraries(ltldmp_learn PUBLIC ltldmp::base Eigen3::Eigen Ceres::ceres)
 ltldmp_target_defaults(ltldmp_learn)
 
 add_subdirectory(ltl)

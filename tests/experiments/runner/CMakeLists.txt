@@ -1,9 +1,7 @@
 # Tests of experiments/runner/ (the `ltldmp run` experiment runner), one file per source file,
 # with a fake experiment kind (fake_kind.h) standing in for real ones.
 add_executable(ltldmp_runner_test
-  atomic_file_test.cc
   config_test.cc
-  csv_test.cc
   demo_kind_test.cc
   experiment_kind_test.cc
   fake_kind.cc
