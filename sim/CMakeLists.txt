@@ -1,8 +1,8 @@
-# ltldmp::sim: the PR-2 in MuJoCo (issue 4). Plain Eigen trajectories in, metrics out; never
+# ltldmp::sim: the PR-2 in MuJoCo. Plain Eigen trajectories in, metrics out; never
 # includes learn/. Subfolders add their sources to this one library:
 #   robot/  the PR-2 model generated from models/pr2 (URDF -> MJCF) and damped-least-squares IK
 #   tasks/  the pour and reach scenes, trajectory execution, task metrics, scripted demonstrator
-add_library(ltldmp_sim mujoco_model.cc)
+add_library(ltldmp_sim mjcf_writer.cc mujoco_model.cc)
 add_library(ltldmp::sim ALIAS ltldmp_sim)
 target_include_directories(ltldmp_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ltldmp_sim PUBLIC mujoco::mujoco Eigen3::Eigen

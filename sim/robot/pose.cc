@@ -1,5 +1,6 @@
 #include "sim/robot/pose.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -15,13 +16,28 @@ double WrapNear(double angle, double reference) {
 
 }  // namespace
 
+Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Quaterniond QuatFromRpy(double roll, double pitch, double yaw) {
+  return Eigen::Quaterniond(RotationFromRpy(roll, pitch, yaw));
+}
+
+Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& r) {
+  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(r(2, 1), r(2, 2));
+  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  return Eigen::Vector3d(roll, pitch, yaw);
+}
+
 Eigen::Isometry3d PoseFromXyzRpy(const XyzRpy& pose) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.translation() = pose.head<3>();
-  t.linear() = (Eigen::AngleAxisd(pose(5), Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(pose(4), Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(pose(3), Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
+  t.linear() = RotationFromRpy(pose(3), pose(4), pose(5));
   return t;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 // The 6-D pose convention of ltldmp's PR-2 trajectories: x y z (metres) of the tool frame and
 // roll pitch yaw (radians, URDF convention R = Rz(yaw) Ry(pitch) Rx(roll)), expressed in the
-// torso frame (URDF link torso_lift_link). Conversions to and from Eigen isometries, unwrapping
-// of angle sequences, and the base_link -> torso change of frame for the real set-up's poses.
+// torso frame (URDF link torso_lift_link). XyzRpy is the one 6-D pose type of sim/ and of the
+// code that uses it; every roll-pitch-yaw conversion (to rotations, quaternions and isometries
+// and back) is here. Also: unwrapping of angle sequences, and the base_link -> torso
+// change of frame for the real set-up's poses.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -12,7 +14,21 @@ namespace ltldmp::sim {
 /// A 6-D pose: (x, y, z, roll, pitch, yaw), metres and radians.
 using XyzRpy = Eigen::Matrix<double, 6, 1>;
 
-/// The isometry of `pose`: translation (x, y, z), rotation Rz(yaw) Ry(pitch) Rx(roll).
+/// The rotation Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw);
+
+/// The same rotation as a unit quaternion (MuJoCo's w x y z order: `.w()` first), converted
+/// from RotationFromRpy's matrix.
+Eigen::Quaterniond QuatFromRpy(double roll, double pitch, double yaw);
+
+/// Roll, pitch, yaw of a rotation with pitch = asin(-R20) in [-pi/2, pi/2], roll and yaw from
+/// atan2: the quick inverse of RotationFromRpy that recorded tool poses have always used
+/// (XyzRpyNear then picks the angles). Less accurate than XyzRpyFromPose near gimbal lock,
+/// where asin loses digits and roll and yaw are not defined; replacing one by the other would
+/// change the bits of every recorded trajectory.
+Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& rotation);
+
+/// The isometry of `pose`: translation (x, y, z), rotation RotationFromRpy(roll, pitch, yaw).
 Eigen::Isometry3d PoseFromXyzRpy(const XyzRpy& pose);
 
 /// The inverse of PoseFromXyzRpy, with roll and yaw in (-pi, pi] and pitch in [-pi/2, pi/2].

@@ -6,11 +6,11 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
-#include <functional>
-#include <iomanip>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "sim/mjcf_writer.h"
 
 namespace ltldmp::sim {
 namespace {
@@ -20,19 +20,21 @@ constexpr std::array<const char*, 7> kArmJointSuffixes = {
     "shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint", "elbow_flex_joint",
     "forearm_roll_joint", "wrist_flex_joint",    "wrist_roll_joint"};
 
-// Enough digits that text -> double -> text -> double is exact, so the MuJoCo model keeps the
-// URDF's numbers to the last bit.
-std::string Num(double value) {
-  std::ostringstream out;
-  out << std::setprecision(17) << value;
-  return out.str();
-}
+// Numbers in messages as in the model: every digit (kExactDigits).
+std::string Num(double value) { return MjcfNumber(value); }
 
-std::string Vec3(double x, double y, double z) { return Num(x) + " " + Num(y) + " " + Num(z); }
+// The defaults every generated document starts with: a top-level contact solref and the
+// classes of the robot's visual and collision geoms.
+constexpr char kDefaults[] =
+    "<default>\n  <geom solref=\"0.005 1\"/>\n"
+    "  <default class=\"pr2_visual\"><geom contype=\"0\" conaffinity=\"0\" "
+    "group=\"1\"/></default>\n"
+    "  <default class=\"pr2_collision\"><geom contype=\"2\" conaffinity=\"1\" "
+    "group=\"3\" rgba=\"0.4 0.6 0.8 0.3\"/></default>\n</default>\n";
 
-std::string Quat(const Eigen::Quaterniond& q) {
-  return Num(q.w()) + " " + Num(q.x()) + " " + Num(q.y()) + " " + Num(q.z());
-}
+// The URDF's numbers are written exactly (kExactDigits), so the MuJoCo model keeps them to the
+// last bit; children are indented 2 spaces.
+constexpr int kIndent = 2;
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -79,33 +81,36 @@ class Generator {
   RobotMjcf Generate() {
     CheckRequired();
     RobotMjcf out;
-    std::ostringstream compiler;
     // The bounds give the URDF's massless frame links a little mass; they apply to every body
     // of the document, so boundinertia stays below what scene objects really have: a 7.5 mm,
     // 1.8 g ball has 4.0e-8 kg m^2, and the earlier 1e-6 made the PR-2's balls 25 times harder
     // to spin than the floating hands' (the tip-early pour then spilled 18 of 100 balls with the
     // arm and 50 with floating hands). URDF inertias are all >= 8.4e-6.
-    compiler << "<compiler angle=\"radian\" balanceinertia=\"true\" boundmass=\"0.001\" "
-                "boundinertia=\"1e-9\" fusestatic=\"false\" inertiafromgeom=\"auto\"/>\n"
-             << "<option timestep=\"" << Num(options_.timestep_s)
-             << "\" solver=\"CG\" integrator=\"Euler\" gravity=\"0 0 -9.81\"/>\n"
-             << "<size njmax=\"" << options_.njmax << "\" nconmax=\"" << options_.nconmax
-             << "\" nuserdata=\"" << kArmControllerUserdata << "\"/>\n";
-    out.compiler_and_options = compiler.str();
+    out.compiler_and_options = MjcfText({MjcfElement("compiler")
+                                             .Set("angle", "radian")
+                                             .Set("balanceinertia", "true")
+                                             .Set("boundmass", "0.001")
+                                             .Set("boundinertia", "1e-9")
+                                             .Set("fusestatic", "false")
+                                             .Set("inertiafromgeom", "auto"),
+                                         MjcfElement("option")
+                                             .Set("timestep", options_.timestep_s)
+                                             .Set("solver", "CG")
+                                             .Set("integrator", "Euler")
+                                             .Set("gravity", "0 0 -9.81"),
+                                         MjcfElement("size")
+                                             .Set("njmax", options_.njmax)
+                                             .Set("nconmax", options_.nconmax)
+                                             .Set("nuserdata", kArmControllerUserdata)});
 
-    std::ostringstream defaults;
-    defaults << "<default>\n  <geom solref=\"0.005 1\"/>\n"
-             << "  <default class=\"pr2_visual\"><geom contype=\"0\" conaffinity=\"0\" "
-                "group=\"1\"/></default>\n"
-             << "  <default class=\"pr2_collision\"><geom contype=\"2\" conaffinity=\"1\" "
-                "group=\"3\" rgba=\"0.4 0.6 0.8 0.3\"/></default>\n</default>\n<asset>\n";
+    MjcfElement asset("asset");
     for (const auto& [name, material] : model_.materials_) {
-      defaults << "  <material name=\"" << name << "\" rgba=\"" << Num(material->color.r) << " "
-               << Num(material->color.g) << " " << Num(material->color.b) << " "
-               << Num(material->color.a) << "\"/>\n";
+      asset.Add(MjcfElement("material")
+                    .Set("name", name)
+                    .Set("rgba", {material->color.r, material->color.g, material->color.b,
+                                  material->color.a}));
     }
-    defaults << "</asset>\n";
-    out.defaults_and_assets = defaults.str();
+    out.defaults_and_assets = kDefaults + asset.Text(kIndent);
 
     const urdf::LinkConstSharedPtr root = model_.getRoot();
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
@@ -113,11 +118,9 @@ class Generator {
         options_.base_position_m[2];
     base.linear() =
         Eigen::AngleAxisd(options_.base_yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    std::ostringstream body;
-    EmitBody(*root, base, nullptr, 0, body);
-    out.worldbody = body.str();
+    out.worldbody = Body(*root, base, nullptr).Text(kIndent);
 
-    std::ostringstream actuators;
+    std::vector<MjcfElement> actuators;
     for (Arm arm : {Arm::kLeft, Arm::kRight}) {
       for (const std::string& name : ArmJointNames(arm)) {
         const urdf::Joint& joint = *model_.getJoint(name);
@@ -125,13 +128,15 @@ class Generator {
         // The URDF's effort limit is the ctrl range, so MuJoCo never applies more.
         const double effort = joint.limits ? joint.limits->effort : 0.0;
         if (!(effort > 0.0)) Fail("arm joint '" + name + "' has no positive effort limit");
-        actuators << "<motor name=\"" << name << "\" joint=\"" << name
-                  << "\" gear=\"1\" ctrllimited=\"true\" ctrlrange=\"" << Num(-effort) << " "
-                  << Num(effort) << "\"";
-        actuators << "/>\n";
+        actuators.push_back(MjcfElement("motor")
+                                .Set("name", name)
+                                .Set("joint", name)
+                                .Set("gear", "1")
+                                .Set("ctrllimited", "true")
+                                .Set("ctrlrange", {-effort, effort}));
       }
     }
-    out.actuators = actuators.str();
+    out.actuators = MjcfText(actuators);
     return out;
   }
 
@@ -185,50 +190,49 @@ class Generator {
     }
   }
 
-  void EmitGeoms(const urdf::Link& link, int indent, std::ostream& out) const {
-    const std::string pad(indent, ' ');
-    auto emit = [&](const urdf::Geometry& geometry, const urdf::Pose& origin,
-                    const std::string& cls, const std::string& material) {
+  // The visual and collision geoms of a link.
+  void AddGeoms(const urdf::Link& link, MjcfElement& body) const {
+    auto add = [&](const urdf::Geometry& geometry, const urdf::Pose& origin, const std::string& cls,
+                   const std::string& material) {
       const Eigen::Isometry3d t = ToIsometry(origin);
-      out << pad << "<geom class=\"" << cls << "\"";
+      MjcfElement geom("geom");
+      geom.Set("class", cls);
       switch (geometry.type) {
         case urdf::Geometry::BOX: {
           const auto& box = static_cast<const urdf::Box&>(geometry);
-          out << " type=\"box\" size=\"" << Vec3(box.dim.x / 2, box.dim.y / 2, box.dim.z / 2)
-              << "\"";
+          geom.Set("type", "box").Set("size", {box.dim.x / 2, box.dim.y / 2, box.dim.z / 2});
           break;
         }
         case urdf::Geometry::CYLINDER: {
           const auto& c = static_cast<const urdf::Cylinder&>(geometry);
-          out << " type=\"cylinder\" size=\"" << Num(c.radius) << " " << Num(c.length / 2) << "\"";
+          geom.Set("type", "cylinder").Set("size", {c.radius, c.length / 2});
           break;
         }
         case urdf::Geometry::SPHERE: {
           const auto& s = static_cast<const urdf::Sphere&>(geometry);
-          out << " type=\"sphere\" size=\"" << Num(s.radius) << "\"";
+          geom.Set("type", "sphere").Set("size", s.radius);
           break;
         }
         default:
           Fail("link '" + link.name +
                "' uses a mesh; the PR-2 model must use boxes, cylinders or spheres");
       }
-      out << " pos=\"" << Vec3(t.translation().x(), t.translation().y(), t.translation().z())
-          << "\" quat=\"" << Quat(Eigen::Quaterniond(t.linear())) << "\"";
+      geom.Set("pos", Eigen::Vector3d(t.translation())).Set("quat", Eigen::Quaterniond(t.linear()));
       if (!material.empty() && model_.materials_.count(material) != 0) {
-        out << " material=\"" << material << "\"";
+        geom.Set("material", material);
       }
-      out << "/>\n";
+      body.Add(std::move(geom));
     };
     for (const auto& visual : link.visual_array) {
       if (visual->geometry)
-        emit(*visual->geometry, visual->origin, "pr2_visual", visual->material_name);
+        add(*visual->geometry, visual->origin, "pr2_visual", visual->material_name);
     }
     for (const auto& collision : link.collision_array) {
-      if (collision->geometry) emit(*collision->geometry, collision->origin, "pr2_collision", "");
+      if (collision->geometry) add(*collision->geometry, collision->origin, "pr2_collision", "");
     }
   }
 
-  void EmitInertial(const urdf::Link& link, int indent, std::ostream& out) const {
+  void AddInertial(const urdf::Link& link, MjcfElement& body) const {
     if (!link.inertial) return;
     const urdf::Inertial& in = *link.inertial;
     const Eigen::Isometry3d t = ToIsometry(in.origin);
@@ -238,50 +242,57 @@ class Generator {
     // frame here (no quat), so rotate it over.
     const Eigen::Matrix3d r = t.linear();
     inertia = r * inertia * r.transpose();
-    out << std::string(indent, ' ') << "<inertial pos=\""
-        << Vec3(t.translation().x(), t.translation().y(), t.translation().z()) << "\" mass=\""
-        << Num(in.mass) << "\" fullinertia=\"" << Num(inertia(0, 0)) << " " << Num(inertia(1, 1))
-        << " " << Num(inertia(2, 2)) << " " << Num(inertia(0, 1)) << " " << Num(inertia(0, 2))
-        << " " << Num(inertia(1, 2)) << "\"/>\n";
+    body.Add(MjcfElement("inertial")
+                 .Set("pos", Eigen::Vector3d(t.translation()))
+                 .Set("mass", in.mass)
+                 .Set("fullinertia", {inertia(0, 0), inertia(1, 1), inertia(2, 2), inertia(0, 1),
+                                      inertia(0, 2), inertia(1, 2)}));
   }
 
-  // `placement`: the body's pose in its parent body; `joint`: the URDF joint into this link
-  // (nullptr for the root).
-  void EmitBody(const urdf::Link& link, const Eigen::Isometry3d& placement,
-                const urdf::Joint* joint, int indent, std::ostream& out) const {
-    const std::string pad(indent, ' ');
-    out << pad << "<body name=\"" << link.name << "\" pos=\""
-        << Vec3(placement.translation().x(), placement.translation().y(),
-                placement.translation().z())
-        << "\" quat=\"" << Quat(Eigen::Quaterniond(placement.linear())) << "\">\n";
-    EmitInertial(link, indent + 2, out);
+  // The body of `link` and its subtree. `placement`: the body's pose in its parent body;
+  // `joint`: the URDF joint into this link (nullptr for the root).
+  MjcfElement Body(const urdf::Link& link, const Eigen::Isometry3d& placement,
+                   const urdf::Joint* joint) const {
+    MjcfElement body("body");
+    body.Set("name", link.name)
+        .Set("pos", Eigen::Vector3d(placement.translation()))
+        .Set("quat", Eigen::Quaterniond(placement.linear()));
+    AddInertial(link, body);
     if (joint != nullptr && arm_joints_.count(joint->name) != 0) {
       const double damping =
           (joint->dynamics ? joint->dynamics->damping : 0.0) + options_.arm_extra_damping;
-      out << pad << "  <joint name=\"" << joint->name << "\" type=\"hinge\" axis=\""
-          << Vec3(joint->axis.x, joint->axis.y, joint->axis.z) << "\"";
+      MjcfElement hinge("joint");
+      hinge.Set("name", joint->name)
+          .Set("type", "hinge")
+          .Set("axis", {joint->axis.x, joint->axis.y, joint->axis.z});
       if (joint->type == urdf::Joint::CONTINUOUS) {
-        out << " limited=\"false\"";
+        hinge.Set("limited", "false");
       } else {
-        out << " limited=\"true\" range=\"" << Num(joint->limits->lower) << " "
-            << Num(joint->limits->upper) << "\"";
+        hinge.Set("limited", "true").Set("range", {joint->limits->lower, joint->limits->upper});
       }
-      out << " damping=\"" << Num(damping) << "\" armature=\"" << Num(options_.arm_armature)
-          << "\"/>\n";
+      hinge.Set("damping", damping).Set("armature", options_.arm_armature);
+      body.Add(std::move(hinge));
     }
-    EmitGeoms(link, indent + 2, out);
+    AddGeoms(link, body);
     for (Arm arm : {Arm::kLeft, Arm::kRight}) {
       if (link.name == std::string(ArmPrefix(arm)) + "_gripper_tool_frame") {
-        out << pad << "  <site name=\"" << ToolSiteName(arm)
-            << "\" pos=\"0 0 0\" size=\"0.01\" rgba=\"1 0.5 0 1\" group=\"2\"/>\n";
+        body.Add(MjcfElement("site")
+                     .Set("name", ToolSiteName(arm))
+                     .Set("pos", "0 0 0")
+                     .Set("size", "0.01")
+                     .Set("rgba", "1 0.5 0 1")
+                     .Set("group", "2"));
       }
     }
     if (link.name == "wide_stereo_optical_frame") {
-      out << pad << "  <camera name=\"" << kHeadCamera
-          << "\" pos=\"0 0 0\" quat=\"0 1 0 0\" fovy=\"60\"/>\n";
+      body.Add(MjcfElement("camera")
+                   .Set("name", kHeadCamera)
+                   .Set("pos", "0 0 0")
+                   .Set("quat", "0 1 0 0")
+                   .Set("fovy", "60"));
     }
     const auto attachment = options_.attachments.find(link.name);
-    if (attachment != options_.attachments.end()) out << attachment->second << "\n";
+    if (attachment != options_.attachments.end()) body.AddRaw(attachment->second + "\n");
     for (const auto& child_joint : link.child_joints) {
       const urdf::LinkConstSharedPtr child = model_.getLink(child_joint->child_link_name);
       if (!child) Fail("joint '" + child_joint->name + "' names a missing child link");
@@ -298,9 +309,9 @@ class Generator {
           }
         }
       }
-      EmitBody(*child, t, child_joint.get(), indent + 2, out);
+      body.Add(Body(*child, t, child_joint.get()));
     }
-    out << pad << "</body>\n";
+    return body;
   }
 
   const urdf::ModelInterface& model_;
@@ -371,25 +382,32 @@ RobotMjcf GeneratePr2Mjcf(const RobotMjcfOptions& options) {
 
 std::string AssembleMjcf(const RobotMjcf& robot, const std::string& model_name,
                          const std::string& scene_assets, const std::string& scene_worldbody) {
-  std::ostringstream out;
-  out << "<mujoco model=\"" << model_name << "\">\n"
-      << robot.compiler_and_options << robot.defaults_and_assets;
-  if (!scene_assets.empty()) out << "<asset>\n" << scene_assets << "\n</asset>\n";
-  out << "<worldbody>\n"
-      << robot.worldbody << scene_worldbody << "\n</worldbody>\n"
-      << "<actuator>\n"
-      << robot.actuators << "</actuator>\n";
-  if (!robot.contact.empty()) out << "<contact>\n" << robot.contact << "</contact>\n";
-  out << "</mujoco>\n";
-  return out.str();
+  // The scene's parts are lines of their own, whether or not they end with a line break.
+  auto lines = [](const std::string& text) {
+    return text.empty() || text.back() == '\n' ? text : text + "\n";
+  };
+  MjcfElement doc("mujoco");
+  doc.Set("model", model_name).AddRaw(robot.compiler_and_options + robot.defaults_and_assets);
+  if (!scene_assets.empty()) doc.Add(MjcfElement("asset").AddRaw(lines(scene_assets)));
+  doc.Add(MjcfElement("worldbody").AddRaw(robot.worldbody + lines(scene_worldbody)));
+  doc.Add(MjcfElement("actuator").AddRaw(robot.actuators));
+  if (!robot.contact.empty()) doc.Add(MjcfElement("contact").AddRaw(robot.contact));
+  return doc.Text();
 }
 
 std::string StandalonePr2Mjcf(const RobotMjcfOptions& options) {
   const RobotMjcf robot = GeneratePr2Mjcf(options);
-  return AssembleMjcf(
-      robot, "pr2", "",
-      "<light name=\"top\" pos=\"0 0 3\" dir=\"0 0 -1\" directional=\"true\"/>\n"
-      "<geom name=\"floor\" type=\"plane\" size=\"3 3 0.1\" rgba=\"0.8 0.8 0.8 1\"/>");
+  return AssembleMjcf(robot, "pr2", "",
+                      MjcfText({MjcfElement("light")
+                                    .Set("name", "top")
+                                    .Set("pos", "0 0 3")
+                                    .Set("dir", "0 0 -1")
+                                    .Set("directional", "true"),
+                                MjcfElement("geom")
+                                    .Set("name", "floor")
+                                    .Set("type", "plane")
+                                    .Set("size", "3 3 0.1")
+                                    .Set("rgba", "0.8 0.8 0.8 1")}));
 }
 
 }  // namespace ltldmp::sim

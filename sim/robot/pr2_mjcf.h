@@ -3,7 +3,8 @@
 // there is no hand-kept MJCF copy. Only the 14 arm joints (7 per arm) move; the torso lift,
 // head pan/tilt, grippers, casters and every other URDF joint are frozen at configured values
 // into the body transforms. The pieces of RobotMjcf are spliced into a scene's <mujoco>
-// document (sim/tasks) or assembled into a standalone robot by StandalonePr2Mjcf.
+// document (sim/tasks) or assembled into a standalone robot by StandalonePr2Mjcf. They are
+// written with sim/mjcf_writer.h, every number with all 17 significant digits.
 //
 // Names in the generated model: bodies are the URDF link names, arm joints and their torque
 // motors (ctrl = N m, ctrlrange = the URDF's effort limit) carry the URDF joint names (e.g. "l_shoulder_pan_joint"), the tool frames are sites

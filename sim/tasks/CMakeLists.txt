@@ -4,5 +4,6 @@ target_sources(ltldmp_sim PRIVATE
   episode.cc
   metrics.cc
   scene.cc
+  scene_mjcf.cc
   scene_spec.cc
   trajectory_io.cc)

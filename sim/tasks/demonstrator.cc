@@ -12,7 +12,7 @@ namespace {
 
 struct Waypoint {
   double t;  // fraction of the duration, [0, 1]
-  Pose6 pose;
+  XyzRpy pose;
 };
 
 std::string Str(double v) {
@@ -31,36 +31,36 @@ double Gaussian(std::mt19937_64& gen) {
 std::vector<Waypoint> PourWaypoints(const SceneSpec& spec, const SceneLayout& layout,
                                     const DemonstratorOptions& options) {
   const PourSpec& p = spec.pour;
-  const Pose6 start = layout.left_start;
+  const XyzRpy start = layout.left_start;
   // Over the container: the cup bottom `pour_clearance_m` above the rim, its axis above the
   // container's centre.
   const Eigen::Vector3d cup_offset = RotationFromRpy(start[3], start[4], start[5]) * p.cup_in_tool;
-  Pose6 over = start;
+  XyzRpy over = start;
   over.head<3>() = layout.container - cup_offset;
   over.z() =
       layout.container.z() + p.container_inner_size.z() + options.pour_clearance_m - cup_offset.z();
-  Pose6 poured = over;
+  XyzRpy poured = over;
   poured[3] = start[3] + p.pour_roll_rad;
   auto between = [&](double f, double roll) {
-    Pose6 pose = start + f * (over - start);
+    XyzRpy pose = start + f * (over - start);
     pose[3] = start[3] + roll;
     return pose;
   };
   if (options.pour_style == PourStyle::kCareful) {
-    Pose6 lifted = between(0.5, 0);
+    XyzRpy lifted = between(0.5, 0);
     lifted.z() = over.z();
     return {{0.0, start}, {0.3, lifted}, {0.55, over}, {0.85, poured}, {1.0, poured}};
   }
   // Tipping early: the cup reaches 90 degrees about halfway to the container and keeps
   // tipping while it travels on, so it pours partly onto the floor, partly into the container.
-  Pose6 tipping = between(0.5, 0.5 * M_PI);
+  XyzRpy tipping = between(0.5, 0.5 * M_PI);
   tipping.z() = start.z() + 0.8 * (over.z() - start.z());
   return {{0.0, start}, {0.4, tipping}, {0.62, poured}, {1.0, poured}};
 }
 
 std::vector<Waypoint> ReachWaypoints(const SceneLayout& layout) {
-  const Pose6 start = layout.left_start;
-  Pose6 end = start;
+  const XyzRpy start = layout.left_start;
+  XyzRpy end = start;
   end.head<3>() = layout.red_cube;
   return {{0.0, start}, {0.85, end}, {1.0, end}};
 }

@@ -20,12 +20,12 @@ double Seconds(Clock::time_point since) {
 }
 
 // Tool pose in the torso frame from the l_tool site.
-Pose6 ToolPose(const Scene& scene, const mjData& data) {
+XyzRpy ToolPose(const Scene& scene, const mjData& data) {
   const int site = scene.tool_site();
   const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(data.site_xpos + 3 * site);
   const Eigen::Matrix3d r =
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data.site_xmat + 9 * site);
-  Pose6 pose;
+  XyzRpy pose;
   pose.head<3>() = p - scene.layout().world_from_torso;
   pose.tail<3>() = RpyFromRotation(r);
   return pose;
@@ -39,13 +39,6 @@ void EpisodeOptions::Validate() const {
     got << hold_after_s;
     throw std::invalid_argument("EpisodeOptions.hold_after_s: expected >= 0, got " + got.str());
   }
-}
-
-Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& r) {
-  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-  const double roll = std::atan2(r(2, 1), r(2, 2));
-  const double yaw = std::atan2(r(1, 0), r(0, 0));
-  return Eigen::Vector3d(roll, pitch, yaw);
 }
 
 namespace {
@@ -174,7 +167,7 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
   Eigen::Vector3d commanded = poses.row(0).head<3>().transpose();
   auto record_sample = [&](Eigen::Index i) {
     // Angles near the plan's (as the PR-2 executor records them), not wrapped to (-pi, pi].
-    const Pose6 raw = ToolPose(scene, *d);
+    const XyzRpy raw = ToolPose(scene, *d);
     const XyzRpy pose = XyzRpyNear(PoseFromXyzRpy(raw), poses.row(i).transpose());
     result.executed.row(i) = pose.transpose();
     const double error = (pose.head<3>() - commanded).norm();
@@ -193,7 +186,7 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
     const double u = t / dt_sample;
     hand_path.Evaluate(t, hand, hand_velocity, hand_acceleration);
     const Eigen::Vector3d p = hand.head<3>();
-    const Eigen::Quaterniond q(RotationFromRpy(hand(3), hand(4), hand(5)));
+    const Eigen::Quaterniond q = QuatFromRpy(hand(3), hand(4), hand(5));
     const Eigen::Vector3d pw = torso + p;
     commanded = p;
     for (int c = 0; c < 3; ++c) d->mocap_pos[3 * mocap + c] = pw[c];

@@ -59,15 +59,13 @@ struct EpisodeResult {
 
 /// Runs `trajectory` (torso-frame tool poses, scene_spec.h) in `scene`. With floating hands the
 /// hand follows the trajectory exactly (a C2 cubic spline of the 6-D pose through the samples,
-/// starting and ending at rest, as the PR-2's joints follow theirs); the cup follows it through its weld; reach metrics use the tool at every physics
-/// step. With the PR-2 the left arm runs it through ExecuteTrajectory (IK, joint trajectory
-/// controller by default, options.execution.control);
-/// reach metrics use the tool at the samples. Bad trajectories or options throw
-/// std::invalid_argument; MuJoCo warnings stop the run with a reason (completed = false).
+/// starting and ending at rest, as the PR-2's joints follow theirs); the cup follows it through its
+/// weld; reach metrics use the tool at every physics step. With the PR-2 the left arm runs it
+/// through ExecuteTrajectory (IK, joint trajectory controller by default,
+/// options.execution.control); reach metrics use the tool at the samples. Bad trajectories or
+/// options throw std::invalid_argument; MuJoCo warnings stop the run with a reason (completed =
+/// false).
 EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
                          const EpisodeOptions& options = {});
-
-/// Roll, pitch, yaw of a rotation (inverse of RotationFromRpy; pitch in [-pi/2, pi/2]).
-Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& rotation);
 
 }  // namespace ltldmp::sim

@@ -1,9 +1,7 @@
 #pragma once
 // A task scene as an immutable description (like mjModel): the compiled MuJoCo model of the
-// robot (or floating hands) plus the scene's static part (scenes/<task>.xml: floor, table,
-// lights, the `overview` camera) plus generated parts (the cup as a box bottom and a ring of
-// thin box walls, N ball particles as free bodies, the container, the reach objects at the
-// layout's positions), and the ids of everything the metrics need. Per-run state comes from
+// scene's document (scene_mjcf.h: robot or floating hands, scenes/<task>.xml, cup, balls,
+// container, reach objects) and the ids of everything the metrics need. Per-run state comes from
 // MakeInitialState(); a Scene is never changed by a run, so one Scene serves many episodes.
 //
 // Carriers: with Carrier::kPr2 the cup is attached inside l_gripper_palm_link and the container
@@ -25,19 +23,16 @@
 
 #include "sim/mujoco_model.h"
 #include "sim/robot/arm_controller.h"
+#include "sim/tasks/scene_mjcf.h"
 #include "sim/tasks/scene_spec.h"
 
 namespace ltldmp::sim {
 
-enum class Carrier { kPr2, kFloatingHands };
-
-/// Full path of a scene's MJCF part: LTLDMP_SCENES_DIR "/pour.xml" or "/reach.xml".
-std::string SceneMjcfPath(Task task);
-
 class Scene {
  public:
-  /// Builds and compiles the model. Validates the spec (std::invalid_argument naming the field);
-  /// throws MujocoError if the scene file is missing or MuJoCo rejects the document.
+  /// Builds the document (SceneMjcf), compiles it and looks up the ids. Validates the spec
+  /// (std::invalid_argument naming the field); throws MujocoError if the scene file is missing or
+  /// MuJoCo rejects the document.
   Scene(const SceneSpec& spec, const SceneLayout& layout,
         Carrier carrier = Carrier::kFloatingHands);
 
@@ -46,7 +41,7 @@ class Scene {
   Carrier carrier() const { return carrier_; }
   const mjModel& model() const { return *model_; }
   /// The whole MJCF document that was compiled. Its <size> njmax / nconmax are tiny compile-time
-  /// values; model() carries the real room for contacts and constraint rows (scene.cc).
+  /// values (scene_mjcf.h); model() carries the real room for contacts and constraint rows.
   const std::string& mjcf() const { return mjcf_; }
 
   /// Site at the left tool frame ("l_tool").
@@ -71,7 +66,7 @@ class Scene {
 
   /// World pose of a torso-frame tool pose (the torso is not rotated): position and
   /// quaternion (w, x, y, z).
-  void ToolPoseInWorld(const Pose6& pose_torso, double position[3], double quat[4]) const;
+  void ToolPoseInWorld(const XyzRpy& pose_torso, double position[3], double quat[4]) const;
 
   /// A fresh state: hands / arm at the layout's start pose and, in the pour scene, the balls
   /// dropped into the cup and settled for spec.pour.settle_s with the cup still. Deterministic.

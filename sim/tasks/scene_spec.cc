@@ -120,12 +120,6 @@ Eigen::Vector3d TorsoFromBase(const Eigen::Vector3d& position_base, double torso
   return TorsoInBaseLink(torso_lift_m).inverse() * position_base;
 }
 
-Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw) {
-  XyzRpy pose;
-  pose << 0, 0, 0, roll, pitch, yaw;
-  return PoseFromXyzRpy(pose).linear();
-}
-
 double UniformFromBits(std::uint64_t bits, double lo, double hi) {
   // The top 53 bits give a double in [0, 1) exactly; lo + u * (hi - lo) stays in [lo, hi].
   const double u = static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0);
@@ -151,17 +145,17 @@ SceneLayout SampleLayout(const SceneSpec& spec, std::uint64_t seed) {
 
   if (spec.task == Task::kPour) {
     const PourSpec& p = spec.pour;
-    Pose6 left = p.left_start_base;
+    XyzRpy left = p.left_start_base;
     left.head<3>() += left_jitter;
     layout.left_start = BaseLinkToTorso(left, lift);
-    Pose6 right = p.right_hold_base;
+    XyzRpy right = p.right_hold_base;
     right.head<3>() += container_jitter;
     layout.right_hold = BaseLinkToTorso(right, lift);
     const Eigen::Matrix3d r_right = RotationFromRpy(right[3], right[4], right[5]);
     layout.container = layout.right_hold.head<3>() + r_right * p.container_in_tool;
   } else {
     const ReachSpec& r = spec.reach;
-    Pose6 start = r.start_base;
+    XyzRpy start = r.start_base;
     start.head<3>() += reach_jitter;
     layout.left_start = BaseLinkToTorso(start, lift);
     const double top = r.table_height_m;

@@ -9,16 +9,21 @@
 // torso_lift_m), without rotation (models/pr2/pr2.urdf). Trajectories and layouts are 6-D tool
 // poses in the torso frame: x, y, z in metres, then roll, pitch, yaw in radians with
 // R = Rz(yaw) * Ry(pitch) * Rx(roll) (URDF convention). Ranges in the YAML are in base_link,
-// like the poses of the real set-up (scenes/README.md).
+// like the poses of the real set-up (scenes/README.md). Poses are sim/robot/pose.h's XyzRpy.
 
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <string>
 
+#include "sim/robot/pose.h"
+
 namespace ltldmp::sim {
 
 enum class Task { kPour, kReach };
+
+/// What holds the tools: the PR-2, or floating hands (no robot; scene.h).
+enum class Carrier { kPr2, kFloatingHands };
 
 /// "pour" / "reach".
 std::string TaskName(Task task);
@@ -28,9 +33,6 @@ struct Box3 {
   Eigen::Vector3d lo = Eigen::Vector3d::Zero();
   Eigen::Vector3d hi = Eigen::Vector3d::Zero();
 };
-
-/// A 6-D pose x, y, z (m), roll, pitch, yaw (rad).
-using Pose6 = Eigen::Matrix<double, 6, 1>;
 
 struct PourSpec {
   int ball_count = 100;
@@ -55,8 +57,8 @@ struct PourSpec {
   Eigen::Vector3d container_in_tool = Eigen::Vector3d(0.113, 0, -0.07);
   // Held poses in base_link (m, rad), the real set-up's; the pour tips the cup to
   // `pour_roll_rad` about the tool's x axis.
-  Pose6 left_start_base = (Pose6() << 0.532, 0.4, 0.777, 0, 0, -M_PI / 2).finished();
-  Pose6 right_hold_base = (Pose6() << 0.524, -0.4, 0.884, 0, 0, M_PI / 2).finished();
+  XyzRpy left_start_base = (XyzRpy() << 0.532, 0.4, 0.777, 0, 0, -M_PI / 2).finished();
+  XyzRpy right_hold_base = (XyzRpy() << 0.524, -0.4, 0.884, 0, 0, M_PI / 2).finished();
   double pour_roll_rad = 0.75 * M_PI;
   // Seeded jitter added to the left start position and to the right (container) position (m).
   Box3 left_start_jitter{Eigen::Vector3d(-0.02, -0.02, -0.02), Eigen::Vector3d(0.02, 0.02, 0.02)};
@@ -72,7 +74,7 @@ struct ReachSpec {
   double table_height_m = 0.7;
   // The tool starts at the table edge nearest the robot, this high above the top (m), jittered.
   // Pitched 45 degrees down so the forearm stays above the table; within the left arm's reach.
-  Pose6 start_base = (Pose6() << 0.5, 0.3, 0.85, 0, M_PI / 4, 0).finished();
+  XyzRpy start_base = (XyzRpy() << 0.5, 0.3, 0.85, 0, M_PI / 4, 0).finished();
   Box3 start_jitter{Eigen::Vector3d(-0.02, -0.02, -0.01), Eigen::Vector3d(0.02, 0.02, 0.01)};
   // Red cube (target, edge m), purple bowl (avoid, radius m), green cube (visit, edge m); their
   // centres' x, y ranges in base_link; they stand on the table.
@@ -107,9 +109,9 @@ struct SceneSpec {
 struct SceneLayout {
   std::uint64_t seed = 0;
   Eigen::Vector3d world_from_torso = Eigen::Vector3d::Zero();  // torso origin in world (m)
-  Pose6 left_start = Pose6::Zero();  // left tool start (pour) / tool start (reach)
+  XyzRpy left_start = XyzRpy::Zero();  // left tool start (pour) / tool start (reach)
   // Pour.
-  Pose6 right_hold = Pose6::Zero();                     // right tool, holding the container
+  XyzRpy right_hold = XyzRpy::Zero();                   // right tool, holding the container
   Eigen::Vector3d container = Eigen::Vector3d::Zero();  // container frame origin
   // Reach: centres of the cubes and of the bowl (half its height above the table top).
   Eigen::Vector3d red_cube = Eigen::Vector3d::Zero();
@@ -121,10 +123,6 @@ struct SceneLayout {
 Eigen::Vector3d WorldFromTorso(double torso_lift_m);
 /// Converts a base_link position to the torso frame (sim/robot/pose.h TorsoInBaseLink).
 Eigen::Vector3d TorsoFromBase(const Eigen::Vector3d& position_base, double torso_lift_m);
-
-/// Rotation of a roll-pitch-yaw triple (rad), R = Rz(yaw) Ry(pitch) Rx(roll)
-/// (sim/robot/pose.h PoseFromXyzRpy).
-Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw);
 
 /// Uniform double in [lo, hi] from a 64-bit generator output; the same on every platform
 /// (std::uniform_real_distribution is not).

@@ -1,5 +1,5 @@
-# Tests of sim/ (issue 4), mirroring its folders.
-add_executable(ltldmp_sim_test mujoco_model_test.cc)
+# Tests of sim/, mirroring its folders.
+add_executable(ltldmp_sim_test mjcf_writer_test.cc mujoco_model_test.cc)
 target_link_libraries(ltldmp_sim_test PRIVATE ltldmp::sim GTest::gmock GTest::gtest_main)
 ltldmp_target_defaults(ltldmp_sim_test)
 gtest_discover_tests(ltldmp_sim_test TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)

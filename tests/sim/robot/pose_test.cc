@@ -106,5 +106,96 @@ TEST(Pose, BaseLinkPosesMoveIntoTheTorsoFrame) {
   EXPECT_NEAR(TorsoInBaseLink(0.0).translation().z(), 0.739675, 1e-15);
 }
 
+// Seeded random rotations for the conversion tests: rpy with pitch in [pitch_lo, pitch_hi].
+Eigen::Vector3d RandomRpy(std::mt19937_64& rng, double pitch_lo, double pitch_hi) {
+  std::uniform_real_distribution<double> angle(-kPi + 1e-9, kPi), pitch(pitch_lo, pitch_hi);
+  const double roll = angle(rng);
+  const double p = pitch(rng);
+  return Eigen::Vector3d(roll, p, angle(rng));
+}
+
+double MaxAbs(const Eigen::Matrix3d& m) { return m.cwiseAbs().maxCoeff(); }
+
+TEST(Pose, RotationQuaternionAndIsometryOfAnRpyAgree) {
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < kNumTrials; ++trial) {
+    const Eigen::Vector3d rpy = RandomRpy(rng, -kPi / 2, kPi / 2);
+    const Eigen::Matrix3d r = RotationFromRpy(rpy[0], rpy[1], rpy[2]);
+    // The isometry uses the very same rotation, bit for bit.
+    const Eigen::Matrix3d from_pose =
+        PoseFromXyzRpy(Pose(1, 2, 3, rpy[0], rpy[1], rpy[2])).linear();
+    EXPECT_EQ(from_pose, r) << "trial " << trial;
+    const Eigen::Quaterniond q = QuatFromRpy(rpy[0], rpy[1], rpy[2]);
+    EXPECT_NEAR(q.norm(), 1.0, 1e-14) << "trial " << trial;
+    EXPECT_EQ(q.coeffs(), Eigen::Quaterniond(r).coeffs()) << "trial " << trial;
+    EXPECT_LT(MaxAbs(q.toRotationMatrix() - r), 1e-14) << "trial " << trial;
+  }
+}
+
+TEST(Pose, RpyFromRotationInvertsRotationFromRpy) {
+  const Eigen::Vector3d rpy(0.75 * kPi, 0.2, -kPi / 2);
+  EXPECT_NEAR((RpyFromRotation(RotationFromRpy(rpy[0], rpy[1], rpy[2])) - rpy).norm(), 0, 1e-12);
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < kNumTrials; ++trial) {
+    const Eigen::Vector3d p = RandomRpy(rng, -kPi / 2 + 1e-3, kPi / 2 - 1e-3);
+    const Eigen::Vector3d back = RpyFromRotation(RotationFromRpy(p[0], p[1], p[2]));
+    EXPECT_LT((back - p).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+  }
+}
+
+TEST(Pose, ConversionsKeepTheRotationNearGimbalLock) {
+  // Pitch 1e-12 .. 1e-2 from +-pi/2, and exactly at it. Roll and yaw are ill-conditioned there:
+  // both inverses take them from matrix entries of size cos(pitch), so the rounding error of
+  // the entries (~1e-16) becomes an angle error of ~1e-16 / cos(pitch). The careful inverse
+  // keeps the rotation within that bound and is exact at the lock itself.
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> exponent(-12, -2);
+  for (int trial = 0; trial < kNumTrials; ++trial) {
+    const double sign = trial % 2 == 0 ? 1.0 : -1.0;
+    const double gap = trial % 10 == 0 ? 0.0 : std::pow(10.0, exponent(rng));
+    Eigen::Vector3d rpy = RandomRpy(rng, -1, 1);
+    rpy[1] = sign * (kPi / 2 - gap);
+    const Eigen::Matrix3d r = RotationFromRpy(rpy[0], rpy[1], rpy[2]);
+    const double bound = gap == 0.0 ? 1e-12 : 1e-14 / gap + 1e-14;
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = r;
+    const XyzRpy careful = XyzRpyFromPose(t);
+    EXPECT_LE(std::abs(careful[4]), kPi / 2) << "trial " << trial;
+    EXPECT_LT(MaxAbs(PoseFromXyzRpy(careful).linear() - r), bound)
+        << "trial " << trial << " gap " << gap;
+    // XyzRpyNear agrees with the careful inverse on the rotation, whatever the reference.
+    const XyzRpy near = XyzRpyNear(t, Pose(0, 0, 0, rpy[0], rpy[1], rpy[2]));
+    EXPECT_LT(MaxAbs(PoseFromXyzRpy(near).linear() - r), bound)
+        << "trial " << trial << " gap " << gap;
+    // The quick inverse also loses pitch digits to asin (~sqrt of the rounding error), and at
+    // the lock itself it has no case of its own: roll and yaw come from rounding noise there,
+    // so it is only held to a bound away from it.
+    if (gap == 0.0) continue;
+    const Eigen::Vector3d quick = RpyFromRotation(r);
+    EXPECT_LT(MaxAbs(RotationFromRpy(quick[0], quick[1], quick[2]) - r), bound + 1e-7)
+        << "trial " << trial << " gap " << gap;
+  }
+}
+
+TEST(Pose, XyzRpyNearGivesTheSameRotationWithinPiOfAnyReference) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> reference(-10.0, 10.0);
+  for (int trial = 0; trial < kNumTrials; ++trial) {
+    const Eigen::Vector3d rpy = RandomRpy(rng, -kPi / 2 + 1e-3, kPi / 2 - 1e-3);
+    const XyzRpy pose = Pose(0.1, -0.2, 0.3, rpy[0], rpy[1], rpy[2]);
+    // Its own angles are what it gives back near themselves.
+    EXPECT_LT((XyzRpyNear(PoseFromXyzRpy(pose), pose) - pose).cwiseAbs().maxCoeff(), 1e-9)
+        << "trial " << trial;
+    const XyzRpy ref = Pose(0, 0, 0, reference(rng), reference(rng), reference(rng));
+    const XyzRpy near = XyzRpyNear(PoseFromXyzRpy(pose), ref);
+    EXPECT_LT((near.head<3>() - pose.head<3>()).cwiseAbs().maxCoeff(), 1e-15) << "trial " << trial;
+    EXPECT_LT(MaxAbs(PoseFromXyzRpy(near).linear() - PoseFromXyzRpy(pose).linear()), 1e-12)
+        << "trial " << trial;
+    for (int k = 3; k < 6; ++k) {
+      EXPECT_LE(std::abs(near[k] - ref[k]), kPi + 1e-9) << "trial " << trial << " angle " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ltldmp::sim

@@ -19,7 +19,7 @@ TEST(ScriptedDemonstration, HasTheSpecsSamplesAndStartsAtTheLayoutStart) {
   EXPECT_EQ(demo.poses.rows(), 100);
   EXPECT_EQ(demo.poses.cols(), 6);
   EXPECT_EQ(demo.duration_s, 5.0);
-  EXPECT_EQ(Pose6(demo.poses.row(0).transpose()), layout.left_start);
+  EXPECT_EQ(XyzRpy(demo.poses.row(0).transpose()), layout.left_start);
 }
 
 TEST(ScriptedDemonstration, SameSeedSameDemoOtherSeedOtherTremor) {

@@ -14,7 +14,7 @@ namespace {
 using ::testing::HasSubstr;
 
 // Samples a piecewise-linear path through (time fraction, pose) knots.
-PoseTrajectory Piecewise(const std::vector<std::pair<double, Pose6>>& knots, double duration,
+PoseTrajectory Piecewise(const std::vector<std::pair<double, XyzRpy>>& knots, double duration,
                          int samples) {
   PoseTrajectory t;
   t.duration_s = duration;
@@ -35,8 +35,8 @@ TEST(RunEpisode, CupTurnedUpsideDownOverTheFloorSpillsEverything) {
   const SceneSpec spec;
   const SceneLayout layout = SampleLayout(spec, 11);
   const Scene scene(spec, layout);
-  const Pose6 start = layout.left_start;
-  Pose6 flipped = start;
+  const XyzRpy start = layout.left_start;
+  XyzRpy flipped = start;
   flipped[3] += M_PI;  // upside down, still on the robot's left, far from the container
   const EpisodeResult r =
       RunEpisode(scene, Piecewise({{0, start}, {0.4, flipped}, {1, flipped}}, 3.0, 61));
@@ -108,7 +108,7 @@ TEST(RunEpisode, ReachStraightToTheRedCubeReachesItAndViolatesTheBowl) {
   spec.task = Task::kReach;
   const SceneLayout layout = SampleLayout(spec, 8);
   const Scene scene(spec, layout);
-  Pose6 end = layout.left_start;
+  XyzRpy end = layout.left_start;
   end.head<3>() = layout.red_cube;
   const EpisodeResult r = RunEpisode(scene, Piecewise({{0, layout.left_start}, {1, end}}, 5, 100));
   EXPECT_TRUE(r.completed);
@@ -255,11 +255,6 @@ TEST(EpisodeOptions, NegativeHoldIsRejected) {
   EXPECT_THAT([&] { options.Validate(); },
               ::testing::ThrowsMessage<std::invalid_argument>(
                   "EpisodeOptions.hold_after_s: expected >= 0, got -1"));
-}
-
-TEST(RpyFromRotation, InvertsRotationFromRpy) {
-  const Eigen::Vector3d rpy(0.75 * M_PI, 0.2, -M_PI / 2);
-  EXPECT_NEAR((RpyFromRotation(RotationFromRpy(rpy[0], rpy[1], rpy[2])) - rpy).norm(), 0, 1e-12);
 }
 
 }  // namespace
