@@ -114,8 +114,7 @@ TEST(MjcfElement, WritesAttributesInOrderAndNestsWithTheIndentation) {
             "</body>\n");
   EXPECT_EQ(MjcfElement("outer").Add(MjcfElement("inner").Add(MjcfElement("leaf"))).Text(0),
             "<outer>\n<inner>\n<leaf/>\n</inner>\n</outer>\n");
-  EXPECT_EQ(MjcfText({MjcfElement("a"), MjcfElement("b").Set("x", 1.5)}),
-            "<a/>\n<b x=\"1.5\"/>\n");
+  EXPECT_EQ(MjcfText({MjcfElement("a"), MjcfElement("b").Set("x", 1.5)}), "<a/>\n<b x=\"1.5\"/>\n");
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -169,6 +171,48 @@ TEST(Scene, BadSpecIsRejectedBeforeBuilding) {
   EXPECT_THAT([&] { Scene scene(spec, SceneLayout()); },
               ::testing::ThrowsMessage<std::invalid_argument>(
                   HasSubstr("SceneSpec.pour.cup_wall_count: expected >= 6, got 3")));
+}
+
+// The most significant digits of any number in the document's attribute values.
+int MostSignificantDigits(const std::string& doc) {
+  int most = 0;
+  for (size_t i = 0; i < doc.size();) {
+    if (!std::isdigit(static_cast<unsigned char>(doc[i]))) {
+      ++i;
+      continue;
+    }
+    // A number: digits and at most one point; the exponent's digits do not count.
+    std::string digits;
+    while (i < doc.size() && (std::isdigit(static_cast<unsigned char>(doc[i])) || doc[i] == '.')) {
+      if (doc[i] != '.') digits += doc[i];
+      ++i;
+    }
+    if (i < doc.size() && doc[i] == 'e') {
+      ++i;
+      while (i < doc.size() && (doc[i] == '-' || doc[i] == '+' || std::isdigit(doc[i]))) ++i;
+    }
+    const size_t first = digits.find_first_not_of('0');
+    if (first != std::string::npos) {
+      most = std::max(most, static_cast<int>(digits.size() - first));
+    }
+  }
+  return most;
+}
+
+TEST(SceneMjcf, IsTheDocumentTheSceneCompiles) {
+  for (const Task task : {Task::kPour, Task::kReach}) {
+    SceneSpec spec;
+    spec.task = task;
+    spec.pour.ball_count = 10;
+    const SceneLayout layout = SampleLayout(spec, 4);
+    for (const Carrier carrier : {Carrier::kFloatingHands, Carrier::kPr2}) {
+      SCOPED_TRACE(TaskName(task) + (carrier == Carrier::kPr2 ? " pr2" : " hands"));
+      const std::string doc = SceneMjcf(spec, layout, carrier);
+      EXPECT_EQ(Scene(spec, layout, carrier).mjcf(), doc);
+      // The scene's own numbers have 12 significant digits; the robot's all 17.
+      EXPECT_EQ(MostSignificantDigits(doc), carrier == Carrier::kPr2 ? 17 : 12);
+    }
+  }
 }
 
 }  // namespace
