@@ -1,4 +1,4 @@
-# experiments/robot/: the PR-2 experiments (issue 4); sources join ltldmp_experiments.
+# experiments/robot/: the PR-2 experiments; sources join ltldmp_experiments.
 target_sources(ltldmp_experiments PRIVATE
   camera_inputs.cc
   robot_kind.cc
