@@ -38,7 +38,8 @@ ltldmp_ensure_packages() {
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-# Configures and builds into $1 with the extra CMake arguments that follow.
+# Configures and builds into $1 with the extra CMake arguments that follow; builds everything
+# unless LTLDMP_TARGETS names the targets to build (space-separated), e.g. LTLDMP_TARGETS=ltldmp.
 ltldmp_build() {
   local build_dir=$1
   shift
@@ -49,6 +50,11 @@ ltldmp_build() {
     cat "$build_dir.configure.log" >&2
     return 1
   }
-  echo "== building $build_dir"
-  cmake --build "$build_dir" -j "$(nproc)"
+  local targets=()
+  local target
+  for target in ${LTLDMP_TARGETS:-}; do
+    targets+=(--target "$target")
+  done
+  echo "== building $build_dir${LTLDMP_TARGETS:+ (${LTLDMP_TARGETS})}"
+  cmake --build "$build_dir" -j "$(nproc)" "${targets[@]}"
 }

@@ -5,15 +5,17 @@
 # 2 repeats: train a network on one demonstration per task, unconstrained, constrained, and
 # constrained + Ceres refinement) and prints its table, and ends with one simulated pour on the
 # PR-2 in MuJoCo (the early-tipping demonstration executed as it is, then networks trained on
-# it without and with "don't tip the cup until over the container") printing the spill counts.
-# Results: results/quick_one_shot/, results/quick_pour/.
+# it without and with "don't tip the cup until over the container") printing the spill counts,
+# with a video of each and two figures. It builds only the ltldmp program (test.sh builds the
+# tests). Results: results/quick_one_shot/, results/quick_pour/; the last lines name the files
+# to open.
 #   bash scripts/main.sh
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 root=$(ltldmp_root)
 cd "$root"
 ltldmp_ensure_packages "${LTLDMP_PACKAGES[@]}"
-ltldmp_build build -DCMAKE_BUILD_TYPE=Release
+LTLDMP_TARGETS=ltldmp ltldmp_build build -DCMAKE_BUILD_TYPE=Release
 ltldmp=build/experiments/ltldmp
 examples=experiments/examples
 
@@ -54,7 +56,23 @@ rm -rf results/quick_one_shot
 "$ltldmp" run experiments/paper/quick_one_shot.yaml --out results/quick_one_shot
 
 echo
-echo "## One simulated pour on the PR-2 (100 balls): results/quick_pour/"
+echo "## One simulated pour on the PR-2 (100 balls), with videos and figures: results/quick_pour/"
 echo
 rm -rf results/quick_pour
-"$ltldmp" run experiments/robot/quick_pour.yaml --out results/quick_pour --jobs "$(nproc)"
+"$ltldmp" figures experiments/robot/quick_pour_figures.yaml --out results/quick_pour --jobs "$(nproc)"
+pour=results/quick_pour/results/quick_pour
+echo
+cat "$pour/table.md"
+
+echo
+echo "## Files to open"
+echo
+for file in "$pour/files/mode=demo/episode.mp4" "$pour/files/mode=constrained/episode.mp4" \
+  results/quick_pour/pour_spill_chart.png results/quick_pour/pour_pose.png; do
+  [[ -s "$file" ]] || { echo "error: the run did not write $file" >&2; exit 1; }
+done
+echo "- $pour/files/mode=demo/episode.mp4: the demonstration as it was given (tips the cup early, spills)"
+echo "- $pour/files/mode=constrained/episode.mp4: the network trained with the pour specification"
+echo "- results/quick_pour/pour_spill_chart.png: where the 100 balls ended, per mode"
+echo "- results/quick_pour/pour_pose.png: the six pose dimensions, demonstration vs constrained network"
+echo "- results/quick_one_shot/table.md, $pour/table.md: the two tables above"
