@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Fails, listing the offending files and lines, when a file of the repository names something
-# outside it: the team's folder beside the clone or an absolute path of a development machine.
-# Users clone this repository alone, so such a name is a test or a link that breaks for them.
+# outside it: the team's folder beside the clone, an absolute path of a development machine, or
+# a number in the team's issue tracker. Users clone this repository alone, so such a name is a
+# test or a link that breaks for them, or a reference they cannot follow (comments say why,
+# not which ticket).
 # Checks the files git tracks; in a tree without git metadata (an unpacked archive) every file
 # except build folders. scripts/test.sh runs it before building.
 #   bash scripts/check_standalone.sh
@@ -32,6 +34,16 @@ if offending=$(printf '%s\0' "${files[@]}" | xargs -0 grep -InHE "$pattern" --);
     echo "$offending" | sed 's/^/  /'
     echo "The repository must stand alone: keep data it needs inside it (e.g. a test fixture"
     echo "with the script that made it) and describe outside sources in words."
+  } >&2
+  exit 1
+fi
+# Tracker references: the word for a ticket followed by its number, with or without a hash.
+tracker='[Ii]ssues? #?[0-9]+\b'
+if offending=$(printf '%s\0' "${files[@]}" | xargs -0 grep -InHE "$tracker" --); then
+  {
+    echo "error: these files cite the issue tracker (pattern $tracker):"
+    echo "$offending" | sed 's/^/  /'
+    echo "Say in the comment why the code is as it is; the tracker is not part of the repository."
   } >&2
   exit 1
 fi

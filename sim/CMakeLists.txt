@@ -1,4 +1,4 @@
-# ltldmp::sim: the PR-2 in MuJoCo (issue 4). Plain Eigen trajectories in, metrics out; never
+# ltldmp::sim: the PR-2 in MuJoCo. Plain Eigen trajectories in, metrics out; never
 # includes learn/. Subfolders add their sources to this one library:
 #   robot/  the PR-2 model generated from models/pr2 (URDF -> MJCF) and damped-least-squares IK
 #   tasks/  the pour and reach scenes, trajectory execution, task metrics, scripted demonstrator

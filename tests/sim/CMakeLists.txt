@@ -1,4 +1,4 @@
-# Tests of sim/ (issue 4), mirroring its folders.
+# Tests of sim/, mirroring its folders.
 add_executable(ltldmp_sim_test mujoco_model_test.cc)
 target_link_libraries(ltldmp_sim_test PRIVATE ltldmp::sim GTest::gmock GTest::gtest_main)
 ltldmp_target_defaults(ltldmp_sim_test)

@@ -1,4 +1,4 @@
-# Tests of render/figures/ (issue 5): cairo figures in the paper's style.
+# Tests of render/figures/: cairo figures in the paper's style.
 add_executable(ltldmp_figures_test
   plot_test.cc
   figures_test.cc
