@@ -5,6 +5,7 @@ add_library(ltldmp_base
   atomic_file.cc
   check.cc
   csv.cc
+  numeric_table.cc
   parse_number.cc
   quote.cc
 )

@@ -10,7 +10,6 @@ add_library(ltldmp_experiments
   figures/results_folder.cc
   learning_settings.cc
   let_constant.cc
-  parse_text.cc
   sim_command.cc
   trace_csv.cc
   two_d/two_d_kind.cc
@@ -20,7 +19,7 @@ add_library(ltldmp::experiments ALIAS ltldmp_experiments)
 target_include_directories(ltldmp_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 # Both PUBLIC: the headers expose ltl::Signature, ltl::Trace and ltl::LossOptions, and the
 # command registration API takes a CLI::App.
-target_link_libraries(ltldmp_experiments PUBLIC ltldmp::learn ltldmp::runner CLI11::CLI11
+target_link_libraries(ltldmp_experiments PUBLIC ltldmp::base ltldmp::learn ltldmp::runner CLI11::CLI11
                                           PRIVATE ltldmp::figures yaml-cpp)
 ltldmp_target_defaults(ltldmp_experiments)
 add_subdirectory(robot)

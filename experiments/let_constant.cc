@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
-#include "experiments/parse_text.h"
+#include "base/parse_number.h"
 
 namespace ltldmp::experiments {
 
@@ -15,7 +15,7 @@ LetConstant ParseLetConstant(std::string_view argument) {
   }
   LetConstant constant;
   constant.name = std::string(argument.substr(0, equals));
-  if (!internal::IsIdentifier(constant.name)) {
+  if (!base::IsIdentifier(constant.name)) {
     throw std::invalid_argument(where +
                                 "expected a NAME before '=' (a letter or '_' followed by "
                                 "letters, digits or '_'), got '" +
@@ -29,7 +29,7 @@ LetConstant ParseLetConstant(std::string_view argument) {
     while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
     while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
     double value = 0;
-    const std::string problem = internal::ParseFiniteNumber(text, &value);
+    const std::string problem = base::ParseFiniteNumber(text, &value);
     if (!problem.empty()) {
       throw std::invalid_argument(where + "value " + std::to_string(index) + ": " + problem);
     }

@@ -4,13 +4,17 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
-#include "experiments/parse_text.h"
+#include "base/csv.h"
+#include "base/input_error.h"
+#include "base/parse_number.h"
+#include "base/quote.h"
 
 namespace ltldmp::experiments {
 namespace {
@@ -36,26 +40,9 @@ struct HeaderColumns {
   std::vector<SignalColumns> signals;  // in order of first appearance
 };
 
-bool IsBlank(char c) { return c == ' ' || c == '\t'; }
-
-std::string_view Trim(std::string_view text) {
-  while (!text.empty() && IsBlank(text.front())) text.remove_prefix(1);
-  while (!text.empty() && (IsBlank(text.back()) || text.back() == '\r')) text.remove_suffix(1);
-  return text;
-}
-
-std::vector<std::string_view> SplitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    if (comma == std::string_view::npos) {
-      fields.push_back(Trim(line.substr(start)));
-      return fields;
-    }
-    fields.push_back(Trim(line.substr(start, comma - start)));
-    start = comma + 1;
-  }
+// Whether a parsed row is a line holding nothing but blanks.
+bool IsBlankRow(const base::CsvRow& row) {
+  return row.fields.size() == 1 && base::TrimBlanks(row.fields[0]).empty();
 }
 
 // A component index as written after the dot: decimal digits without a leading zero, so that
@@ -76,33 +63,35 @@ std::string Location(const std::string& source, int line) {
 }
 
 std::string ColumnLabel(int index, std::string_view name) {
-  return "column " + std::to_string(index + 1) + " ('" + std::string(name) + "')";
+  return "column " + std::to_string(index + 1) + " (" + base::Quote(name) + ")";
 }
 
 [[noreturn]] void Fail(const std::string& message) { throw std::invalid_argument(message); }
 
-HeaderColumns ParseHeader(std::string_view line, const std::string& source) {
-  const std::string where = Location(source, 1);
+HeaderColumns ParseHeader(const base::CsvRow& row, const std::string& source) {
+  const std::string where = Location(source, row.line);
   HeaderColumns header;
   std::unordered_map<std::string, int> signal_of_name;
-  const std::vector<std::string_view> fields = SplitFields(line);
+  std::vector<std::string_view> fields;
+  for (const std::string& field : row.fields) fields.push_back(base::TrimBlanks(field));
   for (int i = 0; i < static_cast<int>(fields.size()); ++i) {
     const std::string_view field = fields[i];
     if (field.empty()) {
+      std::string line;
+      for (const std::string_view name : fields) line += (line.empty() ? "" : ",") + std::string(name);
       Fail(where + "column " + std::to_string(i + 1) +
-           ": expected a column name, got an empty field (header: '" + std::string(Trim(line)) +
-           "')");
+           ": expected a column name, got an empty field (header: " + base::Quote(line) + ")");
     }
     const size_t dot = field.find('.');
     const std::string name(field.substr(0, dot));
     const bool is_vector = dot != std::string_view::npos;
     const int component = is_vector ? ParseComponent(field.substr(dot + 1)) : 0;
-    if (!internal::IsIdentifier(name) || component < 0) {
+    if (!base::IsIdentifier(name) || component < 0) {
       Fail(where + ColumnLabel(i, field) +
            ": expected a column name NAME (a scalar signal) or NAME.INDEX (component INDEX = 0, "
            "1, ... of a vector signal), NAME a letter or '_' followed by letters, digits or '_', "
-           "got '" +
-           std::string(field) + "'");
+           "got " +
+           base::Quote(field));
     }
     auto [it, inserted] = signal_of_name.try_emplace(name, static_cast<int>(header.signals.size()));
     if (inserted) header.signals.push_back(SignalColumns{name, is_vector, {}});
@@ -116,8 +105,8 @@ HeaderColumns ParseHeader(std::string_view line, const std::string& source) {
     }
     const auto [previous, fresh] = signal.column_of_component.try_emplace(component, i);
     if (!fresh) {
-      Fail(where + ColumnLabel(i, field) + ": duplicate column, expected each name once, got '" +
-           std::string(field) + "' again after " + ColumnLabel(previous->second, field));
+      Fail(where + ColumnLabel(i, field) + ": duplicate column, expected each name once, got " +
+           base::Quote(field) + " again after " + ColumnLabel(previous->second, field));
     }
     header.columns.push_back(ColumnTarget{std::string(field), it->second, component});
   }
@@ -141,54 +130,55 @@ HeaderColumns ParseHeader(std::string_view line, const std::string& source) {
 }  // namespace
 
 TraceData ParseTraceCsv(std::istream& in, const std::string& source) {
-  std::string line;
-  int line_number = 0;
-  if (!std::getline(in, line)) {
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) Fail(source + ": read error");
+  std::vector<base::CsvRow> rows;
+  try {
+    rows = base::ParseCsv(text.str(), source);
+  } catch (const base::InputError& error) {
+    Fail(error.what());
+  }
+  if (rows.empty()) {
     Fail(source + ": empty file: expected a header row naming the columns (e.g. 'p.0,p.1')");
   }
-  ++line_number;
-  // A byte order mark, as spreadsheet programs write, is not part of the first name.
-  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
-  if (Trim(line).empty()) {
-    Fail(Location(source, 1) +
+  if (IsBlankRow(rows[0])) {
+    Fail(Location(source, rows[0].line) +
          "expected a header row naming the columns (e.g. 'p.0,p.1'), got a blank line");
   }
-  const HeaderColumns header = ParseHeader(line, source);
+  const HeaderColumns header = ParseHeader(rows[0], source);
   const int width = static_cast<int>(header.columns.size());
 
   std::vector<double> values;  // row-major, `width` per sample
   int length = 0;
   int first_blank_line = 0;  // a blank line is allowed only if nothing follows it
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string_view text = Trim(line);
-    if (text.empty()) {
-      if (first_blank_line == 0) first_blank_line = line_number;
+  for (size_t r = 1; r < rows.size(); ++r) {
+    const base::CsvRow& row = rows[r];
+    if (IsBlankRow(row)) {
+      if (first_blank_line == 0) first_blank_line = row.line;
       continue;
     }
     if (first_blank_line != 0) {
       Fail(Location(source, first_blank_line) +
            "blank line inside the data: expected blank lines only after the last row, got one "
            "before the data on line " +
-           std::to_string(line_number));
+           std::to_string(row.line));
     }
-    const std::vector<std::string_view> fields = SplitFields(text);
-    if (static_cast<int>(fields.size()) != width) {
-      Fail(Location(source, line_number) + "expected " + std::to_string(width) +
-           " fields as in the header, got " + std::to_string(fields.size()));
+    if (static_cast<int>(row.fields.size()) != width) {
+      Fail(Location(source, row.line) + "expected " + std::to_string(width) +
+           " fields as in the header, got " + std::to_string(row.fields.size()));
     }
     for (int i = 0; i < width; ++i) {
       double value = 0;
-      const std::string problem = internal::ParseFiniteNumber(fields[i], &value);
+      const std::string problem = base::ParseFiniteNumber(base::TrimBlanks(row.fields[i]), &value);
       if (!problem.empty()) {
-        Fail(Location(source, line_number) + ColumnLabel(i, header.columns[i].name) + ": " +
+        Fail(Location(source, row.line) + ColumnLabel(i, header.columns[i].name) + ": " +
              problem);
       }
       values.push_back(value);
     }
     ++length;
   }
-  if (in.bad()) Fail(source + ": read error after line " + std::to_string(line_number));
   if (length == 0) {
     Fail(source + ": empty trace: expected at least one data row after the header, got none");
   }

@@ -8,7 +8,7 @@ add_library(ltldmp_render
   renderer.cc
   video_writer.cc)
 add_library(ltldmp::render ALIAS ltldmp_render)
-target_link_libraries(ltldmp_render PUBLIC ltldmp::sim PRIVATE PkgConfig::OSMesa PNG::PNG)
+target_link_libraries(ltldmp_render PUBLIC ltldmp::base ltldmp::sim PRIVATE PkgConfig::OSMesa PNG::PNG)
 target_compile_definitions(ltldmp_render PRIVATE LTLDMP_FFMPEG="${LTLDMP_FFMPEG}")
 ltldmp_target_defaults(ltldmp_render)
 

@@ -1,16 +1,17 @@
 #include "render/png.h"
 
 #include <png.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
+#include "base/atomic_file.h"
 #include "render/renderer.h"
 
 namespace ltldmp::render {
@@ -114,27 +115,28 @@ void WritePng(const std::string& path, int width, int height, const std::vector<
                                 " bytes for " + std::to_string(width) + "x" +
                                 std::to_string(height) + " RGB, got " + std::to_string(rgb.size()));
   }
-  const std::string temp = path + ".tmp" + std::to_string(::getpid());
-  FILE* file = std::fopen(temp.c_str(), "wb");
-  if (file == nullptr) {
-    throw std::runtime_error("WritePng: cannot write '" + path + "' (opening '" + temp +
-                             "': " + std::strerror(errno) + ")");
-  }
-  PngErrorState state;
-  const char* error = EncodePng(file, width, height, rgb.data(), &state);
-  const bool flushed = std::fflush(file) == 0;
-  const int flush_errno = errno;
-  const bool closed = std::fclose(file) == 0;
-  if (error != nullptr || !flushed || !closed) {
-    std::remove(temp.c_str());
-    throw std::runtime_error(
-        "WritePng: cannot write '" + path +
-        "': " + (error != nullptr ? std::string(error) : std::string(std::strerror(flush_errno))));
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(temp.c_str());
-    throw std::runtime_error("WritePng: cannot rename '" + temp + "' to '" + path + "': " + reason);
+  // libpng streams into a FILE*, so it writes the temporary file of an AtomicFile, which is
+  // renamed over `path` only once the whole image is on disk.
+  const auto fail = [&path](const std::string& reason) {
+    return std::runtime_error("WritePng: cannot write '" + path + "': " + reason);
+  };
+  try {
+    base::AtomicFile target(path);
+    FILE* file = std::fopen(target.temporary_path().c_str(), "wb");
+    if (file == nullptr) {
+      throw fail("opening '" + target.temporary_path().string() + "': " + std::strerror(errno));
+    }
+    PngErrorState state;
+    const char* error = EncodePng(file, width, height, rgb.data(), &state);
+    const bool flushed = std::fflush(file) == 0;
+    const int flush_errno = errno;
+    const bool closed = std::fclose(file) == 0;
+    if (error != nullptr || !flushed || !closed) {
+      throw fail(error != nullptr ? std::string(error) : std::string(std::strerror(flush_errno)));
+    }
+    target.Commit();
+  } catch (const std::filesystem::filesystem_error& error) {
+    throw fail(error.code().message() + " (" + error.path1().string() + ")");
   }
 }
 

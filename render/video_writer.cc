@@ -8,12 +8,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -84,8 +84,6 @@ int WriteAll(int fd, const uint8_t* data, size_t size) {
   return error;
 }
 
-std::atomic<int> temp_counter{0};
-
 }  // namespace
 
 void VideoOptions::Validate() const {
@@ -103,13 +101,21 @@ VideoWriter::VideoWriter(const std::string& path, VideoOptions options)
   options_.Validate();
   if (path_.empty()) throw std::invalid_argument("VideoWriter: expected an output path, got \"\"");
   const std::string ffmpeg = options_.ffmpeg.empty() ? LTLDMP_FFMPEG : options_.ffmpeg;
-  temp_path_ =
-      path_ + ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(temp_counter.fetch_add(1));
+  // ffmpeg writes the temporary file of an AtomicFile; Close() renames it over `path`.
+  try {
+    output_ = std::make_unique<base::AtomicFile>(path_);
+  } catch (const std::filesystem::filesystem_error& error) {
+    throw std::runtime_error("VideoWriter: cannot write '" + path_ + "': " +
+                             error.code().message() + " (" + error.path1().string() + ")");
+  }
+  const std::string temp_path = output_->temporary_path().string();
   // Creating the temporary file ourselves finds an unwritable destination before ffmpeg runs.
-  const int probe = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int probe = ::open(temp_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (probe < 0) {
-    throw std::runtime_error("VideoWriter: cannot write '" + path_ + "' (creating '" + temp_path_ +
-                             "': " + Errno(errno) + ")");
+    const int error = errno;
+    output_.reset();
+    throw std::runtime_error("VideoWriter: cannot write '" + path_ + "' (creating '" + temp_path +
+                             "': " + Errno(error) + ")");
   }
   ::close(probe);
 
@@ -117,7 +123,7 @@ VideoWriter::VideoWriter(const std::string& path, VideoOptions options)
   stderr_fd_ = ::mkostemp(stderr_template, O_CLOEXEC);
   if (stderr_fd_ < 0) {
     const int error = errno;
-    std::remove(temp_path_.c_str());
+    output_.reset();
     throw std::runtime_error("VideoWriter(" + path_ +
                              "): cannot create a file for ffmpeg's "
                              "messages in /tmp: " +
@@ -155,7 +161,7 @@ VideoWriter::VideoWriter(const std::string& path, VideoOptions options)
                                          "+faststart",
                                          "-f",
                                          "mp4",
-                                         temp_path_};
+                                         temp_path};
   std::vector<char*> argv;
   for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
@@ -281,11 +287,12 @@ void VideoWriter::Close() {
     throw std::runtime_error("VideoWriter(" + path_ + "): ffmpeg " + how +
                              "; ffmpeg said: " + (messages.empty() ? "(nothing)" : messages));
   }
-  if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
-    const int error = errno;
+  try {
+    output_->Commit();
+  } catch (const std::filesystem::filesystem_error& error) {
     Abort();
-    throw std::runtime_error("VideoWriter: cannot rename '" + temp_path_ + "' to '" + path_ +
-                             "': " + Errno(error));
+    throw std::runtime_error("VideoWriter: cannot write '" + path_ + "': " +
+                             error.code().message() + " (" + error.path1().string() + ")");
   }
   if (stderr_fd_ >= 0) ::close(stderr_fd_);
   stderr_fd_ = -1;
@@ -304,7 +311,7 @@ void VideoWriter::Abort() {
   child_ = -1;
   if (stderr_fd_ >= 0) ::close(stderr_fd_);
   stderr_fd_ = -1;
-  if (!temp_path_.empty()) std::remove(temp_path_.c_str());
+  output_.reset();  // removes the temporary file unless it was committed
   closed_ = true;
 }
 

@@ -8,8 +8,11 @@
 #include <sys/types.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "base/atomic_file.h"
 
 namespace ltldmp::render {
 
@@ -63,7 +66,7 @@ class VideoWriter {
   std::string FfmpegErrors();
 
   std::string path_;
-  std::string temp_path_;
+  std::unique_ptr<base::AtomicFile> output_;  // ffmpeg writes its temporary file
   VideoOptions options_;
   pid_t child_ = -1;
   int stdin_fd_ = -1;

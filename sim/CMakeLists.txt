@@ -5,7 +5,7 @@
 add_library(ltldmp_sim mujoco_model.cc)
 add_library(ltldmp::sim ALIAS ltldmp_sim)
 target_include_directories(ltldmp_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ltldmp_sim PUBLIC mujoco::mujoco Eigen3::Eigen
+target_link_libraries(ltldmp_sim PUBLIC ltldmp::base mujoco::mujoco Eigen3::Eigen
                                  PRIVATE urdfdom::urdfdom_model)
 target_compile_definitions(ltldmp_sim PUBLIC
   LTLDMP_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"

@@ -38,6 +38,7 @@ class ResultsFolder {
   std::filesystem::path dir_;
   std::vector<std::string> header_;
   std::vector<std::vector<std::string>> rows_;
+  std::vector<int> lines_;  // the line of results.csv each row starts on
 };
 
 /// Reads the named numeric columns of a CSV file with a header, keeping only rows whose

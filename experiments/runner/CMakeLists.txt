@@ -14,10 +14,8 @@ endif()
 find_package(Threads REQUIRED)
 
 add_library(ltldmp_runner STATIC
-  atomic_file.cc
   config.cc
   config_error.cc
-  csv.cc
   demo_kind.cc
   experiment_kind.cc
   grid.cc
@@ -35,5 +33,6 @@ add_library(ltldmp::runner ALIAS ltldmp_runner)
 get_filename_component(LTLDMP_RUNNER_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
 target_include_directories(ltldmp_runner PUBLIC ${LTLDMP_RUNNER_ROOT})
 # CLI11 PUBLIC: run_command.h takes a CLI::App. yaml-cpp PRIVATE: only config.cc sees it.
-target_link_libraries(ltldmp_runner PUBLIC CLI11::CLI11 Threads::Threads PRIVATE yaml-cpp)
+target_link_libraries(ltldmp_runner PUBLIC ltldmp::base CLI11::CLI11 Threads::Threads
+                                     PRIVATE yaml-cpp)
 ltldmp_target_defaults(ltldmp_runner)

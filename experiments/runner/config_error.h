@@ -4,8 +4,10 @@
 //   <file>:<line>:<col>: <what>: expected <expected>, got <got>
 // so an editor can jump to the place and the user sees both what was wanted and what was there.
 
-#include <stdexcept>
 #include <string>
+
+#include "base/input_error.h"
+#include "base/quote.h"
 
 namespace ltldmp::experiments::runner {
 
@@ -23,17 +25,16 @@ struct SourceLocation {
 
 // Bad input in an experiment file or a results folder. The message is complete (see the file
 // comment); callers print it after "error: ".
-class ConfigError : public std::runtime_error {
+class ConfigError : public base::InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using base::InputError::InputError;
 };
 
 // Throws ConfigError("<where>: <what>: expected <expected>, got <got>").
 [[noreturn]] void ThrowConfigError(const SourceLocation& where, const std::string& what,
                                    const std::string& expected, const std::string& got);
 
-// `text` in single quotes, control characters escaped and long text shortened, for the "got"
-// part of a message.
-std::string Quote(const std::string& text);
+// `text` in single quotes, escaped and shortened, for the "got" part of a message.
+using base::Quote;
 
 }  // namespace ltldmp::experiments::runner

@@ -7,6 +7,8 @@
 #include <random>
 #include <thread>
 
+#include "base/uniform.h"
+
 namespace ltldmp::experiments::runner {
 namespace {
 
@@ -19,10 +21,6 @@ std::string Format(double value) {
   return buffer;
 }
 
-// Uniform in [0, 1) from the raw bits: std::uniform_real_distribution may differ between
-// standard libraries, the bits of mt19937_64 do not.
-double Uniform(std::mt19937_64& random) { return static_cast<double>(random() >> 11) * 0x1.0p-53; }
-
 RunOutput RunDemo(const Settings& settings, const RunContext& context) {
   std::mt19937_64 random(static_cast<std::uint64_t>(settings.GetInt("seed")));
   const int samples = static_cast<int>(settings.GetInt("samples"));
@@ -34,8 +32,8 @@ RunOutput RunDemo(const Settings& settings, const RunContext& context) {
 
   std::vector<double> x(samples), y(samples);
   for (int i = 0; i < samples; ++i) {
-    x[i] = 2 * Uniform(random) - 1;
-    y[i] = 2 * x[i] + 1 + noise * (2 * Uniform(random) - 1);
+    x[i] = 2 * base::UniformUnit(random) - 1;
+    y[i] = 2 * x[i] + 1 + noise * (2 * base::UniformUnit(random) - 1);
   }
   RunOutput output;
   output.log_header = {"epoch", "loss"};

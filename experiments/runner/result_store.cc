@@ -6,9 +6,9 @@
 #include <set>
 #include <sstream>
 
-#include "experiments/runner/atomic_file.h"
+#include "base/atomic_file.h"
 #include "experiments/runner/config_error.h"
-#include "experiments/runner/csv.h"
+#include "base/csv.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
@@ -31,7 +31,7 @@ std::string OutputProblem(const RunSpec& run, const RunOutput& output) {
   for (const Settings::Entry& entry : run.settings.entries()) names.insert(entry.name);
   std::set<std::string> metrics;
   for (const auto& [name, value] : output.metrics) {
-    if (!IsMetricName(name)) return "metric name " + Quote(name) + " is not [A-Za-z0-9_.-]+";
+    if (!IsMetricName(name)) return "metric name " + base::Quote(name) + " is not [A-Za-z0-9_.-]+";
     if (IsReservedColumn(name)) return "metric '" + name + "' is a column the runner adds";
     if (names.count(name) > 0) return "metric '" + name + "' has the name of a setting";
     if (!metrics.insert(name).second) return "metric '" + name + "' is returned twice";
@@ -61,7 +61,7 @@ std::string ReadWholeFile(const fs::path& path) {
 
 bool IsCsvFile(const fs::directory_entry& entry) {
   const std::string name = entry.path().filename().string();
-  return entry.is_regular_file() && !IsTemporaryFile(name) && entry.path().extension() == ".csv";
+  return entry.is_regular_file() && !base::IsTemporaryFile(name) && entry.path().extension() == ".csv";
 }
 
 }  // namespace
@@ -117,13 +117,13 @@ std::optional<RunRecord> ResultStore::Read(const RunSpec& run) const {
   const fs::path path = RunFile(run);
   if (!fs::exists(path)) return std::nullopt;
   const std::string file = path.string();
-  const std::vector<std::vector<std::string>> rows = ParseCsv(ReadWholeFile(path), file);
-  if (rows.size() != 2 || rows[0].size() != rows[1].size()) {
+  const std::vector<base::CsvRow> rows = base::ParseCsv(ReadWholeFile(path), file);
+  if (rows.size() != 2 || rows[0].fields.size() != rows[1].fields.size()) {
     throw ConfigError(file + ": not a run record: expected a header and one row of the same " +
                       "width, got " + std::to_string(rows.size()) +
                       " rows; delete the file to recompute the run");
   }
-  RunRecord record{rows[0], rows[1], RunStatus::kOk, ""};
+  RunRecord record{rows[0].fields, rows[1].fields, RunStatus::kOk, ""};
   auto value_of = [&record](const std::string& column) -> const std::string* {
     for (size_t i = 0; i < record.columns.size(); ++i) {
       if (record.columns[i] == column) return &record.values[i];
@@ -137,8 +137,8 @@ std::optional<RunRecord> ResultStore::Read(const RunSpec& run) const {
                       "failed); delete the file to recompute the run");
   }
   if (*id != run.id) {
-    throw ConfigError(file + ": run record of another run: expected run " + Quote(run.id) +
-                      ", got " + Quote(*id));
+    throw ConfigError(file + ": run record of another run: expected run " + base::Quote(run.id) +
+                      ", got " + base::Quote(*id));
   }
   // A folder reused for a changed experiment would otherwise mix old and new values silently.
   // Settings the record lacks (added to the kind later) are not held against it.
@@ -167,7 +167,7 @@ int ResultStore::RemoveTemporaryFiles(const std::vector<const RunSpec*>& runs) c
     if (!fs::is_directory(path)) continue;
     for (const fs::directory_entry& entry : fs::directory_iterator(path)) {
       std::string target;
-      if (IsTemporaryFile(entry.path().filename().string(), &target) && targets.count(target) > 0) {
+      if (base::IsTemporaryFile(entry.path().filename().string(), &target) && targets.count(target) > 0) {
         std::error_code ignored;  // another process may have removed it meanwhile
         if (fs::remove(entry.path(), ignored)) ++removed;
       }
@@ -183,14 +183,14 @@ void ResultStore::Write(const RunSpec& run, const RunRecord& record,
   // Log first: once the record exists the run counts as done, so everything else must be there.
   const bool has_log = !output.log_header.empty() && OutputProblem(run, output).empty();
   if (has_log) {
-    std::string log = FormatCsvRow(output.log_header);
-    for (const std::vector<std::string>& row : output.log_rows) log += FormatCsvRow(row);
-    WriteFileAtomically(LogFile(run), log);
+    std::string log = base::FormatCsvRow(output.log_header);
+    for (const std::vector<std::string>& row : output.log_rows) log += base::FormatCsvRow(row);
+    base::WriteFileAtomically(LogFile(run), log);
   } else {
     std::error_code ignored;  // a log of an earlier, failed attempt would be misleading
     fs::remove(LogFile(run), ignored);
   }
-  WriteFileAtomically(RunFile(run), FormatCsvRow(record.columns) + FormatCsvRow(record.values));
+  base::WriteFileAtomically(RunFile(run), base::FormatCsvRow(record.columns) + base::FormatCsvRow(record.values));
 }
 
 MergedResults ResultStore::Merge(const std::vector<RunSpec>& runs) const {
@@ -247,9 +247,9 @@ MergedResults ResultStore::Merge(const std::vector<RunSpec>& runs) const {
 }
 
 void ResultStore::WriteResultsCsv(const MergedResults& merged) const {
-  std::string text = FormatCsvRow(merged.columns);
-  for (const std::vector<std::string>& row : merged.rows) text += FormatCsvRow(row);
-  WriteFileAtomically(ResultsCsv(), text);
+  std::string text = base::FormatCsvRow(merged.columns);
+  for (const std::vector<std::string>& row : merged.rows) text += base::FormatCsvRow(row);
+  base::WriteFileAtomically(ResultsCsv(), text);
 }
 
 }  // namespace ltldmp::experiments::runner

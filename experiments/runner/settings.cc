@@ -1,10 +1,12 @@
 #include "experiments/runner/settings.h"
 
 #include <charconv>
-#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <system_error>
+
+#include "base/parse_number.h"
+#include "base/quote.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
@@ -13,27 +15,6 @@ std::string JoinChoices(const std::vector<std::string>& choices) {
   std::string text;
   for (const std::string& choice : choices) text += (text.empty() ? "" : ", ") + choice;
   return text;
-}
-
-// YAML allows a leading '+' on numbers; std::from_chars does not.
-std::string_view WithoutPlus(std::string_view text) {
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  return text;
-}
-
-bool ParseInt(std::string_view text, std::int64_t* value) {
-  text = WithoutPlus(text);
-  if (text.empty()) return false;
-  const auto result = std::from_chars(text.data(), text.data() + text.size(), *value);
-  return result.ec == std::errc() && result.ptr == text.data() + text.size();
-}
-
-bool ParseDouble(std::string_view text, double* value) {
-  text = WithoutPlus(text);
-  if (text.empty()) return false;
-  const auto result =
-      std::from_chars(text.data(), text.data() + text.size(), *value, std::chars_format::general);
-  return result.ec == std::errc() && result.ptr == text.data() + text.size();
 }
 
 // The YAML 1.2 core schema Booleans; "yes"/"on" (YAML 1.1) are rejected as ambiguous.
@@ -50,8 +31,8 @@ bool ParseBool(const std::string& text, bool* value) {
 }
 
 std::string Got(const std::string& text, bool plain) {
-  if (plain) return Quote(text);
-  return "the quoted string " + Quote(text) + " (write numbers and true/false without quotes)";
+  if (plain) return base::Quote(text);
+  return "the quoted string " + base::Quote(text) + " (write numbers and true/false without quotes)";
 }
 
 const char* GetterName(SettingType type) {
@@ -102,7 +83,9 @@ SettingValue ParseSettingValue(const SettingSpec& spec, const std::string& text,
   switch (spec.type) {
     case SettingType::kInt: {
       std::int64_t parsed = 0;
-      if (!plain || !ParseInt(text, &parsed)) {
+      if (!plain || !base::ParseInteger(text, std::numeric_limits<std::int64_t>::min(),
+                                        std::numeric_limits<std::int64_t>::max(), &parsed)
+                         .empty()) {
         ThrowConfigError(where, what, "an integer", Got(text, plain));
       }
       value = parsed;
@@ -110,12 +93,11 @@ SettingValue ParseSettingValue(const SettingSpec& spec, const std::string& text,
     }
     case SettingType::kDouble: {
       double parsed = 0;
-      if (!plain || !ParseDouble(text, &parsed)) {
-        ThrowConfigError(where, what, "a number", Got(text, plain));
-      }
-      // inf and nan parse, but a setting that is not finite is a typo far more often than
+      if (!plain) ThrowConfigError(where, what, "a number", Got(text, plain));
+      // inf and nan are refused: a setting that is not finite is a typo far more often than
       // an intention, and it would poison every mean in the table.
-      if (!std::isfinite(parsed)) ThrowConfigError(where, what, "a finite number", Quote(text));
+      const std::string problem = base::ParseFiniteNumber(text, &parsed);
+      if (!problem.empty()) throw ConfigError(where.ToString() + ": " + what + ": " + problem);
       value = parsed;
       break;
     }
@@ -142,7 +124,7 @@ SettingValue ParseSettingValue(const SettingSpec& spec, const std::string& text,
           ParseSettingValue(unrestricted, choice, true, SourceLocation{"", 0, 0, "a choice"});
       if (FormatSettingValue(choice_value) == canonical) allowed = true;
     }
-    if (!allowed) ThrowConfigError(where, what, "one of " + JoinChoices(spec.choices), Quote(text));
+    if (!allowed) ThrowConfigError(where, what, "one of " + JoinChoices(spec.choices), base::Quote(text));
   }
   return value;
 }
@@ -198,7 +180,7 @@ const SourceLocation& Settings::Location(const std::string& name) const {
 void Settings::Reject(const std::string& name, const std::string& expected) const {
   const Entry& entry = Find(name);
   ThrowConfigError(entry.location, "setting '" + name + "'", expected,
-                   Quote(FormatSettingValue(entry.value)));
+                   base::Quote(FormatSettingValue(entry.value)));
 }
 
 }  // namespace ltldmp::experiments::runner

@@ -8,7 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "experiments/runner/atomic_file.h"
+#include "base/atomic_file.h"
 #include "experiments/runner/grid.h"
 #include "experiments/runner/parallel_for.h"
 #include "experiments/runner/result_store.h"
@@ -101,7 +101,7 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
     summary.skipped = summary.shard_runs - static_cast<int>(pending.size());
     // Only now: Read() has refused a folder holding another experiment's runs, whose
     // experiment.yaml must then stay as it is.
-    WriteFileAtomically(store.ExperimentYaml(), config.text);
+    base::WriteFileAtomically(store.ExperimentYaml(), config.text);
     const int jobs = std::max(1, std::min(options.jobs, static_cast<int>(pending.size())));
     err << "run " << config.name << ": " << summary.grid_runs << " runs";
     if (options.shard_count > 1) {
@@ -146,7 +146,7 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
   }
 
   const MergedResults merged = store.Merge(runs);
-  if (options.merge_only) WriteFileAtomically(store.ExperimentYaml(), config.text);
+  if (options.merge_only) base::WriteFileAtomically(store.ExperimentYaml(), config.text);
   summary.merged = static_cast<int>(merged.rows.size());
   summary.missing = static_cast<int>(merged.missing.size());
   store.WriteResultsCsv(merged);
@@ -161,7 +161,7 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
         << " and were not merged (first: " << merged.stray_files.front() << ")\n";
   }
   const std::string table = FormatTable(config, merged);
-  WriteFileAtomically(store.TableMd(), table);
+  base::WriteFileAtomically(store.TableMd(), table);
   out << table << std::flush;
   summary.wall_seconds = Seconds() - start;
   if (!options.merge_only) {

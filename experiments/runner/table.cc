@@ -2,9 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <set>
 
+#include "base/parse_number.h"
+#include "base/quote.h"
 #include "experiments/runner/config_error.h"
 
 namespace ltldmp::experiments::runner {
@@ -24,11 +25,10 @@ std::string Number(double value) {
   return buffer;
 }
 
+// A metric that is not finite (a diverged loss) would poison the mean: it is counted among
+// the "not numbers" instead.
 bool ParseNumber(const std::string& text, double* value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  *value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size();
+  return base::ParseFiniteNumber(base::TrimBlanks(text), value).empty();
 }
 
 // Markdown cells end at '|'.
@@ -117,7 +117,7 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
       for (const std::string& metric : metrics) returned += (returned.empty() ? "" : ", ") + metric;
       ThrowConfigError(table.column_locations[c], "table column",
                        "a metric the runs return (" + returned + ") or 'seconds'",
-                       Quote(table.columns[c]) + "; results.csv is complete, so fix the name " +
+                       base::Quote(table.columns[c]) + "; results.csv is complete, so fix the name " +
                            "and rerun with --merge-only");
     }
   }

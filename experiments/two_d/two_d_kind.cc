@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "experiments/learning_settings.h"
-#include "experiments/runner/atomic_file.h"
+#include "base/atomic_file.h"
 #include "learn/ltl/compile.h"
 #include "experiments/two_d/two_d_run.h"
 
@@ -81,8 +81,8 @@ void WriteSavedScenes(const std::vector<SavedScene>& saved, const std::filesyste
                       Format(scene.learned(t, 0)) + "," + Format(scene.learned(t, 1)) + "\n";
     }
   }
-  runner::WriteFileAtomically(dir / "scenes.csv", scenes);
-  runner::WriteFileAtomically(dir / "trajectories.csv", trajectories);
+  base::WriteFileAtomically(dir / "scenes.csv", scenes);
+  base::WriteFileAtomically(dir / "trajectories.csv", trajectories);
 }
 
 runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext& context) {

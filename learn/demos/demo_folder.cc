@@ -2,15 +2,19 @@
 
 #include <array>
 #include <charconv>
-#include <cmath>
 #include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <utility>
+
+#include "base/check.h"
+#include "base/numeric_table.h"
+#include "base/quote.h"
 
 namespace ltldmp::learn::demos {
 namespace {
@@ -28,7 +32,11 @@ std::string RolloutName(std::size_t i) {
   return std::string(kRolloutPrefix) + std::to_string(i) + ".txt";
 }
 
-std::string Quote(const fs::path& path) { return "'" + path.string() + "'"; }
+// Paths are shown whole (a cut path names no file), but escaped like any found text.
+std::string Quote(const fs::path& path) {
+  const std::string text = path.string();
+  return base::Quote(text, text.size());
+}
 
 // The index of "<prefix><index>.txt", or nothing for any other name (leading zeros and
 // indices over 9 digits do not count).
@@ -68,69 +76,17 @@ FolderListing ListFolder(const fs::path& folder) {
   return listing;
 }
 
-// Numbers of a file, line by line (blank and comment-only lines skipped).
-struct NumberFile {
-  std::vector<std::vector<double>> rows;
-  std::size_t fields = 0;  // per row
-};
-
-double ParseNumber(std::string_view token, const fs::path& path, int line, std::size_t field) {
-  const auto fail = [&](const std::string& what) -> double {
-    throw std::runtime_error(path.string() + ":" + std::to_string(line) + ": field " +
-                             std::to_string(field) + " " + what + ", got '" + std::string(token) +
-                             "'");
-  };
-  std::string_view digits = token;
-  // from_chars takes no leading '+'; numpy never writes one, people might.
-  if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-' && digits[1] != '+') {
-    digits.remove_prefix(1);
-  }
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (ec == std::errc::result_out_of_range) return fail("is out of the range of a double");
-  if (ec != std::errc() || end != digits.data() + digits.size()) {
-    return fail("is not a number");
-  }
-  if (!std::isfinite(value)) return fail("must be finite");
-  return value;
-}
-
-NumberFile ReadNumberFile(const fs::path& path) {
+// The numbers of a file, line by line (blank and comment-only lines skipped), as
+// base::ParseNumericTable reads them; its errors name the file, line and column.
+base::NumericTable ReadNumberFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open " + Quote(path) + " for reading");
-  NumberFile file;
-  std::string text;
-  int line = 0;
-  int first_line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    if (const auto hash = text.find('#'); hash != std::string::npos) text.resize(hash);
-    std::vector<double> row;
-    std::size_t pos = 0;
-    const std::string_view view(text);
-    const auto is_space = [](char c) {
-      return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-    };
-    while (pos < view.size()) {
-      while (pos < view.size() && is_space(view[pos])) ++pos;
-      if (pos >= view.size()) break;
-      std::size_t end = pos;
-      while (end < view.size() && !is_space(view[end])) ++end;
-      row.push_back(ParseNumber(view.substr(pos, end - pos), path, line, row.size() + 1));
-      pos = end;
-    }
-    if (row.empty()) continue;
-    if (file.rows.empty()) {
-      file.fields = row.size();
-      first_line = line;
-    } else if (row.size() != file.fields) {
-      throw std::runtime_error(path.string() + ":" + std::to_string(line) + ": expected " +
-                               std::to_string(file.fields) + " numbers like line " +
-                               std::to_string(first_line) + ", got " + std::to_string(row.size()));
-    }
-    file.rows.push_back(std::move(row));
-  }
+  std::ostringstream text;
+  text << in.rdbuf();
   if (in.bad()) throw std::runtime_error("error while reading " + Quote(path));
+  base::NumericTableFormat format;
+  format.separator = base::NumericTableFormat::Separator::kBlanks;
+  base::NumericTable file = base::ParseNumericTable(text.str(), path.string(), format);
   if (file.rows.empty()) {
     throw std::runtime_error(path.string() + ": no numbers (the file is empty or only comments)");
   }
@@ -140,7 +96,7 @@ NumberFile ReadNumberFile(const fs::path& path) {
 std::string FormatNumber(double value) {
   char buffer[64];
   const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  if (ec != std::errc()) throw std::logic_error("FormatNumber: to_chars failed");
+  LTLDMP_DEMAND(ec == std::errc());  // 64 bytes hold every double
   return std::string(buffer, end);
 }
 
@@ -206,19 +162,19 @@ std::vector<DemoRecord> ReadDemoFolder(const fs::path& folder) {
   for (std::size_t i = 0; i < count; ++i) {
     const fs::path& start_path = listing.starts.at(i);
     const fs::path& rollout_path = listing.rollouts.at(i);
-    const NumberFile start = ReadNumberFile(start_path);
-    const NumberFile rollout = ReadNumberFile(rollout_path);
+    const base::NumericTable start = ReadNumberFile(start_path);
+    const base::NumericTable rollout = ReadNumberFile(rollout_path);
 
     DemoRecord& record = records[i];
-    record.inputs.resize(static_cast<Eigen::Index>(start.rows.size() * start.fields));
+    record.inputs.resize(static_cast<Eigen::Index>(start.rows.size() * start.columns));
     Eigen::Index k = 0;
     for (const auto& row : start.rows) {
       for (double v : row) record.inputs(k++) = v;
     }
     record.trajectory.resize(static_cast<Eigen::Index>(rollout.rows.size()),
-                             static_cast<Eigen::Index>(rollout.fields));
+                             static_cast<Eigen::Index>(rollout.columns));
     for (std::size_t t = 0; t < rollout.rows.size(); ++t) {
-      for (std::size_t d = 0; d < rollout.fields; ++d) {
+      for (std::size_t d = 0; d < rollout.columns; ++d) {
         record.trajectory(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(d)) =
             rollout.rows[t][d];
       }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/uniform.h"
 #include "learn/demos/curves.h"
 
 namespace ltldmp::learn::demos {
@@ -23,14 +24,8 @@ std::string Num(double value) {
 
 std::string Point(const Eigen::Vector2d& p) { return "(" + Num(p.x()) + ", " + Num(p.y()) + ")"; }
 
-// Uniform in [0, 1) from the top 53 bits of one raw output: unlike
-// std::uniform_real_distribution, identical on every standard library.
-double Uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);  // 2^-53
-}
-
 double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * Uniform01(rng);
+  return lo + (hi - lo) * base::UniformUnit(rng);
 }
 
 Eigen::Vector2d UniformIn(std::mt19937_64& rng, const Box2d& box) {

@@ -1,11 +1,15 @@
 #include "learn/ltl/parser.h"
 
+#include <algorithm>
 #include <cctype>
-#include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "base/check.h"
+#include "base/parse_number.h"
+#include "base/quote.h"
 
 namespace ltldmp::learn::ltl {
 namespace {
@@ -45,7 +49,7 @@ struct Token {
 
 std::string Describe(const Token& token) {
   if (token.kind == Tok::kEnd) return "the end of the formula";
-  return "'" + token.text + "'";
+  return base::Quote(token.text);
 }
 
 bool IsIdentStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
@@ -390,9 +394,12 @@ class Parser {
     for (char c : token.text) {
       if (!IsDigit(c)) Expected(what + " (a non-negative integer)");
     }
-    if (token.text.size() > 9) FailAt(token, what + " " + token.text + " is too large");
+    if (token.text.size() > 9) FailAt(token, what + " " + base::Quote(token.text) + " is too large");
     Take();
-    return std::stoi(token.text);
+    std::int64_t value = 0;  // at most 9 digits: always fits
+    const std::string problem = base::ParseInteger(token.text, 0, 999'999'999, &value);
+    LTLDMP_DEMAND(problem.empty());
+    return static_cast<int>(value);
   }
 
   // --------------------------------------------------------------------------------------
@@ -523,8 +530,8 @@ class Parser {
       if (name.text == candidate.name) function = &candidate;
     }
     if (function == nullptr) {
-      FailAt(name, "unknown function '" + name.text +
-                       "' (expected norm, abs, sqrt, dot, dist or d)");
+      FailAt(name, "unknown function " + base::Quote(name.text) +
+                       " (expected norm, abs, sqrt, dot, dist or d)");
     }
     Expect(Tok::kLParen, "(");
     std::vector<TermPtr> args = {ParseSum()};
@@ -549,9 +556,12 @@ class Parser {
     }
     const Token& token = Peek();
     if (!PeekIs(Tok::kNumber)) Expected(what);
-    const double value = std::strtod(token.text.c_str(), nullptr);
-    // Underflow to a tiny or zero value is harmless; overflow to infinity is not.
-    if (!std::isfinite(value)) FailAt(token, "number " + token.text + " is out of range");
+    // The lexer let only digits, a '.' and an exponent through, so the one possible problem is
+    // a number beyond the range of a double (overflow, or underflow to zero).
+    double value = 0;
+    if (!base::ParseFiniteNumber(token.text, &value).empty()) {
+      FailAt(token, "number " + base::Quote(token.text) + " is out of the range of a double");
+    }
     Take();
     return negative ? -value : value;
   }
@@ -562,32 +572,15 @@ class Parser {
   int depth_ = 0;
 };
 
-std::string DisplayLine(std::string_view text) {
-  std::string line(text);
-  for (char& c : line) {
-    if (c == '\n' || c == '\r') {
-      c = ' ';
-    } else if (!std::isprint(static_cast<unsigned char>(c)) && c != '\t') {
-      c = '?';
-    }
-  }
-  return line;
-}
-
 }  // namespace
 
 std::string FormatSourceError(std::string_view text, int column, const std::string& message) {
-  std::string out = "column " + std::to_string(column + 1) + ": " + message;
-  {
-    const std::string line = DisplayLine(text);
-    std::string caret;
-    for (int i = 0; i < column && i < static_cast<int>(line.size()); ++i) {
-      caret.push_back(line[i] == '\t' ? '\t' : ' ');
-    }
-    caret.push_back('^');
-    out += "\n  " + line + "\n  " + caret;
-  }
-  return out;
+  // A window around the column, escaped: a formula can be 10,000 characters of anything, and
+  // the message must stay a few readable lines.
+  const base::Excerpt excerpt =
+      base::ExcerptAround(text, static_cast<std::size_t>(std::max(column, 0)));
+  return "column " + std::to_string(column + 1) + ": " + message + "\n  " + excerpt.text + "\n  " +
+         std::string(excerpt.caret, ' ') + "^";
 }
 
 ParseError::ParseError(std::string_view text, int column, const std::string& message)

@@ -41,7 +41,9 @@ TermPtr ParseTerm(std::string_view text);
 // hostile input cannot overflow the stack.
 inline constexpr int kMaxParseDepth = 256;
 
-// Formats an error in the ParseError style: "column C: message", the text, and a caret.
+// Formats an error in the ParseError style: "column C: message", the text, and a caret. A long
+// text is shown as a window around the column (base::ExcerptAround) and bytes a terminal
+// cannot print are escaped (\xNN), so the caret stays under the column and the message short.
 // Used by later stages (name binding, dimension checks) so that every formula error looks
 // the same.
 std::string FormatSourceError(std::string_view text, int column, const std::string& message);

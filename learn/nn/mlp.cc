@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include "base/uniform.h"
+
 namespace ltldmp::learn::nn {
 namespace {
 
@@ -165,7 +167,7 @@ Mlp::Mlp(const MlpShape& shape, std::mt19937_64& rng) : Mlp(shape) {
     const Eigen::Index end = s.bias_offset + s.outputs;
     for (Eigen::Index i = s.weight_offset; i < end; ++i) {
       // 53 random bits -> a double in [0, 1), exactly; then the affine map to [-k, k).
-      const double u = static_cast<double>(rng() >> 11) * 0x1p-53;
+      const double u = base::UniformUnit(rng);
       parameters_[i] = -k + 2.0 * k * u;
     }
   }

@@ -1,20 +1,18 @@
 #include "learn/nn/mlp_io.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <atomic>
 #include <cerrno>
 #include <charconv>
-#include <cmath>
+#include <climits>
 #include <cstring>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
+
+#include "base/atomic_file.h"
+#include "base/parse_number.h"
+#include "base/quote.h"
 
 namespace ltldmp::learn::nn {
 namespace {
@@ -31,11 +29,7 @@ void AppendNumber(double value, std::string* out) {
   out->append(buffer, result.ptr);
 }
 
-std::string Quote(std::string_view text) {
-  constexpr size_t kMaxShown = 60;
-  if (text.size() > kMaxShown) return "\"" + std::string(text.substr(0, kMaxShown)) + "...\"";
-  return "\"" + std::string(text) + "\"";
-}
+using base::Quote;
 
 std::vector<std::string_view> Split(std::string_view line) {
   std::vector<std::string_view> tokens;
@@ -50,9 +44,10 @@ std::vector<std::string_view> Split(std::string_view line) {
 }
 
 bool ParseInt(std::string_view token, int* value) {
-  const char* end = token.data() + token.size();
-  const std::from_chars_result result = std::from_chars(token.data(), end, *value);
-  return result.ec == std::errc() && result.ptr == end;
+  std::int64_t parsed = 0;
+  if (!base::ParseInteger(token, INT_MIN, INT_MAX, &parsed).empty()) return false;
+  *value = static_cast<int>(parsed);
+  return true;
 }
 
 // Reads the text line by line, keeping the 1-based number of the last line read; every
@@ -81,7 +76,7 @@ class Reader {
   void ExpectEnd() {
     std::string_view line;
     while (NextLine(&line)) {
-      if (!Split(line).empty()) Fail("expected nothing after \"end\", got " + Quote(line));
+      if (!Split(line).empty()) Fail("expected nothing after 'end', got " + Quote(line));
     }
   }
 
@@ -109,14 +104,14 @@ class Reader {
 
 // Expects the line "<keyword> <width>" and returns the width (>= 1).
 int ReadWidth(Reader* reader, const std::string& keyword) {
-  const std::string expected = "\"" + keyword + " <width>\"";
+  const std::string expected = "'" + keyword + " <width>'";
   const std::vector<std::string_view> tokens = reader->NextTokens(expected);
   int value = 0;
   if (tokens.size() != 2 || tokens[0] != keyword || !ParseInt(tokens[1], &value)) {
     reader->Fail("expected " + expected + ", got " + Quote(reader->last_line()));
   }
   if (value < 1) {
-    reader->Fail("expected a width >= 1 after \"" + keyword + "\", got " + Quote(tokens[1]));
+    reader->Fail("expected a width >= 1 after '" + keyword + "', got " + Quote(tokens[1]));
   }
   return value;
 }
@@ -146,47 +141,14 @@ void ReadNumbers(Reader* reader, int count, const std::string& what, double* out
                  std::to_string(tokens.size()));
   }
   for (int i = 0; i < count; ++i) {
-    const std::string_view token = tokens[i];
-    const char* end = token.data() + token.size();
     double value = 0;
-    const std::from_chars_result result = std::from_chars(token.data(), end, value);
-    if (result.ec != std::errc() || result.ptr != end) {
-      reader->Fail("expected a number as entry " + std::to_string(i) + " of " + what + ", got " +
-                   Quote(token));
-    }
-    if (!std::isfinite(value)) {
-      reader->Fail("expected a finite number as entry " + std::to_string(i) + " of " + what +
-                   ", got " + Quote(token));
-    }
+    const std::string problem = base::ParseFiniteNumber(tokens[i], &value);
+    if (!problem.empty()) reader->Fail("entry " + std::to_string(i) + " of " + what + ": " + problem);
     out[i * stride] = value;
   }
 }
 
 std::string SystemReason(int error) { return std::strerror(error); }
-
-// Writes all of `text` to `fd`, retrying short writes; returns 0 or an errno value.
-int WriteAll(int fd, std::string_view text) {
-  while (!text.empty()) {
-    const ssize_t written = ::write(fd, text.data(), text.size());
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      return errno;
-    }
-    text.remove_prefix(static_cast<size_t>(written));
-  }
-  return 0;
-}
-
-// A name for the temporary file that no other writer (thread, process) picks: the pid, a
-// per-process counter and a random tag. O_EXCL catches the rest.
-std::filesystem::path TemporaryPath(const std::filesystem::path& target) {
-  static std::atomic<unsigned> counter{0};
-  std::random_device random;
-  std::ostringstream name;
-  name << "." << target.filename().string() << ".tmp." << ::getpid() << "." << counter++ << "."
-       << std::hex << random();
-  return target.parent_path() / name.str();
-}
 
 }  // namespace
 
@@ -250,7 +212,7 @@ Mlp MlpFromText(std::string_view text, const std::string& source_name) {
   MlpShape shape;
   shape.inputs = ReadWidth(&reader, "inputs");
   {
-    const std::string expected = "\"hidden <count> <width>...\"";
+    const std::string expected = "'hidden <count> <width>...'";
     const std::vector<std::string_view> tokens = reader.NextTokens(expected);
     int count = -1;
     if (tokens.size() < 2 || tokens[0] != "hidden" || !ParseInt(tokens[1], &count) || count < 0) {
@@ -292,9 +254,9 @@ Mlp MlpFromText(std::string_view text, const std::string& source_name) {
     ReadNumbers(&reader, s.outputs, name + " bias", parameters.data() + s.bias_offset, 1);
   }
   {
-    const std::vector<std::string_view> tokens = reader.NextTokens("\"end\"");
+    const std::vector<std::string_view> tokens = reader.NextTokens("'end'");
     if (tokens.size() != 1 || tokens[0] != "end") {
-      reader.Fail("expected \"end\", got " + Quote(reader.last_line()));
+      reader.Fail("expected 'end', got " + Quote(reader.last_line()));
     }
   }
   reader.ExpectEnd();
@@ -303,42 +265,12 @@ Mlp MlpFromText(std::string_view text, const std::string& source_name) {
 
 void SaveMlp(const Mlp& mlp, const std::filesystem::path& path) {
   const std::string text = MlpToText(mlp);
-  const std::string name = path.string();
-  if (path.filename().empty()) {
-    throw MlpFileError(name, 0, "expected a file name, got a folder path");
-  }
-  const std::filesystem::path temporary = TemporaryPath(path);
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) {
-    throw MlpFileError(
-        name, 0,
-        "cannot create the temporary file " + temporary.string() + ": " + SystemReason(errno));
-  }
-  int error = WriteAll(fd, text);
-  std::string step = "write";
-  if (error == 0 && ::fsync(fd) != 0) {
-    error = errno;
-    step = "flush (fsync)";
-  }
-  if (::close(fd) != 0 && error == 0) {
-    error = errno;
-    step = "close";
-  }
-  if (error == 0 && ::rename(temporary.c_str(), path.c_str()) != 0) {
-    error = errno;
-    step = "rename the temporary file " + temporary.string() + " to";
-  }
-  if (error != 0) {
-    ::unlink(temporary.c_str());
-    throw MlpFileError(name, 0, "cannot " + step + " the network file: " + SystemReason(error));
-  }
-  // Make the rename itself durable; a failure here loses nothing already written.
-  std::filesystem::path folder = path.parent_path();
-  if (folder.empty()) folder = ".";
-  const int folder_fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (folder_fd >= 0) {
-    ::fsync(folder_fd);
-    ::close(folder_fd);
+  try {
+    base::WriteFileAtomically(path, text);
+  } catch (const std::filesystem::filesystem_error& error) {
+    std::string reason = "cannot write the network file: " + error.code().message();
+    if (!error.path1().empty() && error.path1() != path) reason += " (" + error.path1().string() + ")";
+    throw MlpFileError(path.string(), 0, reason);
   }
 }
 

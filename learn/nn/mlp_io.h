@@ -40,10 +40,11 @@ std::string MlpToText(const Mlp& mlp);
 // finite, a bad shape, or text after the final "end" line (which guards against truncation).
 Mlp MlpFromText(std::string_view text, const std::string& source_name);
 
-// Writes `mlp` to `path` atomically (temporary file in the same folder, flushed with fsync,
-// then renamed over `path`). An existing file is replaced. Throws MlpFileError naming the
-// path and the system's reason if the folder is missing or not writable, or any write or
-// the rename fails; the temporary file is removed and `path` is left as it was.
+// Writes `mlp` to `path` atomically (base::WriteFileAtomically: temporary file in the same
+// folder, flushed with fsync, then renamed over `path`), creating missing parent folders. An
+// existing file is replaced. Throws MlpFileError naming the path and the system's reason if
+// the folder cannot be created or written, or any write or the rename fails; the temporary
+// file is removed and `path` is left as it was.
 void SaveMlp(const Mlp& mlp, const std::filesystem::path& path);
 
 // Reads a network written by SaveMlp. Throws MlpFileError naming the path (and the line, for

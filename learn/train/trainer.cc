@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "base/uniform.h"
 #include "learn/ltl/ast.h"
 #include "learn/nn/adam.h"
 #include "learn/train/motion_loss.h"
@@ -17,12 +18,11 @@ std::string Number(double value) {
   return buffer;
 }
 
-// Uniform integer in [0, n) and uniform double in [0, 1) straight from the generator's bits,
-// so that a seed gives the same run on every standard library (the std distributions are
-// implementation-defined).
+// Uniform integer in [0, n) straight from the generator's bits, so that a seed gives the same
+// run on every standard library (the std distributions are implementation-defined); uniform
+// doubles come from base::UniformUnit for the same reason.
 // (The modulo's bias, n / 2^64, is far below anything a run can show.)
 std::uint64_t UniformIndex(std::mt19937_64& rng, std::uint64_t n) { return rng() % n; }
-double UniformUnit(std::mt19937_64& rng) { return (rng() >> 11) * 0x1.0p-53; }
 
 void CheckExamples(const Model& model, const std::vector<Example>& examples, const char* which) {
   const int inputs = model.layout().size();
@@ -101,7 +101,7 @@ class AdversarySearch {
   Eigen::MatrixXd Find(const Eigen::MatrixXd& inputs, std::mt19937_64& rng) {
     const double epsilon = options_.epsilon;
     Eigen::MatrixXd z = inputs;
-    for (Eigen::Index i = 0; i < z.size(); ++i) z.data()[i] += epsilon * (2 * UniformUnit(rng) - 1);
+    for (Eigen::Index i = 0; i < z.size(); ++i) z.data()[i] += epsilon * (2 * base::UniformUnit(rng) - 1);
     if (options_.adversary == Adversary::kRandomSample) return z;
     const double step = 2.5 * epsilon / options_.iterations;
     const nn::Mlp& network = model_.network();

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/uniform.h"
 #include "sim/robot/pose.h"
 
 namespace ltldmp::sim {
@@ -128,7 +129,7 @@ Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw) {
 
 double UniformFromBits(std::uint64_t bits, double lo, double hi) {
   // The top 53 bits give a double in [0, 1) exactly; lo + u * (hi - lo) stays in [lo, hi].
-  const double u = static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0);
+  const double u = base::UnitFromBits(bits);
   const double v = lo + u * (hi - lo);
   return v > hi ? hi : v;
 }

@@ -1,49 +1,25 @@
 #include "sim/tasks/trajectory_io.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <vector>
 
+#include "base/input_error.h"
+#include "base/numeric_table.h"
+
 namespace ltldmp::sim {
 namespace {
 
 constexpr char kHeader[] = "t,x,y,z,roll,pitch,yaw";
-constexpr const char* kColumns[] = {"t", "x", "y", "z", "roll", "pitch", "yaw"};
 
 [[noreturn]] void Fail(const std::string& where, const std::string& what,
                        const std::string& expected, const std::string& got) {
   throw TrajectoryFormatError(where + ": " + what + ": expected " + expected + ", got " + got);
 }
 
-std::string Quoted(const std::string& text) {
-  std::string shown = text.size() > 40 ? text.substr(0, 40) + "..." : text;
-  return "'" + shown + "'";
-}
-
 std::string Where(const std::string& name, int line) { return name + ":" + std::to_string(line); }
-
-// strtod on the whole field; rejects empty text, trailing characters, NaN and infinities.
-double ParseNumber(const std::string& field, const std::string& where, const std::string& column) {
-  std::string trimmed = field;
-  while (!trimmed.empty() &&
-         (trimmed.back() == ' ' || trimmed.back() == '\t' || trimmed.back() == '\r')) {
-    trimmed.pop_back();
-  }
-  size_t start = trimmed.find_first_not_of(" \t");
-  trimmed = start == std::string::npos ? "" : trimmed.substr(start);
-  const std::string what = "column '" + column + "'";
-  if (trimmed.empty()) Fail(where, what, "a number", "an empty field");
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(trimmed.c_str(), &end);
-  if (end != trimmed.c_str() + trimmed.size()) Fail(where, what, "a number", Quoted(trimmed));
-  if (!std::isfinite(v) || errno == ERANGE) Fail(where, what, "a finite number", Quoted(trimmed));
-  return v;
-}
 
 void CheckShape(const PoseTrajectory& trajectory) {
   const Eigen::MatrixXd& p = trajectory.poses;
@@ -60,6 +36,16 @@ void CheckShape(const PoseTrajectory& trajectory) {
   }
 }
 
+// `text` as a table (base/numeric_table.h), its errors as TrajectoryFormatError.
+base::NumericTable ParseTable(const std::string& text, const std::string& name,
+                              const base::NumericTableFormat& format) {
+  try {
+    return base::ParseNumericTable(text, name, format);
+  } catch (const base::InputError& error) {
+    throw TrajectoryFormatError(error.what());
+  }
+}
+
 std::string ReadFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw TrajectoryFormatError(path.string() + ": cannot open for reading");
@@ -73,28 +59,6 @@ void WriteFile(const std::filesystem::path& path, const std::string& text) {
   if (!out) throw TrajectoryFormatError(path.string() + ": cannot open for writing");
   out << text;
   if (!out) throw TrajectoryFormatError(path.string() + ": write failed");
-}
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(line);
-  }
-  return lines;
-}
-
-// Whitespace-separated numbers of one line of the authors' format.
-std::vector<double> WhitespaceRow(const std::string& line, const std::string& where) {
-  std::istringstream in(line);
-  std::vector<double> row;
-  std::string token;
-  while (in >> token) {
-    row.push_back(ParseNumber(token, where, "field " + std::to_string(row.size() + 1)));
-  }
-  return row;
 }
 
 std::string FormatRow(const Eigen::VectorXd& row, char separator) {
@@ -123,29 +87,14 @@ std::string FormatTrajectoryCsv(const PoseTrajectory& trajectory) {
 }
 
 PoseTrajectory ParseTrajectoryCsv(const std::string& text, const std::string& name) {
-  const std::vector<std::string> lines = Lines(text);
-  if (lines.empty() || lines[0] != kHeader) {
-    Fail(Where(name, 1), "header", std::string("'") + kHeader + "'",
-         lines.empty() ? "an empty file" : Quoted(lines[0]));
-  }
+  base::NumericTableFormat format;
+  format.header = {"t", "x", "y", "z", "roll", "pitch", "yaw"};
+  const base::NumericTable table = ParseTable(text, name, format);
   std::vector<double> times;
   std::vector<Eigen::Matrix<double, 6, 1>> poses;
-  for (size_t k = 1; k < lines.size(); ++k) {
-    const std::string& line = lines[k];
-    const int line_number = static_cast<int>(k) + 1;
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines
-    std::vector<std::string> fields;
-    std::string field;
-    std::istringstream in(line);
-    while (std::getline(in, field, ',')) fields.push_back(field);
-    if (!line.empty() && line.back() == ',') fields.emplace_back();
-    if (fields.size() != 7) {
-      Fail(Where(name, line_number), "row", "7 comma-separated fields (t,x,y,z,roll,pitch,yaw)",
-           std::to_string(fields.size()) + " fields");
-    }
-    double values[7];
-    for (int j = 0; j < 7; ++j)
-      values[j] = ParseNumber(fields[j], Where(name, line_number), kColumns[j]);
+  for (size_t k = 0; k < table.rows.size(); ++k) {
+    const std::vector<double>& values = table.rows[k];
+    const int line_number = table.lines[k];
     if (times.empty() && values[0] != 0) {
       Fail(Where(name, line_number), "column 't'", "0 in the first row",
            FormatRow(Eigen::VectorXd::Constant(1, values[0]), ','));
@@ -209,21 +158,25 @@ PoseTrajectory ReadAuthorsDemo(const std::filesystem::path& directory, int index
   const std::string suffix = std::to_string(index) + ".txt";
   const std::filesystem::path rollout_path = directory / ("rollout-" + suffix);
   const std::filesystem::path start_path = directory / ("start-state-" + suffix);
+  base::NumericTableFormat format;
+  format.separator = base::NumericTableFormat::Separator::kBlanks;
+  const base::NumericTable rollout = ParseTable(ReadFile(rollout_path), rollout_path.string(), format);
+  if (!rollout.rows.empty() && rollout.columns != 6) {
+    Fail(Where(rollout_path.string(), rollout.lines[0]), "row", "6 numbers",
+         std::to_string(rollout.columns) + " numbers");
+  }
   std::vector<Eigen::Matrix<double, 6, 1>> rows;
-  const std::vector<std::string> lines = Lines(ReadFile(rollout_path));
-  for (size_t k = 0; k < lines.size(); ++k) {
-    const std::string where = Where(rollout_path.string(), static_cast<int>(k) + 1);
-    const std::vector<double> row = WhitespaceRow(lines[k], where);
-    if (row.empty()) continue;
-    if (row.size() != 6) Fail(where, "row", "6 numbers", std::to_string(row.size()) + " numbers");
+  for (const std::vector<double>& row : rollout.rows) {
     rows.push_back(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(row.data()));
   }
   if (rows.size() < 2)
     Fail(rollout_path.string(), "rows", "at least 2 samples", std::to_string(rows.size()));
-  const std::vector<std::string> start_lines = Lines(ReadFile(start_path));
-  const std::string start_where = Where(start_path.string(), 1);
+  const base::NumericTable start_table =
+      ParseTable(ReadFile(start_path), start_path.string(), format);
+  const std::string start_where =
+      Where(start_path.string(), start_table.lines.empty() ? 1 : start_table.lines[0]);
   const std::vector<double> start =
-      WhitespaceRow(start_lines.empty() ? "" : start_lines[0], start_where);
+      start_table.rows.empty() ? std::vector<double>() : start_table.rows[0];
   if (start.size() != 6)
     Fail(start_where, "start state", "6 numbers", std::to_string(start.size()) + " numbers");
   for (int j = 0; j < 6; ++j) {

@@ -3,20 +3,25 @@
 // per sample, t in seconds from 0) and the authors' demo folder format (`start-state-<i>.txt`:
 // the first pose, one line of 6 numbers; `rollout-<i>.txt`: T lines of 6 numbers; whitespace
 // separated). Readers check everything a hand-edited file can get wrong and name file:line and
-// the field in the message.
+// the field in the message; both formats are read as base/numeric_table.h's tables, like the
+// demonstration folders of learn/, so a number means the same and is reported the same way
+// everywhere.
 
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
 #include "sim/robot/execute.h"
 
 namespace ltldmp::sim {
 
-/// Bad trajectory text: "<file>:<line>: <what>: expected <expected>, got <got>".
-class TrajectoryFormatError : public std::runtime_error {
+/// Bad trajectory text: "<file>:<line>: <what>: expected <expected>, got <got>", for a bad
+/// number "<file>:<line>:<column>: column 'x': expected a number, got '...'" (see
+/// base::ParseNumericTable); found text is shown escaped (base::Quote).
+class TrajectoryFormatError : public base::InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using base::InputError::InputError;
 };
 
 /// CSV text of a trajectory; t of row i is duration_s * i / (T - 1). Numbers are written with

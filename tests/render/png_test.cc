@@ -5,11 +5,13 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "base/atomic_file.h"
 #include "render/renderer.h"
 
 namespace ltldmp::render {
@@ -19,6 +21,19 @@ using ::testing::HasSubstr;
 
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "ltldmp_png_test_" + std::to_string(::getpid()) + "_" + name;
+}
+
+// Whether a temporary file that was going to become `path` is left beside it.
+bool TemporaryFileLeftFor(const std::string& path) {
+  const std::filesystem::path target(path);
+  for (const auto& entry : std::filesystem::directory_iterator(target.parent_path())) {
+    std::string becomes;
+    if (base::IsTemporaryFile(entry.path().filename().string(), &becomes) &&
+        becomes == target.filename().string()) {
+      return true;
+    }
+  }
+  return false;
 }
 
 std::vector<uint8_t> Gradient(int width, int height) {
@@ -63,19 +78,23 @@ TEST(Png, OverwritesAtomicallyAndLeavesNoTemporaryFile) {
   const RgbImage image = ReadPng(path);
   EXPECT_EQ(image.width, 3);
   EXPECT_EQ(image.rgb, std::vector<uint8_t>(9, 200));
-  EXPECT_NE(::access((path + ".tmp" + std::to_string(::getpid())).c_str(), F_OK), 0);
+  EXPECT_FALSE(TemporaryFileLeftFor(path));
   std::remove(path.c_str());
 }
 
 TEST(Png, UnwritablePathNamesThePath) {
-  const std::string path = "/nonexistent-ltldmp-dir/frame.png";
+  // Below a regular file: no folder can be created there, not even by root.
+  const std::string file = TempPath("plain");
+  std::ofstream(file) << "not a folder\n";
+  const std::string path = file + "/frame.png";
   try {
     WritePng(path, 2, 2, std::vector<uint8_t>(12, 0));
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(path));
-    EXPECT_THAT(e.what(), HasSubstr("No such file or directory"));
+    EXPECT_THAT(e.what(), HasSubstr("cannot write '" + path + "'"));
+    EXPECT_THAT(e.what(), HasSubstr("Not a directory"));
   }
+  std::remove(file.c_str());
 }
 
 TEST(Png, WrongBufferSizeSaysExpectedAndGot) {

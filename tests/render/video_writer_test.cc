@@ -145,14 +145,18 @@ TEST(VideoOptions, OddSizeIsRejectedWithTheReason) {
 }
 
 TEST(VideoWriter, UnwritablePathNamesThePath) {
-  const std::string path = "/nonexistent-ltldmp-dir/run.mp4";
+  // Below a regular file: no folder can be created there, not even by root.
+  const std::string file = TempPath("plain");
+  std::ofstream(file) << "not a folder\n";
+  const std::string path = file + "/run.mp4";
   try {
     VideoWriter writer(path, Small(32, 32, 30.0));
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("cannot write '" + path + "'"));
-    EXPECT_THAT(e.what(), HasSubstr("No such file or directory"));
+    EXPECT_THAT(e.what(), HasSubstr("Not a directory"));
   }
+  std::remove(file.c_str());
 }
 
 TEST(VideoWriter, WrongFrameSizeSaysExpectedAndGot) {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "experiments/runner/config.h"
-#include "experiments/runner/csv.h"
+#include "tests/support/csv_fields.h"
 #include "tests/experiments/runner/fake_kind.h"
 
 namespace ltldmp::experiments::runner {
@@ -152,7 +152,7 @@ TEST_F(ResultStoreTest, MergeKeepsGridOrderAndTheUnionOfColumns) {
   EXPECT_EQ(merged.rows[1][merged.ColumnIndex("a")], "");
   EXPECT_EQ(merged.rows[1][merged.ColumnIndex("c")], "x");
   store_.WriteResultsCsv(merged);
-  const auto rows = ParseCsv(test::ReadFile(store_.ResultsCsv()), "results.csv");
+  const auto rows = ::ltldmp::test::CsvFields(test::ReadFile(store_.ResultsCsv()), "results.csv");
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0], merged.columns);
   EXPECT_EQ(rows[2][0], "seed=3");

@@ -56,7 +56,7 @@ TEST(ParseSettingValue, WrongTypeNamesTheLocationExpectedAndGot) {
             "numbers and true/false without quotes)");
   EXPECT_EQ(ParseError(real, "fast"), "exp.yaml:4:9: setting 'lr': expected a number, got 'fast'");
   EXPECT_EQ(ParseError(real, "inf"),
-            "exp.yaml:4:9: setting 'lr': expected a finite number, got 'inf'");
+            "exp.yaml:4:9: setting 'lr': expected a finite number (no NaN or Inf), got 'inf'");
   EXPECT_EQ(ParseError(flag, "yes"),
             "exp.yaml:4:9: setting 'on': expected true or false, got 'yes'");
 }

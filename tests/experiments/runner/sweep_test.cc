@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "experiments/runner/config.h"
-#include "experiments/runner/csv.h"
+#include "tests/support/csv_fields.h"
 #include "tests/experiments/runner/fake_kind.h"
 
 namespace ltldmp::experiments::runner {
@@ -72,7 +72,7 @@ class SweepTest : public ::testing::Test {
   // results.csv without the seconds column, which is the one value that differs between two
   // otherwise identical sweeps.
   static Table Results(const fs::path& dir) {
-    Table rows = ParseCsv(test::ReadFile(dir / "results.csv"), "results.csv");
+    Table rows = ::ltldmp::test::CsvFields(test::ReadFile(dir / "results.csv"), "results.csv");
     if (rows.empty()) return rows;
     const auto seconds = std::find(rows[0].begin(), rows[0].end(), "seconds") - rows[0].begin();
     for (auto& row : rows) row.erase(row.begin() + seconds);

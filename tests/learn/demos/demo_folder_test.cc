@@ -166,7 +166,8 @@ TEST(DemoFolder, BadNumberNamesFileLineAndField) {
   dir.Write("start-state-1.txt", "0.1 0 1 0.9 0.5 0.4 0.3 0.2x 0.7 0.8\n");
   EXPECT_EQ(
       ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
-      (dir.path() / "start-state-1.txt").string() + ":1: field 8 is not a number, got '0.2x'");
+      (dir.path() / "start-state-1.txt").string() +
+          ":1:25: field 8: expected a number, got '0.2x'");
 }
 
 TEST(DemoFolder, NonFiniteNumberIsRefused) {
@@ -174,11 +175,13 @@ TEST(DemoFolder, NonFiniteNumberIsRefused) {
   WriteTwoPairs(dir);
   dir.Write("rollout-0.txt", "0 0\n\n0.5 nan\n1 1\n");
   EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
-            (dir.path() / "rollout-0.txt").string() + ":3: field 2 must be finite, got 'nan'");
+            (dir.path() / "rollout-0.txt").string() +
+                ":3:5: field 2: expected a finite number (no NaN or Inf), got 'nan'");
   dir.Write("rollout-0.txt", "0 0\n0.5 1e999\n1 1\n");
   EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
             (dir.path() / "rollout-0.txt").string() +
-                ":2: field 2 is out of the range of a double, got '1e999'");
+                ":2:5: field 2: expected a number within the range of a double (magnitude "
+                "2.2e-308 to 1.8e308 or 0), got '1e999'");
 }
 
 TEST(DemoFolder, InconsistentLengthIsNamed) {

@@ -6,11 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "base/quote.h"
 #include "learn/ltl/ast.h"
 #include "tests/learn/ltl/random_formula.h"
 
@@ -445,23 +447,25 @@ void ExpectWellFormedError(const std::string& text, const ParseError& e) {
   EXPECT_EQ(what, FormatSourceError(text, e.column(), e.reason()));
   if (text.empty()) return;  // nothing to show a caret under
   const std::vector<std::string> lines = SplitLines(what);
-  ASSERT_GE(lines.size(), 3u);
+  ASSERT_EQ(lines.size(), 3u);
+  // The second line is the text around the column, escaped (base::ExcerptAround); a short text
+  // of printable characters is shown whole, byte for byte.
+  const base::Excerpt excerpt = base::ExcerptAround(text, static_cast<size_t>(e.column()));
   const std::string& text_line = lines[1];
-  ASSERT_GE(text_line.size(), text.size());
-  const size_t prefix = text_line.size() - text.size();
-  // The text, byte for byte, except that unprintable bytes may be replaced by one character
-  // each (which keeps the caret aligned).
-  const std::string shown = text_line.substr(prefix);
-  bool same = shown.size() == text.size();
-  for (size_t i = 0; same && i < text.size(); ++i) {
-    const bool printable = std::isprint(static_cast<unsigned char>(text[i]));
-    same = !printable || shown[i] == text[i];
+  ASSERT_GE(text_line.size(), excerpt.text.size());
+  const size_t prefix = text_line.size() - excerpt.text.size();
+  EXPECT_EQ(text_line.substr(prefix), excerpt.text) << "second line must show the text";
+  const bool printable = std::all_of(text.begin(), text.end(), [](char c) {
+    return std::isprint(static_cast<unsigned char>(c)) != 0;
+  });
+  if (printable && text.size() <= 72) EXPECT_EQ(excerpt.text, text);
+  for (const char c : text_line) {
+    EXPECT_TRUE(std::isprint(static_cast<unsigned char>(c))) << "unprintable byte " << int(c);
   }
-  EXPECT_TRUE(same) << "second line must show the text";
   const std::string& caret_line = lines[2];
   const size_t caret = caret_line.find('^');
   ASSERT_NE(caret, std::string::npos) << "third line must have a caret";
-  EXPECT_EQ(caret, prefix + e.column()) << "caret must be under column " << e.column();
+  EXPECT_EQ(caret, prefix + excerpt.caret) << "caret must be under column " << e.column();
   EXPECT_EQ(caret_line.find_first_not_of(' '), caret) << "only spaces before the caret";
 }
 
@@ -508,6 +512,33 @@ TEST(ParseError, FormatNamesTheOneBasedColumnAndPutsACaretUnderTheText) {
   EXPECT_EQ(e.column(), 6);
   EXPECT_EQ(e.reason(), "expected ')'");
   EXPECT_EQ(std::string(e.what()), FormatSourceError(text, 6, "expected ')'"));
+}
+
+TEST(ParseError, LongFormulaIsShownAsAWindowWithTheCaretUnderTheError) {
+  // About 10,000 characters: "q + q + ... + q $ 1", the error at the '$'.
+  std::string text = "q";
+  while (text.size() < 10'000) text += " + q";
+  const size_t dollar = text.size() + 1;
+  text += " $ 1 <= 2";
+  const ParseError e = ExpectParseError(text, {static_cast<int>(dollar)});
+  const std::string what = e.what();
+  EXPECT_LT(what.size(), 200u) << what;
+  const std::vector<std::string> lines = SplitLines(what);
+  ASSERT_EQ(lines.size(), 3u) << what;
+  EXPECT_EQ(lines[0], "column " + std::to_string(dollar + 1) + ": unexpected character '$'");
+  const size_t caret = lines[2].find('^');
+  ASSERT_LT(caret, lines[1].size());
+  EXPECT_EQ(lines[1][caret], '$') << what;
+  EXPECT_NE(lines[1].find("..."), std::string::npos) << "the cut must be marked";
+}
+
+TEST(ParseError, UnprintableBytesAreEscapedAndTheCaretStaysAligned) {
+  const ParseError e = ExpectParseError("q\t<= 1 \xff\x01", {7});
+  const std::vector<std::string> lines = SplitLines(e.what());
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "column 8: unexpected byte 255");
+  EXPECT_EQ(lines[1], "  q\\t<= 1 \\xff\\x01");
+  EXPECT_EQ(lines[2], std::string(2 + 8, ' ') + "^");  // under the '\\' of \\xff
 }
 
 TEST(ParseError, UnexpectedCharacterIsPointedAtExactly) {

@@ -164,17 +164,24 @@ TEST_F(MlpIoTest, SaveReplacesAtomicallyAndLeavesNoTemporaryFile) {
   EXPECT_EQ(LoadMlp(path).parameters(), second.parameters());
 }
 
-TEST_F(MlpIoTest, SaveIntoAMissingFolderNamesThePath) {
+TEST_F(MlpIoTest, SaveCreatesMissingFolders) {
   const fs::path path = Path("missing") / "net.txt";
+  SaveMlp(SmallMlp(), path);
+  EXPECT_EQ(LoadMlp(path).parameters(), SmallMlp().parameters());
+}
+
+TEST_F(MlpIoTest, SaveBelowARegularFileNamesThePathAndLeavesNothing) {
+  const fs::path file = Write("plain.txt", "not a folder\n");
+  const fs::path path = file / "net.txt";
   try {
     SaveMlp(SmallMlp(), path);
-    ADD_FAILURE() << "saved into a missing folder";
+    ADD_FAILURE() << "saved below a regular file";
   } catch (const MlpFileError& error) {
     EXPECT_EQ(error.line(), 0);
-    ExpectContains(error.what(), {path.string() + ": ", "cannot create the temporary file",
-                                  "No such file or directory"});
+    ExpectContains(error.what(),
+                   {path.string() + ": ", "cannot write the network file", "Not a directory"});
   }
-  EXPECT_TRUE(FolderEntries().empty());
+  EXPECT_EQ(FolderEntries(), std::vector<std::string>{"plain.txt"});
 }
 
 TEST_F(MlpIoTest, LoadOfAMissingFileOrAFolderNamesThePath) {
@@ -197,8 +204,8 @@ TEST_F(MlpIoTest, LoadOfAMissingFileOrAFolderNamesThePath) {
 TEST_F(MlpIoTest, WrongMagicNamesFileAndLine) {
   const MlpFileError error = LoadError("hello world\ninputs 2\n");
   EXPECT_EQ(error.line(), 1);
-  ExpectContains(error.what(), {"net.txt:1: ", "expected the magic line \"ltldmp-mlp 1\"",
-                                "got \"hello world\""});
+  ExpectContains(error.what(), {"net.txt:1: ", "expected the magic line 'ltldmp-mlp 1'",
+                                "got 'hello world'"});
   const MlpFileError version = LoadError("ltldmp-mlp 2\n");
   ExpectContains(version.what(), {"net.txt:1: ", "unsupported format version 2, expected 1"});
   const MlpFileError empty = LoadError("");
@@ -216,7 +223,7 @@ TEST_F(MlpIoTest, EveryTruncationIsAnErrorAtTheMissingLine) {
                    {"net.txt:" + std::to_string(kept + 1) + ": ", "unexpected end of file"});
   }
   const MlpFileError before_end = LoadError(Join(lines, 13));
-  ExpectContains(before_end.what(), {"net.txt:14: ", "expected \"end\""});
+  ExpectContains(before_end.what(), {"net.txt:14: ", "expected 'end'"});
 
   // Cut inside a row: the row is short.
   const Mlp mlp = RandomMlp(MlpShape{3, {4}, 2}, 5);
@@ -236,19 +243,19 @@ TEST_F(MlpIoTest, CorruptLinesNameFileLineAndWhatWasExpected) {
     std::vector<std::string> message_parts;
   };
   const std::vector<Corruption> corruptions = {
-      {2, "inputs 0", {"expected a width >= 1 after \"inputs\", got \"0\""}},
-      {2, "input 2", {"expected \"inputs <width>\", got \"input 2\""}},
+      {2, "inputs 0", {"expected a width >= 1 after 'inputs', got '0'"}},
+      {2, "input 2", {"expected 'inputs <width>', got 'input 2'"}},
       {3, "hidden 2 1", {"expected 2 hidden widths after the count, got 1"}},
-      {3, "hidden 1 x", {"expected an integer >= 1 as hidden width 0, got \"x\""}},
-      {4, "outputs 2 3", {"expected \"outputs <width>\", got \"outputs 2 3\""}},
-      {5, "layer 0 weight 2 2", {"expected \"layer 0 weight 1 2\", got \"layer 0 weight 2 2\""}},
-      {6, "0.5 abc", {"expected a number as entry 1 of row 0 of layer 0 weight", "\"abc\""}},
-      {6, "0.5 nan", {"expected a finite number as entry 1", "got \"nan\""}},
-      {6, "0.5 1e999", {"expected a number as entry 1", "got \"1e999\""}},
+      {3, "hidden 1 x", {"expected an integer >= 1 as hidden width 0, got 'x'"}},
+      {4, "outputs 2 3", {"expected 'outputs <width>', got 'outputs 2 3'"}},
+      {5, "layer 0 weight 2 2", {"expected 'layer 0 weight 1 2', got 'layer 0 weight 2 2'"}},
+      {6, "0.5 abc", {"entry 1 of row 0 of layer 0 weight (1 x 2): expected a number, got 'abc'"}},
+      {6, "0.5 nan", {"entry 1 of row 0 of layer 0 weight (1 x 2): expected a finite number (no NaN or Inf), got 'nan'"}},
+      {6, "0.5 1e999", {"entry 1 of row 0 of layer 0 weight (1 x 2): expected a number within the range of a double", "got '1e999'"}},
       {6, "0.5 -0.25 1", {"expected 2 numbers in row 0 of layer 0 weight (1 x 2), got 3"}},
-      {7, "layer 0 biases 1", {"expected \"layer 0 bias 1\""}},
+      {7, "layer 0 biases 1", {"expected 'layer 0 bias 1'"}},
       {13, "1e-300", {"expected 2 numbers in layer 1 bias, got 1"}},
-      {14, "the end", {"expected \"end\", got \"the end\""}},
+      {14, "the end", {"expected 'end', got 'the end'"}},
   };
   for (const Corruption& c : corruptions) {
     std::vector<std::string> lines = good;
@@ -260,7 +267,7 @@ TEST_F(MlpIoTest, CorruptLinesNameFileLineAndWhatWasExpected) {
   }
   const MlpFileError trailing = LoadError(std::string(kSmallMlpText) + "\n0.5\n");
   EXPECT_EQ(trailing.line(), 16);
-  ExpectContains(trailing.what(), {"expected nothing after \"end\", got \"0.5\""});
+  ExpectContains(trailing.what(), {"expected nothing after 'end', got '0.5'"});
   const MlpFileError huge =
       LoadError("ltldmp-mlp 1\ninputs 10\nhidden 2 100000 100000\noutputs 3\n", "huge.txt");
   ExpectContains(huge.what(), {"huge.txt:4: ", "bad network shape", "expected at most"});

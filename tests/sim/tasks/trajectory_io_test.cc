@@ -55,15 +55,15 @@ TEST(TrajectoryCsv, NanIsRejectedWithItsPlace) {
   const std::string text = "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n0.05,0,0,0,nan,0,0\n";
   EXPECT_THAT([&] { ParseTrajectoryCsv(text, "demo.csv"); },
               ThrowsMessage<TrajectoryFormatError>(
-                  "demo.csv:3: column 'roll': expected a finite number, got 'nan'"));
+                  "demo.csv:3:12: column 'roll': expected a finite number (no NaN or Inf), got "
+                  "'nan'"));
 }
 
 TEST(TrajectoryCsv, WrongColumnCountIsRejected) {
   const std::string text = "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0\n";
   EXPECT_THAT([&] { ParseTrajectoryCsv(text, "demo.csv"); },
               ThrowsMessage<TrajectoryFormatError>(HasSubstr(
-                  "demo.csv:2: row: expected 7 comma-separated fields (t,x,y,z,roll,pitch,yaw), "
-                  "got 6 fields")));
+                  "demo.csv:2: expected 7 fields like the header, got 6")));
 }
 
 TEST(TrajectoryCsv, WrongHeaderAndBadTimesAreRejected) {
@@ -118,7 +118,7 @@ TEST(AuthorsDemo, StartStateThatDisagreesWithTheRolloutIsReported) {
   std::ofstream(dir / "rollout-0.txt") << "1 2 3 4 5 6\n1 2 x 4 5 6\n";
   EXPECT_THAT([&] { ReadAuthorsDemo(dir, 0, 0.1); },
               ThrowsMessage<TrajectoryFormatError>(
-                  HasSubstr("rollout-0.txt:2: column 'field 3': expected a number, got 'x'")));
+                  HasSubstr("rollout-0.txt:2:5: field 3: expected a number, got 'x'")));
 }
 
 }  // namespace
