@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "base/check.h"
 #include "experiments/robot/robot_learning.h"
 #include "experiments/robot/robot_run.h"
 #include "render/renderer.h"
@@ -173,11 +174,7 @@ CameraInputs EstimateSceneObjects(const sim::Scene& scene, const mjData& data,
         {"red", scene.red_cube_body(), &options.red_cube, spec.reach.red_cube_size_m / 2});
   }
   const auto truth = SceneObjects(task, scene.layout());
-  if (truth.size() != models.size()) {
-    throw std::logic_error("EstimateSceneObjects: SceneObjects returned " +
-                           std::to_string(truth.size()) + " objects, expected " +
-                           std::to_string(models.size()));
-  }
+  LTLDMP_DEMAND_EQ(truth.size(), models.size());  // both list the task's objects
 
   const render::CameraPose camera = render::GetCameraPose(model, data, options.camera);
   render::RenderOptions render_options;
@@ -205,10 +202,7 @@ CameraInputs EstimateSceneObjects(const sim::Scene& scene, const mjData& data,
     const ObjectModel& object = models[k];
     ObjectEstimate estimate;
     estimate.name = object.name;
-    if (truth[k].first != object.name) {
-      throw std::logic_error("EstimateSceneObjects: SceneObjects object " + std::to_string(k) +
-                             " is '" + truth[k].first + "', expected '" + object.name + "'");
-    }
+    LTLDMP_DEMAND_EQ(truth[k].first, object.name);  // and in the same order
     estimate.truth_torso = truth[k].second;
     estimate.simulated_torso = BodyInTorso(scene, data, object.body);
 

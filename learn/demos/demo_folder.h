@@ -5,7 +5,9 @@
 //                      WriteDemoFolder writes them on one line);
 //   rollout-i.txt      the trajectory: T lines of D whitespace-separated coordinates.
 // Blank lines are skipped, `#` starts a comment (as numpy.loadtxt), CR before LF is ignored.
-// Every error names the file and, where there is one, the 1-based line.
+// The files are read as base/numeric_table.h's tables (as sim/ reads the same format), so every
+// error names the file and, where there is one, the 1-based line and column; found text is
+// shown escaped (base::Quote).
 
 #include <Eigen/Core>
 #include <filesystem>

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/check.h"
 #include "base/uniform.h"
 #include "learn/demos/curves.h"
 
@@ -89,7 +90,7 @@ std::string_view TaskName(Task task) {
     case Task::kSlow:
       return "slow";
   }
-  throw std::logic_error("TaskName: invalid Task value");
+  LTLDMP_DEMAND(!"TaskName: invalid Task value");
 }
 
 Task ParseTask(std::string_view name) {
@@ -112,7 +113,7 @@ std::string_view SpecVariantName(SpecVariant variant) {
     case SpecVariant::kAuthors:
       return "authors";
   }
-  throw std::logic_error("SpecVariantName: invalid SpecVariant value");
+  LTLDMP_DEMAND(!"SpecVariantName: invalid SpecVariant value");
 }
 
 SpecVariant ParseSpecVariant(std::string_view name) {
@@ -134,7 +135,7 @@ std::string_view SpecText(Task task, SpecVariant variant) {
     case Task::kSlow:
       return paper ? "G(norm(d(p)) <= 0.015)" : "G(norm(d(p)) < 0.01)";
   }
-  throw std::logic_error("SpecText: invalid Task value");
+  LTLDMP_DEMAND(!"SpecText: invalid Task value");
 }
 
 void GeneratorOptions::Validate() const {
@@ -201,8 +202,8 @@ Demonstration GenerateDemonstration(Task task, int samples, std::mt19937_64& rng
     switch (task) {
       case Task::kAvoid: {
         // Uniform in the disc: radius R sqrt(U), angle 2 pi U.
-        const double radius = options.avoid_radius * std::sqrt(Uniform01(rng));
-        const double angle = 2.0 * kPi * Uniform01(rng);
+        const double radius = options.avoid_radius * std::sqrt(base::UniformUnit(rng));
+        const double angle = 2.0 * kPi * base::UniformUnit(rng);
         scene.objects[1] =
             scene.objects[0] + radius * Eigen::Vector2d(std::cos(angle), std::sin(angle));
         scene.objects[2] = UniformIn(rng, options.distractor_box);
@@ -249,7 +250,7 @@ Demonstration GenerateDemonstration(Task task, int samples, std::mt19937_64& rng
         return demo;
       }
     }
-    throw std::logic_error("GenerateDemonstration: invalid Task value");
+    LTLDMP_DEMAND(!"GenerateDemonstration: invalid Task value");
   }
   throw std::runtime_error(
       "GenerateDemonstration: could not place the patrol points " + Num(options.patrol_offset_min) +

@@ -4,6 +4,7 @@
 #include <map>
 #include <utility>
 
+#include "base/check.h"
 #include "learn/ltl/parser.h"
 
 namespace ltldmp::learn::ltl {
@@ -183,15 +184,10 @@ class Compiler {
         return make(NodeKind::kUntil, {left, right});
       }
     }
-    DemandFailed("unknown formula kind");
+    LTLDMP_DEMAND(!"unknown formula kind");
   }
 
  private:
-  [[noreturn]] static void DemandFailed(const char* what) {
-    // A programmer error: the parse tree holds a kind this compiler does not know.
-    throw std::logic_error(std::string("ltl compiler: ") + what);
-  }
-
   [[noreturn]] void Fail(int column, const std::string& message) const {
     throw CompileError(FormatSourceError(text_, column, message));
   }
@@ -211,7 +207,7 @@ class Compiler {
       case Comparison::kGreaterEqual: return NodeKind::kGreaterEqual;
       case Comparison::kGreater: return NodeKind::kGreater;
     }
-    DemandFailed("unknown comparison");
+    LTLDMP_DEMAND(!"unknown comparison");
   }
 
   static NodeKind StructuralKind(FormulaKind kind) {
@@ -227,7 +223,7 @@ class Compiler {
       case FormulaKind::kUntil: return NodeKind::kUntil;
       case FormulaKind::kWeakUntil: return NodeKind::kWeakUntil;
       case FormulaKind::kRelease: return NodeKind::kRelease;
-      default: DemandFailed("not a structural kind");
+      default: LTLDMP_DEMAND(!"not a structural kind");
     }
   }
 
@@ -266,7 +262,7 @@ class Compiler {
       case NodeKind::kLessEqual: negated = NodeKind::kGreater; break;
       case NodeKind::kGreaterEqual: negated = NodeKind::kLess; break;
       case NodeKind::kGreater: negated = NodeKind::kLessEqual; break;
-      default: DemandFailed("not a comparison");
+      default: LTLDMP_DEMAND(!"not a comparison");
     }
     if (dim == 1) return atom(negated, lhs, rhs);
     // A vector order holds when every component holds, so its negation holds when some
@@ -459,7 +455,7 @@ FormulaPtr ToFormula(const Program& program, const NodeList& list, int id) {
     case NodeKind::kRelease:
       return MakeFormula(FormulaKind::kRelease, std::move(args), node.window);
   }
-  throw std::logic_error("ltl: unknown node kind");
+  LTLDMP_DEMAND(!"unknown node kind");
 }
 
 }  // namespace

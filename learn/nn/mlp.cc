@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "base/check.h"
 #include "base/uniform.h"
 
 namespace ltldmp::learn::nn {
@@ -145,9 +146,7 @@ void Gradients::GetFlat(Eigen::VectorXd* out) const {
 // ---------------------------------------------------------------------------------------
 
 const Eigen::MatrixXd& Workspace::outputs() const {
-  if (!has_forward_) {
-    throw std::logic_error("Workspace::outputs: no Forward has been run on this workspace");
-  }
+  LTLDMP_DEMAND(has_forward_);  // outputs exist only after a Forward
   return activations_.back();
 }
 

@@ -124,7 +124,8 @@ class Workspace {
 
   // Batch size of the last Forward (0 before any).
   Eigen::Index batch_size() const { return has_forward_ ? activations_.front().cols() : 0; }
-  // Outputs of the last Forward (outputs x batch). Throws std::logic_error before any Forward.
+  // Outputs of the last Forward (outputs x batch). Calling it before any Forward is a
+  // programmer error (LTLDMP_DEMAND aborts).
   const Eigen::MatrixXd& outputs() const;
 
  private:

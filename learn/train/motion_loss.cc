@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "base/check.h"
+
 namespace ltldmp::learn::train {
 
 MotionLoss::MotionLoss(const dmp::Dmp& dmp, const InputLayout& layout,
@@ -75,7 +77,7 @@ MotionLossTerms MotionLoss::Evaluate(const Eigen::VectorXd& inputs, const Eigen:
 }
 
 ltl::Evaluation MotionLoss::Check(const Eigen::VectorXd& inputs, const Eigen::MatrixXd& rollout) {
-  if (!evaluator_) throw std::logic_error("MotionLoss::Check: no specification");
+  LTLDMP_DEMAND(evaluator_ != nullptr);  // Check needs a specification
   layout_.Bind(rollout, inputs, &trace_);
   return evaluator_->Evaluate(trace_, options_, 0);
 }

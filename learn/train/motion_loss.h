@@ -41,7 +41,8 @@ class MotionLoss {
                            double constraint_weight, Eigen::MatrixXd* d_weights,
                            Eigen::VectorXd* d_inputs);
 
-  // Soft loss, exact loss and verdict of the specification on a rollout. Requires a spec.
+  // Soft loss, exact loss and verdict of the specification on a rollout. Requires a spec
+  // (without one it is a programmer error: LTLDMP_DEMAND aborts).
   ltl::Evaluation Check(const Eigen::VectorXd& inputs, const Eigen::MatrixXd& rollout);
 
   bool has_spec() const { return evaluator_ != nullptr; }

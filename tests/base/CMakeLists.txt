@@ -3,6 +3,7 @@ add_executable(base_test
   atomic_file_test.cc
   check_test.cc
   csv_test.cc
+  numeric_table_test.cc
   parse_number_test.cc
   quote_test.cc
 )

@@ -3,10 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "tests/support/random_bytes.h"
 #include "tests/support/scratch_dir.h"
 
 namespace ltldmp::experiments {
@@ -202,6 +204,22 @@ TEST_F(TraceCsvTest, UnreadableFileIsAnError) {
     EXPECT_EQ(std::string(e.what()), "cannot read trace file '" + scratch.path().string() +
                                          "': expected a CSV file, got a directory");
   }
+}
+
+// A binary file given as a trace is refused with a message that is safe to print: found text
+// is escaped (base::Quote), and cut when long.
+TEST_F(TraceCsvTest, BinaryFileGivesAPrintableMessage) {
+  std::mt19937_64 random(5);
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::string message = ErrorOf(test::RandomBytes(random, 1 + random() % 2000));
+    EXPECT_THAT(message, StartsWith(path() + ":"));
+    EXPECT_FALSE(test::HasControlBytes(message)) << message;
+    EXPECT_LT(message.size(), path().size() + 400) << message;
+  }
+  // A NUL in a header name, and a 0xFF byte in a number, are shown escaped.
+  EXPECT_THAT(ErrorOf(std::string("p\0q\n1\n", 6)), HasSubstr("got 'p\\x00q'"));
+  EXPECT_EQ(ErrorOf("p\n1\xFF\n"),
+            path() + ":2: column 1 ('p'): expected a number, got '1\\xff'");
 }
 
 }  // namespace

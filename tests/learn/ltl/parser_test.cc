@@ -458,7 +458,9 @@ void ExpectWellFormedError(const std::string& text, const ParseError& e) {
   const bool printable = std::all_of(text.begin(), text.end(), [](char c) {
     return std::isprint(static_cast<unsigned char>(c)) != 0;
   });
-  if (printable && text.size() <= 72) EXPECT_EQ(excerpt.text, text);
+  if (printable && text.size() <= 72) {
+    EXPECT_EQ(excerpt.text, text);
+  }
   for (const char c : text_line) {
     EXPECT_TRUE(std::isprint(static_cast<unsigned char>(c))) << "unprintable byte " << int(c);
   }

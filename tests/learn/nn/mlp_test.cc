@@ -528,7 +528,7 @@ TEST(Mlp, BackwardRejectsBadArgumentsNamingExpectedAndGot) {
   // Overwrite mode resizes gradients of another shape.
   mlp.Backward(&workspace, d, &wrong);
   EXPECT_EQ(wrong.shape(), mlp.shape());
-  ExpectContains(MessageOf<std::logic_error>([] { Workspace().outputs(); }), {"no Forward"});
+  EXPECT_DEATH(Workspace().outputs(), "internal error at .*mlp.cc:[0-9]+: check 'has_forward_'");
 }
 
 }  // namespace

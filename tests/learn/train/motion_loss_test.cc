@@ -259,10 +259,10 @@ TEST_F(MotionLossFixture, WithoutASpecificationOnlyImitationCounts) {
   EXPECT_EQ(d_weights, Eigen::MatrixXd::Zero(dmp.basis(), 2));
   EXPECT_EQ(d_inputs, Eigen::VectorXd::Zero(10));
 
-  EXPECT_NE(MessageOf<std::logic_error>([&] {
-              loss.Check(scenario.inputs, loss.Rollout(scenario.inputs, scenario.weights));
-            }).find("no specification"),
-            std::string::npos);
+  // Check without a specification is a programmer error.
+  const Eigen::MatrixXd rollout = loss.Rollout(scenario.inputs, scenario.weights);
+  EXPECT_DEATH(loss.Check(scenario.inputs, rollout),
+               "internal error at .*motion_loss.cc:[0-9]+: check 'evaluator_ != nullptr'");
 }
 
 TEST_F(MotionLossFixture, ConstraintTermIsReportedUnweightedEvenAtWeightZero) {

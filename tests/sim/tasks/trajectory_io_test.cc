@@ -5,7 +5,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
+
+#include "tests/support/random_bytes.h"
 
 namespace ltldmp::sim {
 namespace {
@@ -119,6 +122,38 @@ TEST(AuthorsDemo, StartStateThatDisagreesWithTheRolloutIsReported) {
   EXPECT_THAT([&] { ReadAuthorsDemo(dir, 0, 0.1); },
               ThrowsMessage<TrajectoryFormatError>(
                   HasSubstr("rollout-0.txt:2:5: field 3: expected a number, got 'x'")));
+}
+
+// A binary file given as a trajectory (CSV or the authors' format) is refused with a message
+// that is safe to print.
+TEST(TrajectoryCsv, BinaryFileGivesAPrintableMessage) {
+  std::mt19937_64 random(9);
+  const std::filesystem::path dir = ScratchDir("binary");
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::string bytes = ::ltldmp::test::RandomBytes(random, 1 + random() % 2000);
+    std::string message;
+    try {
+      ParseTrajectoryCsv(bytes, "binary.csv");
+      ADD_FAILURE() << "parsed random bytes";
+    } catch (const TrajectoryFormatError& error) {
+      message = error.what();
+    }
+    EXPECT_EQ(message.rfind("binary.csv:", 0), 0u) << message;
+    EXPECT_FALSE(::ltldmp::test::HasControlBytes(message)) << message;
+    EXPECT_LT(message.size(), 400u) << message;
+
+    std::ofstream(dir / "rollout-0.txt", std::ios::binary) << bytes;
+    std::ofstream(dir / "start-state-0.txt", std::ios::binary) << bytes;
+    try {
+      ReadAuthorsDemo(dir, 0, 1.0);
+      ADD_FAILURE() << "read random bytes as a demonstration";
+    } catch (const TrajectoryFormatError& error) {
+      EXPECT_FALSE(::ltldmp::test::HasControlBytes(error.what())) << error.what();
+    }
+  }
+  EXPECT_THAT([] { ParseTrajectoryCsv(std::string("t,x\0y\n", 6), "a.csv"); },
+              ThrowsMessage<TrajectoryFormatError>(
+                  "a.csv:1: header: expected 't,x,y,z,roll,pitch,yaw', got 't,x\\x00y'"));
 }
 
 }  // namespace
