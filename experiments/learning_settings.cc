@@ -1,7 +1,11 @@
 #include "experiments/learning_settings.h"
 
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <sstream>
+
+#include "base/parse_number.h"
 
 namespace ltldmp::experiments {
 namespace {
@@ -13,14 +17,12 @@ std::vector<int> ParseWidths(const runner::Settings& settings, const std::string
   std::stringstream stream(settings.GetString(name));
   std::string item;
   while (std::getline(stream, item, ',')) {
-    try {
-      size_t used = 0;
-      const int width = std::stoi(item, &used);
-      if (used != item.size() || width < 1) throw std::invalid_argument("bad width");
-      widths.push_back(width);
-    } catch (const std::exception&) {
+    std::int64_t width = 0;
+    if (!base::ParseInteger(base::TrimBlanks(item), 1, std::numeric_limits<int>::max(), &width)
+             .empty()) {
       settings.Reject(name, "a comma-separated list of layer widths >= 1 such as 256,256");
     }
+    widths.push_back(static_cast<int>(width));
   }
   return widths;
 }
