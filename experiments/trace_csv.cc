@@ -78,7 +78,8 @@ HeaderColumns ParseHeader(const base::CsvRow& row, const std::string& source) {
     const std::string_view field = fields[i];
     if (field.empty()) {
       std::string line;
-      for (const std::string_view name : fields) line += (line.empty() ? "" : ",") + std::string(name);
+      for (const std::string_view name : fields)
+        line += (line.empty() ? "" : ",") + std::string(name);
       Fail(where + "column " + std::to_string(i + 1) +
            ": expected a column name, got an empty field (header: " + base::Quote(line) + ")");
     }
@@ -172,8 +173,7 @@ TraceData ParseTraceCsv(std::istream& in, const std::string& source) {
       double value = 0;
       const std::string problem = base::ParseFiniteNumber(base::TrimBlanks(row.fields[i]), &value);
       if (!problem.empty()) {
-        Fail(Location(source, row.line) + ColumnLabel(i, header.columns[i].name) + ": " +
-             problem);
+        Fail(Location(source, row.line) + ColumnLabel(i, header.columns[i].name) + ": " + problem);
       }
       values.push_back(value);
     }

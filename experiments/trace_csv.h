@@ -29,10 +29,10 @@ TraceData ReadTraceCsv(const std::filesystem::path& path);
 // The dialect is base/csv.h's (fields may be quoted); accepted besides: optional spaces or tabs
 // around a field, blank lines at the end. Text found in the file is shown escaped
 // (base::Quote), so a binary file gives a printable message. Throws std::invalid_argument for
-// malformed CSV, an empty input, a header column that is not `name` or `name.index`, a duplicate or missing vector
-// component, a name used both as a scalar and as a vector, a data row with the wrong number of
-// fields, an empty field, text that is not a number, a NaN or infinite value, a blank line
-// followed by more data, and a header without data rows.
+// malformed CSV, an empty input, a header column that is not `name` or `name.index`, a duplicate or
+// missing vector component, a name used both as a scalar and as a vector, a data row with the wrong
+// number of fields, an empty field, text that is not a number, a NaN or infinite value, a blank
+// line followed by more data, and a header without data rows.
 TraceData ParseTraceCsv(std::istream& in, const std::string& source);
 
 }  // namespace ltldmp::experiments

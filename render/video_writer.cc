@@ -105,8 +105,8 @@ VideoWriter::VideoWriter(const std::string& path, VideoOptions options)
   try {
     output_ = std::make_unique<base::AtomicFile>(path_);
   } catch (const std::filesystem::filesystem_error& error) {
-    throw std::runtime_error("VideoWriter: cannot write '" + path_ + "': " +
-                             error.code().message() + " (" + error.path1().string() + ")");
+    throw std::runtime_error("VideoWriter: cannot write '" + path_ +
+                             "': " + error.code().message() + " (" + error.path1().string() + ")");
   }
   const std::string temp_path = output_->temporary_path().string();
   // Creating the temporary file ourselves finds an unwritable destination before ffmpeg runs.
@@ -291,8 +291,8 @@ void VideoWriter::Close() {
     output_->Commit();
   } catch (const std::filesystem::filesystem_error& error) {
     Abort();
-    throw std::runtime_error("VideoWriter: cannot write '" + path_ + "': " +
-                             error.code().message() + " (" + error.path1().string() + ")");
+    throw std::runtime_error("VideoWriter: cannot write '" + path_ +
+                             "': " + error.code().message() + " (" + error.path1().string() + ")");
   }
   if (stderr_fd_ >= 0) ::close(stderr_fd_);
   stderr_fd_ = -1;

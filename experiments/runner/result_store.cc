@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "base/atomic_file.h"
-#include "experiments/runner/config_error.h"
 #include "base/csv.h"
+#include "experiments/runner/config_error.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
@@ -61,7 +61,8 @@ std::string ReadWholeFile(const fs::path& path) {
 
 bool IsCsvFile(const fs::directory_entry& entry) {
   const std::string name = entry.path().filename().string();
-  return entry.is_regular_file() && !base::IsTemporaryFile(name) && entry.path().extension() == ".csv";
+  return entry.is_regular_file() && !base::IsTemporaryFile(name) &&
+         entry.path().extension() == ".csv";
 }
 
 }  // namespace
@@ -167,7 +168,8 @@ int ResultStore::RemoveTemporaryFiles(const std::vector<const RunSpec*>& runs) c
     if (!fs::is_directory(path)) continue;
     for (const fs::directory_entry& entry : fs::directory_iterator(path)) {
       std::string target;
-      if (base::IsTemporaryFile(entry.path().filename().string(), &target) && targets.count(target) > 0) {
+      if (base::IsTemporaryFile(entry.path().filename().string(), &target) &&
+          targets.count(target) > 0) {
         std::error_code ignored;  // another process may have removed it meanwhile
         if (fs::remove(entry.path(), ignored)) ++removed;
       }
@@ -190,7 +192,8 @@ void ResultStore::Write(const RunSpec& run, const RunRecord& record,
     std::error_code ignored;  // a log of an earlier, failed attempt would be misleading
     fs::remove(LogFile(run), ignored);
   }
-  base::WriteFileAtomically(RunFile(run), base::FormatCsvRow(record.columns) + base::FormatCsvRow(record.values));
+  base::WriteFileAtomically(RunFile(run),
+                            base::FormatCsvRow(record.columns) + base::FormatCsvRow(record.values));
 }
 
 MergedResults ResultStore::Merge(const std::vector<RunSpec>& runs) const {

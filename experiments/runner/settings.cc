@@ -32,7 +32,8 @@ bool ParseBool(const std::string& text, bool* value) {
 
 std::string Got(const std::string& text, bool plain) {
   if (plain) return base::Quote(text);
-  return "the quoted string " + base::Quote(text) + " (write numbers and true/false without quotes)";
+  return "the quoted string " + base::Quote(text) +
+         " (write numbers and true/false without quotes)";
 }
 
 const char* GetterName(SettingType type) {
@@ -124,7 +125,8 @@ SettingValue ParseSettingValue(const SettingSpec& spec, const std::string& text,
           ParseSettingValue(unrestricted, choice, true, SourceLocation{"", 0, 0, "a choice"});
       if (FormatSettingValue(choice_value) == canonical) allowed = true;
     }
-    if (!allowed) ThrowConfigError(where, what, "one of " + JoinChoices(spec.choices), base::Quote(text));
+    if (!allowed)
+      ThrowConfigError(where, what, "one of " + JoinChoices(spec.choices), base::Quote(text));
   }
   return value;
 }

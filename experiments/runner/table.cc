@@ -117,7 +117,8 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
       for (const std::string& metric : metrics) returned += (returned.empty() ? "" : ", ") + metric;
       ThrowConfigError(table.column_locations[c], "table column",
                        "a metric the runs return (" + returned + ") or 'seconds'",
-                       base::Quote(table.columns[c]) + "; results.csv is complete, so fix the name " +
+                       base::Quote(table.columns[c]) +
+                           "; results.csv is complete, so fix the name " +
                            "and rerun with --merge-only");
     }
   }

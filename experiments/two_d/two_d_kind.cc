@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <sstream>
 
-#include "experiments/learning_settings.h"
 #include "base/atomic_file.h"
-#include "learn/ltl/compile.h"
+#include "experiments/learning_settings.h"
 #include "experiments/two_d/two_d_run.h"
+#include "learn/ltl/compile.h"
 
 namespace ltldmp::experiments {
 namespace {

@@ -394,7 +394,8 @@ class Parser {
     for (char c : token.text) {
       if (!IsDigit(c)) Expected(what + " (a non-negative integer)");
     }
-    if (token.text.size() > 9) FailAt(token, what + " " + base::Quote(token.text) + " is too large");
+    if (token.text.size() > 9)
+      FailAt(token, what + " " + base::Quote(token.text) + " is too large");
     Take();
     std::int64_t value = 0;  // at most 9 digits: always fits
     const std::string problem = base::ParseInteger(token.text, 0, 999'999'999, &value);

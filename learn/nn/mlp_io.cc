@@ -143,7 +143,8 @@ void ReadNumbers(Reader* reader, int count, const std::string& what, double* out
   for (int i = 0; i < count; ++i) {
     double value = 0;
     const std::string problem = base::ParseFiniteNumber(tokens[i], &value);
-    if (!problem.empty()) reader->Fail("entry " + std::to_string(i) + " of " + what + ": " + problem);
+    if (!problem.empty())
+      reader->Fail("entry " + std::to_string(i) + " of " + what + ": " + problem);
     out[i * stride] = value;
   }
 }
@@ -269,7 +270,8 @@ void SaveMlp(const Mlp& mlp, const std::filesystem::path& path) {
     base::WriteFileAtomically(path, text);
   } catch (const std::filesystem::filesystem_error& error) {
     std::string reason = "cannot write the network file: " + error.code().message();
-    if (!error.path1().empty() && error.path1() != path) reason += " (" + error.path1().string() + ")";
+    if (!error.path1().empty() && error.path1() != path)
+      reason += " (" + error.path1().string() + ")";
     throw MlpFileError(path.string(), 0, reason);
   }
 }

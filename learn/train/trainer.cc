@@ -101,7 +101,8 @@ class AdversarySearch {
   Eigen::MatrixXd Find(const Eigen::MatrixXd& inputs, std::mt19937_64& rng) {
     const double epsilon = options_.epsilon;
     Eigen::MatrixXd z = inputs;
-    for (Eigen::Index i = 0; i < z.size(); ++i) z.data()[i] += epsilon * (2 * base::UniformUnit(rng) - 1);
+    for (Eigen::Index i = 0; i < z.size(); ++i)
+      z.data()[i] += epsilon * (2 * base::UniformUnit(rng) - 1);
     if (options_.adversary == Adversary::kRandomSample) return z;
     const double step = 2.5 * epsilon / options_.iterations;
     const nn::Mlp& network = model_.network();

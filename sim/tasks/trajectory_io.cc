@@ -160,7 +160,8 @@ PoseTrajectory ReadAuthorsDemo(const std::filesystem::path& directory, int index
   const std::filesystem::path start_path = directory / ("start-state-" + suffix);
   base::NumericTableFormat format;
   format.separator = base::NumericTableFormat::Separator::kBlanks;
-  const base::NumericTable rollout = ParseTable(ReadFile(rollout_path), rollout_path.string(), format);
+  const base::NumericTable rollout =
+      ParseTable(ReadFile(rollout_path), rollout_path.string(), format);
   if (!rollout.rows.empty() && rollout.columns != 6) {
     Fail(Where(rollout_path.string(), rollout.lines[0]), "row", "6 numbers",
          std::to_string(rollout.columns) + " numbers");

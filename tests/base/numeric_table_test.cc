@@ -64,8 +64,7 @@ TEST(NumericTable, ReadsBlankSeparatedNumbersWithComments) {
 }
 
 TEST(NumericTable, AWrongHeaderIsReportedWithWhatWasExpected) {
-  EXPECT_EQ(ErrorOf("x,t\n1,2\n", Csv({"t", "x"})),
-            "t.txt:1: header: expected 't,x', got 'x,t'");
+  EXPECT_EQ(ErrorOf("x,t\n1,2\n", Csv({"t", "x"})), "t.txt:1: header: expected 't,x', got 'x,t'");
   EXPECT_EQ(ErrorOf("", Csv({"t", "x"})), "t.txt:1: header: expected 't,x', got an empty file");
   EXPECT_EQ(ErrorOf("\n\nt\n", Csv({"t", "x"})), "t.txt:3: header: expected 't,x', got 't'");
 }

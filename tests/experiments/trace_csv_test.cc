@@ -218,8 +218,7 @@ TEST_F(TraceCsvTest, BinaryFileGivesAPrintableMessage) {
   }
   // A NUL in a header name, and a 0xFF byte in a number, are shown escaped.
   EXPECT_THAT(ErrorOf(std::string("p\0q\n1\n", 6)), HasSubstr("got 'p\\x00q'"));
-  EXPECT_EQ(ErrorOf("p\n1\xFF\n"),
-            path() + ":2: column 1 ('p'): expected a number, got '1\\xff'");
+  EXPECT_EQ(ErrorOf("p\n1\xFF\n"), path() + ":2: column 1 ('p'): expected a number, got '1\\xff'");
 }
 
 }  // namespace

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/csv_fields.h"
 #include "experiments/runner/demo_kind.h"
 #include "tests/experiments/runner/fake_kind.h"
+#include "tests/support/csv_fields.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
@@ -79,7 +79,8 @@ class RunCommandTest : public ::testing::Test {
   std::string Dir(const std::string& name) const { return (scratch_.path() / name).string(); }
 
   static std::vector<std::vector<std::string>> ResultsWithoutSeconds(const std::string& dir) {
-    auto rows = ::ltldmp::test::CsvFields(test::ReadFile(fs::path(dir) / "results.csv"), "results.csv");
+    auto rows =
+        ::ltldmp::test::CsvFields(test::ReadFile(fs::path(dir) / "results.csv"), "results.csv");
     size_t seconds = 0;
     while (seconds < rows[0].size() && rows[0][seconds] != "seconds") ++seconds;
     for (auto& row : rows) row.erase(row.begin() + static_cast<long>(seconds));

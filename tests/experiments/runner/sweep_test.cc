@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "experiments/runner/config.h"
-#include "tests/support/csv_fields.h"
 #include "tests/experiments/runner/fake_kind.h"
+#include "tests/support/csv_fields.h"
 
 namespace ltldmp::experiments::runner {
 namespace {

@@ -164,10 +164,9 @@ TEST(DemoFolder, BadNumberNamesFileLineAndField) {
   const ScratchDir dir;
   WriteTwoPairs(dir);
   dir.Write("start-state-1.txt", "0.1 0 1 0.9 0.5 0.4 0.3 0.2x 0.7 0.8\n");
-  EXPECT_EQ(
-      ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
-      (dir.path() / "start-state-1.txt").string() +
-          ":1:25: field 8: expected a number, got '0.2x'");
+  EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
+            (dir.path() / "start-state-1.txt").string() +
+                ":1:25: field 8: expected a number, got '0.2x'");
 }
 
 TEST(DemoFolder, NonFiniteNumberIsRefused) {

@@ -204,8 +204,8 @@ TEST_F(MlpIoTest, LoadOfAMissingFileOrAFolderNamesThePath) {
 TEST_F(MlpIoTest, WrongMagicNamesFileAndLine) {
   const MlpFileError error = LoadError("hello world\ninputs 2\n");
   EXPECT_EQ(error.line(), 1);
-  ExpectContains(error.what(), {"net.txt:1: ", "expected the magic line 'ltldmp-mlp 1'",
-                                "got 'hello world'"});
+  ExpectContains(error.what(),
+                 {"net.txt:1: ", "expected the magic line 'ltldmp-mlp 1'", "got 'hello world'"});
   const MlpFileError version = LoadError("ltldmp-mlp 2\n");
   ExpectContains(version.what(), {"net.txt:1: ", "unsupported format version 2, expected 1"});
   const MlpFileError empty = LoadError("");
@@ -250,8 +250,15 @@ TEST_F(MlpIoTest, CorruptLinesNameFileLineAndWhatWasExpected) {
       {4, "outputs 2 3", {"expected 'outputs <width>', got 'outputs 2 3'"}},
       {5, "layer 0 weight 2 2", {"expected 'layer 0 weight 1 2', got 'layer 0 weight 2 2'"}},
       {6, "0.5 abc", {"entry 1 of row 0 of layer 0 weight (1 x 2): expected a number, got 'abc'"}},
-      {6, "0.5 nan", {"entry 1 of row 0 of layer 0 weight (1 x 2): expected a finite number (no NaN or Inf), got 'nan'"}},
-      {6, "0.5 1e999", {"entry 1 of row 0 of layer 0 weight (1 x 2): expected a number within the range of a double", "got '1e999'"}},
+      {6,
+       "0.5 nan",
+       {"entry 1 of row 0 of layer 0 weight (1 x 2): expected a finite number (no NaN or Inf), got "
+        "'nan'"}},
+      {6,
+       "0.5 1e999",
+       {"entry 1 of row 0 of layer 0 weight (1 x 2): expected a number within the range of a "
+        "double",
+        "got '1e999'"}},
       {6, "0.5 -0.25 1", {"expected 2 numbers in row 0 of layer 0 weight (1 x 2), got 3"}},
       {7, "layer 0 biases 1", {"expected 'layer 0 bias 1'"}},
       {13, "1e-300", {"expected 2 numbers in layer 1 bias, got 1"}},

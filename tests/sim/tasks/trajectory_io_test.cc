@@ -65,8 +65,8 @@ TEST(TrajectoryCsv, NanIsRejectedWithItsPlace) {
 TEST(TrajectoryCsv, WrongColumnCountIsRejected) {
   const std::string text = "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0\n";
   EXPECT_THAT([&] { ParseTrajectoryCsv(text, "demo.csv"); },
-              ThrowsMessage<TrajectoryFormatError>(HasSubstr(
-                  "demo.csv:2: expected 7 fields like the header, got 6")));
+              ThrowsMessage<TrajectoryFormatError>(
+                  HasSubstr("demo.csv:2: expected 7 fields like the header, got 6")));
 }
 
 TEST(TrajectoryCsv, WrongHeaderAndBadTimesAreRejected) {
