@@ -352,7 +352,9 @@ TEST(SimCommand, NanInTheTrajectoryNamesFileAndLine) {
           .string();
   const CliResult result = RunCli({"sim", "--scene", kReachScene, "--trajectory", csv});
   EXPECT_EQ(result.exit_code, kExitInputError);
-  EXPECT_THAT(result.err, HasSubstr("error: " + csv + ":3: "));
+  EXPECT_THAT(result.err, HasSubstr("error: " + csv +
+                                    ":3:7: column 'y': expected a finite number (no NaN or Inf), "
+                                    "got 'nan'"));
 }
 
 TEST(SimCommand, MissingTrajectoryFileIsAnInputError) {

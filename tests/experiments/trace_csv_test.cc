@@ -214,7 +214,8 @@ TEST_F(TraceCsvTest, BinaryFileGivesAPrintableMessage) {
     const std::string message = ErrorOf(test::RandomBytes(random, 1 + random() % 2000));
     EXPECT_THAT(message, StartsWith(path() + ":"));
     EXPECT_FALSE(test::HasControlBytes(message)) << message;
-    EXPECT_LT(message.size(), path().size() + 400) << message;
+    // Two found texts of at most 60 bytes, each byte shown as at most 4 characters.
+    EXPECT_LT(message.size(), path().size() + 800) << message;
   }
   // A NUL in a header name, and a 0xFF byte in a number, are shown escaped.
   EXPECT_THAT(ErrorOf(std::string("p\0q\n1\n", 6)), HasSubstr("got 'p\\x00q'"));

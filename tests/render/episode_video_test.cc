@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -234,10 +235,14 @@ TEST(RecordEpisode, UnknownCameraIsRejectedWithTheSceneCameras) {
 
 TEST(RecordEpisode, UnwritablePathIsRejectedWithThePath) {
   const ShortPour pour;
-  const EpisodeVideoOptions video = SmallVideo("/nonexistent_ltldmp_dir/episode.mp4");
+  // Below a regular file: no folder can be created there, not even by root.
+  const std::string file = TempPath("plain");
+  std::ofstream(file) << "not a folder\n";
+  const std::string path = file + "/episode.mp4";
+  const EpisodeVideoOptions video = SmallVideo(path);
   EXPECT_THAT([&] { RecordEpisode(*pour.scene, pour.planned, {}, video); },
-              ::testing::ThrowsMessage<std::runtime_error>(
-                  HasSubstr("/nonexistent_ltldmp_dir/episode.mp4")));
+              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr(path)));
+  std::remove(file.c_str());
 }
 
 TEST(ResultCounts, PourCountsNameSpilledPouredAndLeft) {

@@ -51,7 +51,8 @@ TEST(TrajectoryCsv, NonNumericFieldNamesFileLineAndColumn) {
   const std::string text = "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n0.05,0,abc,0,0,0,0\n";
   EXPECT_THAT(
       [&] { ParseTrajectoryCsv(text, "demo.csv"); },
-      ThrowsMessage<TrajectoryFormatError>("demo.csv:3: column 'y': expected a number, got 'abc'"));
+      ThrowsMessage<TrajectoryFormatError>(
+          "demo.csv:3:8: column 'y': expected a number, got 'abc'"));
 }
 
 TEST(TrajectoryCsv, NanIsRejectedWithItsPlace) {
