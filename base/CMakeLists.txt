@@ -11,3 +11,8 @@ add_library(ltldmp_base
 add_library(ltldmp::base ALIAS ltldmp_base)
 target_include_directories(ltldmp_base PUBLIC ${PROJECT_SOURCE_DIR})
 ltldmp_target_defaults(ltldmp_base)
+# Also linked into the Python extension module, a shared object, so position-independent;
+# -fno-semantic-interposition keeps the inlining (and so every floating-point result) of the
+# non-PIC build, since no one interposes our functions.
+set_target_properties(ltldmp_base PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(ltldmp_base PRIVATE -fno-semantic-interposition)

@@ -9,9 +9,11 @@ LTLDMP_PACKAGES=(
   libcairo2-dev libpng-dev ffmpeg
   libqhull-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-dev pybind11-dev python3-numpy
 )
-# Only the test script needs these: libFuzzer comes with clang's runtime.
-LTLDMP_TEST_PACKAGES=(clang-14 libclang-rt-14-dev)
+# Only the test script needs these: libFuzzer comes with clang's runtime; pytest and PyTorch
+# run the Python package's tests (the package itself needs neither).
+LTLDMP_TEST_PACKAGES=(clang-14 libclang-rt-14-dev python3-pytest python3-torch)
 
 ltldmp_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 

@@ -6,18 +6,21 @@
 # constrained + Ceres refinement) and prints its table, and ends with one simulated pour on the
 # PR-2 in MuJoCo (the early-tipping demonstration executed as it is, then networks trained on
 # it without and with "don't tip the cup until over the container") printing the spill counts,
-# with a video of each and two figures. It builds only the ltldmp program (test.sh builds the
-# tests). Results: results/quick_one_shot/, results/quick_pour/; the last lines name the files
-# to open.
+# with a video of each and two figures. It builds only what it runs: the ltldmp program and the
+# Python package (test.sh builds the tests). Results: results/quick_one_shot/,
+# results/quick_pour/; the last lines name the files to open.
 #   bash scripts/main.sh
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 root=$(ltldmp_root)
 cd "$root"
 ltldmp_ensure_packages "${LTLDMP_PACKAGES[@]}"
-LTLDMP_TARGETS=ltldmp ltldmp_build build -DCMAKE_BUILD_TYPE=Release
+LTLDMP_TARGETS="ltldmp ltldmp_python" ltldmp_build build -DCMAKE_BUILD_TYPE=Release
 ltldmp=build/experiments/ltldmp
 examples=experiments/examples
+# The interpreter the Python package is built for (CMakeLists.txt prefers Debian's).
+python=python3
+[[ -x /usr/bin/python3 ]] && python=/usr/bin/python3
 
 # name | formula | constants | trace
 checks=(
@@ -44,6 +47,19 @@ for entry in "${checks[@]}"; do
   satisfied=$(sed -E 's/.*"satisfied":(true|false).*/\1/' <<<"$json")
   printf '| %s | `%s` | %s | %.4f | %.4f | %s |\n' "$name" "$formula" "$trace" "$loss" "$exact" "$satisfied"
 done
+echo
+echo "The same loss from Python (the ltldmp package in build/python/), with its gradient:"
+echo
+PYTHONPATH=build/python "$python" - "$examples/avoid_demo.csv" <<'PY'
+import sys
+import numpy as np
+import ltldmp
+p = np.loadtxt(sys.argv[1], delimiter=",", skiprows=1)
+f = ltldmp.Formula("G(norm(p - o2)^2 >= 0.1)", signals={"p": 2}, constants={"o2": 2})
+r = f.evaluate(p=p, o2=[0.5, 0.5], gamma=0.005, soft="mean", grad=True)
+print(f"    avoid_demo.csv: soft loss {float(r.loss):.4f}, exact loss {float(r.exact_loss):.4f}, "
+      f"satisfied {bool(r.satisfied)}, largest |d loss / d p| {np.abs(r.grad['p']).max():.4f}")
+PY
 echo
 echo "One full report (the formula, its negation normal form, the options):"
 echo

@@ -66,6 +66,11 @@ std::optional<int> Signature::FindConstant(std::string_view name) const {
   return FindEntry(constants_, name);
 }
 
+CompileError::CompileError(std::string_view text, int column, const std::string& message)
+    : std::invalid_argument(FormatSourceError(text, column, message)),
+      column_(column),
+      reason_(message) {}
+
 Trace MakeZeroTrace(const Signature& signature, int length) {
   Trace trace;
   for (const auto& entry : signature.signals()) {
@@ -193,7 +198,7 @@ class Compiler {
   }
 
   [[noreturn]] void Fail(int column, const std::string& message) const {
-    throw CompileError(FormatSourceError(text_, column, message));
+    throw CompileError(text_, column, message);
   }
 
   static int Push(NodeList* list, FormulaNode node) {

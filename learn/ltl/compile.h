@@ -61,10 +61,17 @@ using Trace = TraceT<double>;
 Trace MakeZeroTrace(const Signature& signature, int length);
 
 // Name-binding and dimension errors: an invalid_argument whose message points into the
-// formula text with a column and caret, like ParseError.
+// formula text with a column and caret, like ParseError, and which keeps the column (0-based)
+// and the bare reason as data for callers that present errors their own way.
 class CompileError : public std::invalid_argument {
  public:
-  using std::invalid_argument::invalid_argument;
+  CompileError(std::string_view text, int column, const std::string& message);
+  int column() const { return column_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  int column_;
+  std::string reason_;
 };
 
 class CompiledFormula {

@@ -56,6 +56,8 @@ void ExpectCompileError(const std::string& text, const std::vector<int>& columns
     int column = -1;
     ASSERT_EQ(std::sscanf(lines[0].c_str(), "column %d:", &column), 1) << what;
     --column;
+    EXPECT_EQ(e.column(), column) << "column() agrees with the message";
+    EXPECT_NE(lines[0].find(e.reason()), std::string::npos) << "reason() is the message line's";
     bool ok = false;
     for (int c : columns) ok = ok || c == column;
     EXPECT_TRUE(ok) << "points at 0-based column " << column << ":\n" << what;

@@ -1,0 +1,38 @@
+# The Python package `ltldmp`: a pybind11 extension (_ltldmp) over learn/, plus the pure-Python
+# files of python/ltldmp/, assembled in <build>/python/ltldmp/ so that
+#   PYTHONPATH=build/python python3 -c "import ltldmp"
+# works after a build; `cmake --install` puts the package into the system's site-packages.
+# NO_EXTRAS: no link-time optimisation or stripping, so the module's code is compiled like the
+# rest of ltldmp.
+pybind11_add_module(_ltldmp MODULE NO_EXTRAS
+  arrays.cc
+  dmp_bindings.cc
+  ltl_bindings.cc
+  module.cc
+)
+target_link_libraries(_ltldmp PRIVATE ltldmp::learn)
+ltldmp_target_defaults(_ltldmp)
+set(LTLDMP_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/ltldmp")
+set_target_properties(_ltldmp PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${LTLDMP_PYTHON_PACKAGE_DIR}"
+  # Static libraries linked into a shared module must be position-independent.
+  POSITION_INDEPENDENT_CODE ON)
+
+set(ltldmp_python_files __init__.py dmp.py torch.py)
+set(ltldmp_python_outputs)
+foreach(file IN LISTS ltldmp_python_files)
+  add_custom_command(
+    OUTPUT "${LTLDMP_PYTHON_PACKAGE_DIR}/${file}"
+    COMMAND ${CMAKE_COMMAND} -E copy "${CMAKE_CURRENT_SOURCE_DIR}/ltldmp/${file}"
+            "${LTLDMP_PYTHON_PACKAGE_DIR}/${file}"
+    DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/ltldmp/${file}"
+    COMMENT "Copying python/ltldmp/${file}")
+  list(APPEND ltldmp_python_outputs "${LTLDMP_PYTHON_PACKAGE_DIR}/${file}")
+endforeach()
+add_custom_target(ltldmp_python ALL DEPENDS ${ltldmp_python_outputs} _ltldmp)
+
+# Into the interpreter's site-packages (Debian: /usr/local/lib/python3/dist-packages under the
+# default prefix /usr/local).
+install(TARGETS _ltldmp LIBRARY DESTINATION "${LTLDMP_PYTHON_INSTALL_DIR}/ltldmp")
+install(DIRECTORY ltldmp/ DESTINATION "${LTLDMP_PYTHON_INSTALL_DIR}/ltldmp"
+        FILES_MATCHING PATTERN "*.py")

@@ -1,0 +1,447 @@
+// ltldmp.Formula: a temporal-logic formula compiled once for named signals and constants, and
+// evaluated on numpy arrays (one trace or a batch) with the verdict, the exact loss, the soft
+// loss and its gradient, through the same C++ evaluator as `ltldmp check` and training.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "learn/ltl/compile.h"
+#include "learn/ltl/evaluate.h"
+#include "learn/ltl/parser.h"
+#include "python/arrays.h"
+#include "python/bindings.h"
+
+namespace ltldmp::python {
+namespace {
+
+namespace ltl = learn::ltl;
+
+// The Python exception class ltldmp.FormulaError, created in BindLtl.
+py::object formula_error;
+
+[[noreturn]] void RaiseFormulaError(const std::string& message, int column,
+                                    const std::string& reason) {
+  py::object error = formula_error(message);
+  error.attr("column") = column + 1;  // 1-based, as printed in the message
+  error.attr("reason") = reason;
+  PyErr_SetObject(formula_error.ptr(), error.ptr());
+  throw py::error_already_set();
+}
+
+// The entries of a signals= or constants= dict, in the dict's order.
+std::vector<std::pair<std::string, int>> ReadDims(const py::dict& dims, const char* what) {
+  std::vector<std::pair<std::string, int>> out;
+  for (const auto& [key, value] : dims) {
+    if (!py::isinstance<py::str>(key)) {
+      throw py::value_error(std::string(what) + ": expected names (str) as keys, got " +
+                            py::repr(key).cast<std::string>());
+    }
+    if (!py::isinstance<py::int_>(value) || py::isinstance<py::bool_>(value)) {
+      throw py::value_error(std::string(what) + "['" + key.cast<std::string>() +
+                            "']: expected a dimension (int >= 1), got " +
+                            py::repr(value).cast<std::string>());
+    }
+    out.emplace_back(key.cast<std::string>(), value.cast<int>());
+  }
+  return out;
+}
+
+// One array argument of evaluate(), after its shape is checked.
+struct Argument {
+  std::string name;
+  bool signal = false;
+  int slot = 0;
+  int dim = 1;
+  bool batched = false;
+  py::array_t<double> values;
+};
+
+// The result of evaluate(). The soft loss and its gradient are computed at once (what training
+// needs, in one forward and one adjoint pass); the exact loss and the verdict on first access,
+// from the traces kept here, so a training loop that never reads them never pays for them.
+class Evaluated {
+ public:
+  py::object loss, grad;
+
+  Evaluated(std::shared_ptr<const ltl::CompiledFormula> formula, std::vector<ltl::Trace> traces,
+            ltl::LossOptions options, int at, bool batched)
+      : formula_(std::move(formula)),
+        traces_(std::move(traces)),
+        options_(options),
+        at_(at),
+        batched_(batched) {}
+
+  py::object exact_loss() {
+    Complete();
+    return exact_loss_;
+  }
+  py::object satisfied() {
+    Complete();
+    return satisfied_;
+  }
+
+ private:
+  void Complete() {
+    if (!exact_loss_.is_none()) return;
+    const py::ssize_t count = static_cast<py::ssize_t>(traces_.size());
+    py::array_t<double> exact(count);
+    py::array_t<bool> satisfied(count);
+    {
+      py::gil_scoped_release release;
+      ltl::Evaluator evaluator(formula_);
+      ltl::LossOptions options = options_;
+      options.gamma = 0;
+      options.margin = 0;
+      for (py::ssize_t b = 0; b < count; ++b) {
+        const ltl::Trace& trace = traces_[static_cast<size_t>(b)];
+        exact.mutable_data()[b] = evaluator.Loss(trace, options, at_);
+        satisfied.mutable_data()[b] = evaluator.Satisfied(trace, at_);
+      }
+    }
+    if (batched_) {
+      exact_loss_ = exact;
+      satisfied_ = satisfied;
+    } else {
+      exact_loss_ = exact.attr("reshape")(py::tuple());
+      satisfied_ = satisfied.attr("reshape")(py::tuple());
+    }
+    traces_.clear();
+  }
+
+  std::shared_ptr<const ltl::CompiledFormula> formula_;
+  std::vector<ltl::Trace> traces_;
+  ltl::LossOptions options_;
+  int at_;
+  bool batched_;
+  py::object exact_loss_ = py::none();
+  py::object satisfied_ = py::none();
+};
+
+class Formula {
+ public:
+  Formula(const std::string& text, const py::dict& signals, const py::dict& constants)
+      : text_(text) {
+    // Insertion order of the dicts is the order of the signature (Python keeps dict order).
+    ltl::Signature signature;
+    try {
+      for (const auto& [name, dim] : ReadDims(signals, "signals")) signature.AddSignal(name, dim);
+      for (const auto& [name, dim] : ReadDims(constants, "constants")) {
+        signature.AddConstant(name, dim);
+      }
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+    if (signature.signals().empty()) {
+      throw py::value_error("signals: expected at least one signal, e.g. signals={\"p\": 2}");
+    }
+    try {
+      compiled_ = ltl::CompiledFormula::Compile(text, signature);
+    } catch (const ltl::ParseError& e) {
+      RaiseFormulaError(e.what(), e.column(), e.reason());
+    } catch (const ltl::CompileError& e) {
+      RaiseFormulaError(e.what(), e.column(), e.reason());
+    }
+  }
+
+  const std::string& text() const { return text_; }
+  std::string nnf() const { return compiled_->NnfString(); }
+
+  py::dict Dims(bool signals) const {
+    py::dict out;
+    const auto& entries =
+        signals ? compiled_->signature().signals() : compiled_->signature().constants();
+    for (const auto& entry : entries) out[py::str(entry.name)] = entry.dim;
+    return out;
+  }
+
+  std::string Repr() const {
+    return "ltldmp.Formula(" + py::repr(py::str(text_)).cast<std::string>() + ", signals=" +
+           py::repr(Dims(true)).cast<std::string>() +
+           ", constants=" + py::repr(Dims(false)).cast<std::string>() + ")";
+  }
+
+  Evaluated Evaluate(const py::kwargs& kwargs) {
+    ltl::LossOptions options;
+    bool want_grad = false;
+    int at = 0;
+    std::vector<Argument> arguments;
+    for (const auto& [key, value] : kwargs) {
+      const std::string name = key.cast<std::string>();
+      if (name == "gamma") {
+        options.gamma = Number(value, name);
+      } else if (name == "soft") {
+        options.normalization = Normalization(value);
+      } else if (name == "zeta") {
+        options.zeta = Number(value, name);
+      } else if (name == "false_loss") {
+        options.false_loss = Number(value, name);
+      } else if (name == "margin") {
+        options.margin = Number(value, name);
+      } else if (name == "grad") {
+        if (!py::isinstance<py::bool_>(value)) {
+          throw py::value_error("grad: expected True or False, got " +
+                                py::repr(value).cast<std::string>());
+        }
+        want_grad = value.cast<bool>();
+      } else if (name == "at") {
+        if (!py::isinstance<py::int_>(value)) {
+          throw py::value_error("at: expected a sample index (int), got " +
+                                py::repr(value).cast<std::string>());
+        }
+        at = value.cast<int>();
+      } else {
+        arguments.push_back(ReadArgument(name, value));
+      }
+    }
+    try {
+      options.Validate();
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+    // Every signal and constant must be given.
+    const ltl::Signature& signature = compiled_->signature();
+    for (const auto* entries : {&signature.signals(), &signature.constants()}) {
+      for (const auto& entry : *entries) {
+        bool found = false;
+        for (const Argument& a : arguments) found = found || a.name == entry.name;
+        if (!found) {
+          throw py::value_error("missing array '" + entry.name + "' (" +
+                                (entries == &signature.signals() ? "a signal" : "a constant") +
+                                " of " + Repr() + ")");
+        }
+      }
+    }
+    // The batch: every batched argument has the same B; unbatched ones are shared by all.
+    py::ssize_t batch = -1;
+    std::string batch_source;
+    py::ssize_t length = -1;
+    for (const Argument& a : arguments) {
+      if (a.batched) {
+        const py::ssize_t b = a.values.shape(0);
+        if (batch >= 0 && b != batch) {
+          throw py::value_error("batch sizes differ: '" + batch_source + "' has " +
+                                std::to_string(batch) + ", '" + a.name + "' has " +
+                                std::to_string(b));
+        }
+        batch = b;
+        batch_source = a.name;
+      }
+      if (a.signal) {
+        const py::ssize_t t = a.values.shape(a.values.ndim() - 2);
+        if (length >= 0 && t != length) {
+          throw py::value_error("signals have different lengths: '" + a.name + "' has " +
+                                std::to_string(t) + " samples, others " +
+                                std::to_string(length));
+        }
+        length = t;
+      }
+    }
+    if (length < 1) throw py::value_error("signals: expected at least one sample, got 0");
+    if (at < 0 || at >= length) {
+      throw py::value_error("at: expected a sample index from 0 to " + std::to_string(length - 1) +
+                            ", got " + std::to_string(at));
+    }
+    const bool batched = batch >= 0;
+    const py::ssize_t count = batched ? batch : 1;
+
+    std::vector<ltl::Trace> traces(static_cast<size_t>(count));
+    for (py::ssize_t b = 0; b < count; ++b) {
+      ltl::Trace& trace = traces[static_cast<size_t>(b)];
+      trace.signals.resize(signature.signals().size());
+      trace.constants.resize(signature.constants().size());
+      for (const Argument& a : arguments) {
+        const py::ssize_t index = a.batched ? b : 0;
+        if (a.signal) {
+          trace.signals[a.slot] = MatrixAt(a.values, index);
+        } else {
+          trace.constants[a.slot] = VectorAt(a.values, index);
+        }
+      }
+    }
+
+    std::vector<double> losses(static_cast<size_t>(count));
+    std::vector<ltl::Trace> gradients(want_grad ? static_cast<size_t>(count) : 0);
+    {
+      py::gil_scoped_release release;
+      ltl::Evaluator& evaluator = Evaluator();
+      for (py::ssize_t b = 0; b < count; ++b) {
+        const size_t i = static_cast<size_t>(b);
+        losses[i] = want_grad ? evaluator.LossAndGradient(traces[i], options, at, &gradients[i])
+                              : evaluator.Loss(traces[i], options, at);
+      }
+    }
+
+    Evaluated out(compiled_, std::move(traces), options, at, batched);
+    py::array_t<double> loss(count);
+    std::copy(losses.begin(), losses.end(), loss.mutable_data());
+    out.loss = batched ? py::object(loss) : loss.attr("reshape")(py::tuple());
+    if (!want_grad) {
+      out.grad = py::none();
+      return out;
+    }
+    py::dict grad;
+    for (const Argument& a : arguments) {
+      std::vector<py::ssize_t> shape;
+      if (batched) shape.push_back(count);
+      if (a.signal) shape.push_back(length);
+      shape.push_back(a.dim);
+      py::array_t<double> g = NewArray(shape);
+      for (py::ssize_t b = 0; b < count; ++b) {
+        const ltl::Trace& gradient = gradients[static_cast<size_t>(b)];
+        if (a.signal) {
+          StoreMatrix(gradient.signals[a.slot], b, &g);
+        } else {
+          StoreVector(gradient.constants[a.slot], b, &g);
+        }
+      }
+      grad[py::str(a.name)] = g;
+    }
+    out.grad = grad;
+    return out;
+  }
+
+ private:
+  static double Number(const py::handle& value, const std::string& name) {
+    if (!(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)) ||
+        py::isinstance<py::bool_>(value)) {
+      throw py::value_error(name + ": expected a number, got " +
+                            py::repr(value).cast<std::string>());
+    }
+    return value.cast<double>();
+  }
+
+  static ltl::SoftNormalization Normalization(const py::handle& value) {
+    const std::string text = py::isinstance<py::str>(value) ? value.cast<std::string>() : "";
+    if (text == "mean") return ltl::SoftNormalization::kMean;
+    if (text == "sum") return ltl::SoftNormalization::kSum;
+    throw py::value_error("soft: expected 'mean' (the authors' code) or 'sum' (the paper's "
+                          "eq. 11-12), got " +
+                          py::repr(value).cast<std::string>());
+  }
+
+  Argument ReadArgument(const std::string& name, const py::handle& value) const {
+    const ltl::Signature& signature = compiled_->signature();
+    Argument a;
+    a.name = name;
+    if (const std::optional<int> slot = signature.FindSignal(name)) {
+      a.signal = true;
+      a.slot = *slot;
+      a.dim = signature.signals()[*slot].dim;
+    } else if (const std::optional<int> constant = signature.FindConstant(name)) {
+      a.slot = *constant;
+      a.dim = signature.constants()[*constant].dim;
+    } else {
+      std::string known;
+      for (const auto& e : signature.signals()) known += (known.empty() ? "" : ", ") + e.name;
+      for (const auto& e : signature.constants()) known += (known.empty() ? "" : ", ") + e.name;
+      throw py::value_error("unknown argument '" + name +
+                            "': expected an option (gamma, soft, zeta, false_loss, margin, "
+                            "grad, at) or an array named in the formula's signature (" +
+                            known + ")");
+    }
+    a.values = AsFloat64(value, name);
+    const py::ssize_t ndim = a.values.ndim();
+    const py::ssize_t unbatched = a.signal ? 2 : 1;
+    const std::string want = a.signal ? "(T, " + std::to_string(a.dim) + ") or (B, T, " +
+                                            std::to_string(a.dim) + ")"
+                                      : "(" + std::to_string(a.dim) + ",) or (B, " +
+                                            std::to_string(a.dim) + ")";
+    if ((ndim != unbatched && ndim != unbatched + 1) || a.values.shape(ndim - 1) != a.dim) {
+      throw py::value_error(name + ": expected shape " + want + ", got " +
+                            ShapeText(a.values));
+    }
+    a.batched = ndim == unbatched + 1;
+    CheckFinite(a.values, name);
+    return a;
+  }
+
+  ltl::Evaluator& Evaluator() {
+    if (!evaluator_) evaluator_ = std::make_unique<ltl::Evaluator>(compiled_);
+    return *evaluator_;
+  }
+
+  std::string text_;
+  std::shared_ptr<const ltl::CompiledFormula> compiled_;
+  // Buffers reused between calls; evaluate() holds the object, and the GIL is released only
+  // inside one call, so two Python threads cannot use it at once.
+  std::unique_ptr<ltl::Evaluator> evaluator_;
+};
+
+}  // namespace
+
+void BindLtl(py::module_& m) {
+  formula_error = py::reinterpret_borrow<py::object>(
+      PyErr_NewExceptionWithDoc("ltldmp.FormulaError",
+                                "A formula that does not parse or does not fit its signals and "
+                                "constants. str(error) is the message with the formula and a "
+                                "caret; .column is the 1-based column, .reason the bare "
+                                "reason. A subclass of ValueError.",
+                                PyExc_ValueError, nullptr));
+  m.attr("FormulaError") = formula_error;
+
+  py::class_<Evaluated> evaluation(m, "Evaluation",
+                        "What Formula.evaluate returns: loss (soft), exact_loss (gamma = 0), "
+                        "satisfied (bool) as arrays of shape (B,) for a batch or () for one "
+                        "trace, and grad, a dict of d loss / d array shaped like the batch "
+                        "(None unless grad=True).");
+  evaluation.attr("__module__") = "ltldmp";
+  evaluation.def_readonly("loss", &Evaluated::loss, "Soft loss, (B,) or ().")
+      .def_property_readonly(
+          "exact_loss", &Evaluated::exact_loss,
+          "Exact loss (gamma = 0, no margin): zero exactly when the formula holds. Computed on "
+          "first access.")
+      .def_property_readonly("satisfied", &Evaluated::satisfied,
+                             "Boolean verdict, (B,) or (). Computed on first access.")
+      .def_readonly("grad", &Evaluated::grad,
+                    "dict name -> d loss / d array, (B, T, d) for signals and (B, d) for "
+                    "constants (no B for one trace); None unless grad=True.")
+      .def("__repr__", [](Evaluated& e) {
+        return "ltldmp.Evaluation(loss=" + py::repr(e.loss).cast<std::string>() +
+               ", exact_loss=" + py::repr(e.exact_loss()).cast<std::string>() +
+               ", satisfied=" + py::repr(e.satisfied()).cast<std::string>() + ")";
+      });
+
+  py::class_<Formula> formula(m, "Formula", R"doc(
+A temporal-logic formula over finite traces, compiled once for its signals and constants.
+
+    f = ltldmp.Formula("G(norm(p - o2)^2 >= 0.1)", signals={"p": 2}, constants={"o2": 2})
+    r = f.evaluate(p=traces, o2=centres, gamma=0.005, soft="mean", grad=True)
+
+signals: dict name -> dimension of the time-varying signals (arrays (T, d) or (B, T, d));
+constants: dict name -> dimension of the static constants (arrays (d,) or (B, d)).
+The syntax and semantics are those of `ltldmp check` (docs/ltl.md). A formula that does not
+parse or does not fit raises FormulaError (a ValueError) with .column and a caret message.
+)doc");
+  formula.attr("__module__") = "ltldmp";
+  formula.def(py::init<const std::string&, const py::dict&, const py::dict&>(), py::arg("text"),
+           py::kw_only(), py::arg("signals"), py::arg("constants") = py::dict())
+      .def("__repr__", &Formula::Repr)
+      .def_property_readonly("text", &Formula::text, "The formula as written.")
+      .def_property_readonly("nnf", &Formula::nnf,
+                             "The negation normal form the losses are defined on, as text.")
+      .def_property_readonly(
+          "signals", [](const Formula& f) { return f.Dims(true); }, "dict name -> dimension.")
+      .def_property_readonly(
+          "constants", [](const Formula& f) { return f.Dims(false); },
+          "dict name -> dimension.")
+      .def("evaluate", &Formula::Evaluate, R"doc(
+evaluate(*, gamma=0.005, soft="mean", zeta=1.0, false_loss=1.0, margin=0.0, at=0, grad=False,
+         **arrays) -> Evaluation
+
+Evaluates the formula at sample `at` of one trace or a batch. Each signal and constant of the
+formula is passed by name as a float64 array: signals (T, d) or (B, T, d), constants (d,) or
+(B, d); unbatched arrays are shared by every trace of a batch. gamma is the soft max/min
+temperature (0: exact), soft the normalisation ("mean": the authors' code, "sum": the paper's
+eq. 11-12), zeta the loss of a violated != and of equality in < / >, false_loss the loss of
+`false`, margin a robustness margin for the soft loss. With grad=True, .grad holds d loss /
+d array for every array. Bad names, shapes, dtypes or NaN raise ValueError.
+)doc");
+}
+
+}  // namespace ltldmp::python

@@ -1,0 +1,14 @@
+// The compiled part of the Python package `ltldmp` (python/ltldmp/__init__.py imports it as
+// ltldmp._ltldmp). Everything here calls the same C++ libraries as the command line; there is
+// no second implementation.
+
+#include <pybind11/pybind11.h>
+
+#include "python/bindings.h"
+
+PYBIND11_MODULE(_ltldmp, m) {
+  m.doc() = "ltldmp's C++ core: temporal-logic losses and DMPs (see help(ltldmp)).";
+  ltldmp::python::BindLtl(m);
+  pybind11::module_ dmp = m.def_submodule("dmp", "Dynamic Movement Primitives.");
+  ltldmp::python::BindDmp(dmp);
+}

@@ -1,0 +1,13 @@
+# The Python package's tests (pytest), run by ctest with the package from this build.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest"
+                RESULT_VARIABLE ltldmp_no_pytest OUTPUT_QUIET ERROR_QUIET)
+if(ltldmp_no_pytest)
+  message(FATAL_ERROR "the Python tests need pytest; on Debian 12: apt-get install python3-pytest")
+endif()
+foreach(suite formula dmp torch)
+  add_test(NAME python.${suite}
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/test_${suite}.py)
+  set_tests_properties(python.${suite} PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LTLDMP_BINARY=$<TARGET_FILE:ltldmp>;LTLDMP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endforeach()
