@@ -16,6 +16,10 @@ inline constexpr int kExitSuccess = 0;
 inline constexpr int kExitInputError = 1;
 // The command line itself is wrong (unknown option, bad option value, missing option).
 inline constexpr int kExitUsageError = 2;
+// `ltldmp run`: everything was recorded, but some runs failed (or, for --merge-only, some runs
+// of the grid failed or have no result yet). Schedulers see it as a failed job, so a merge that
+// waits for the shards with afterok does not build an incomplete table.
+inline constexpr int kExitRunsFailed = 3;
 
 // Does a subcommand's work; returns its exit code. Writes results to `out` and messages of the
 // form "error: <message>" to `err`.

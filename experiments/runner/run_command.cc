@@ -6,6 +6,9 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
 #include <exception>
 #include <iostream>
 #include <memory>
@@ -94,11 +97,57 @@ Shard ParseShard(const std::string& text) {
   return shard;
 }
 
+Shard ShardFromSlurm(const std::function<const char*(const char*)>& environment) {
+  const auto read = [&](const char* name, bool required, long long fallback) {
+    const char* value = environment(name);
+    if (value == nullptr) {
+      if (!required) return fallback;
+      throw std::invalid_argument(
+          std::string("--shard auto: expected Slurm's array variables SLURM_ARRAY_TASK_ID, "
+                      "SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_COUNT (set in a task of "
+                      "`sbatch --array`), got no ") +
+          name);
+    }
+    const std::string text = value;
+    long long parsed = 0;
+    bool ok = !text.empty() && text.size() <= 12;
+    for (const char c : text) ok = ok && c >= '0' && c <= '9';
+    if (ok) parsed = std::stoll(text);
+    if (!ok) {
+      throw std::invalid_argument(std::string("--shard auto: expected ") + name +
+                                  " to be an integer >= 0, got '" + text.substr(0, 40) + "'");
+    }
+    return parsed;
+  };
+  const long long id = read("SLURM_ARRAY_TASK_ID", true, 0);
+  const long long min = read("SLURM_ARRAY_TASK_MIN", true, 0);
+  const long long count = read("SLURM_ARRAY_TASK_COUNT", true, 0);
+  const long long step = read("SLURM_ARRAY_TASK_STEP", false, 1);
+  const std::string values = "SLURM_ARRAY_TASK_ID=" + std::to_string(id) +
+                             ", SLURM_ARRAY_TASK_MIN=" + std::to_string(min) +
+                             ", SLURM_ARRAY_TASK_STEP=" + std::to_string(step) +
+                             ", SLURM_ARRAY_TASK_COUNT=" + std::to_string(count);
+  if (count < 1 || step < 1 || id < min || (id - min) % step != 0 ||
+      (id - min) / step + 1 > count || count > 1000000) {
+    throw std::invalid_argument(
+        "--shard auto: expected an array task id in an evenly spaced range (e.g. --array=1-8 "
+        "or 0-15:1), got " + values);
+  }
+  Shard shard;
+  shard.index = static_cast<int>((id - min) / step + 1);
+  shard.count = static_cast<int>(count);
+  return shard;
+}
+
 int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds, std::ostream& out,
                   std::ostream& err, const ProgressReporter::Options& progress) {
   Shard shard;
   try {
-    if (!args.shard.empty()) shard = ParseShard(args.shard);
+    if (args.shard == "auto") {
+      shard = ShardFromSlurm([](const char* name) { return std::getenv(name); });
+    } else if (!args.shard.empty()) {
+      shard = ParseShard(args.shard);
+    }
     if (args.jobs < 1) {
       throw std::invalid_argument("--jobs: expected an integer >= 1, got " +
                                   std::to_string(args.jobs));
@@ -122,8 +171,8 @@ int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds,
     options.retry_failed = args.retry_failed;
     options.merge_only = args.merge_only;
     options.progress = progress;
-    RunSweep(config, options, out, err);
-    return kExitSuccess;
+    const SweepSummary summary = RunSweep(config, options, out, err);
+    return summary.Complete(args.merge_only) ? kExitSuccess : kExitRunsFailed;
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitInputError;
@@ -190,10 +239,12 @@ void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<Exper
   CLI::Option* shard =
       run->add_option("--shard", args->shard,
                       "Run only the runs with grid index % N == K-1 (K from 1), so N cluster jobs "
-                      "split the sweep; merge their folders with --merge-only.")
-          ->type_name("K/N")
+                      "split the sweep; merge their folders with --merge-only. 'auto': K and N "
+                      "from Slurm's array variables (SLURM_ARRAY_TASK_ID, _MIN, _STEP, _COUNT).")
+          ->type_name("K/N|auto")
           ->check(
               [](const std::string& text) -> std::string {
+                if (text == "auto") return {};
                 try {
                   ParseShard(text);
                   return {};
@@ -243,12 +294,14 @@ void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<Exper
       "\n"
       "A Slurm job array of 8 shards into one shared folder, then the merge:\n"
       "  sbatch --array=1-8 --cpus-per-task=16 --wrap \\\n"
-      "    'ltldmp run sweep.yaml --out results/sweep --jobs 16 --shard $SLURM_ARRAY_TASK_ID/8'\n"
-      "  sbatch --dependency=afterany:<array job id> --wrap \\\n"
+      "    'ltldmp run sweep.yaml --out results/sweep --jobs 16 --shard auto'\n"
+      "  sbatch --dependency=afterok:<array job id> --kill-on-invalid-dep=yes --wrap \\\n"
       "    'ltldmp run sweep.yaml --out results/sweep --merge-only'\n"
       "\n"
-      "Exit status: 0 done (failed runs are recorded, not errors), 1 bad experiment file or "
-      "results folder, 2 bad command line.\n"
+      "Exit status: 0 done, every run of the shard ok (--merge-only: every run of the grid); "
+      "1 bad experiment file or results folder; 2 bad command line; 3 everything was recorded "
+      "but some runs failed (their reasons are in results.csv; --retry-failed reruns them) or, "
+      "for --merge-only, some runs failed or have no result yet.\n"
       "\n" +
       DescribeKinds(*kinds));
 

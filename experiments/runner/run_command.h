@@ -6,6 +6,7 @@
 //   ltldmp run FILE.yaml --list [--out DIR] [--shard K/N]
 // The experiment kinds it can run are handed in, so this file knows none of them.
 
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -24,7 +25,7 @@ struct RunArgs {
   std::string experiment_file;  // the YAML file
   std::string out_dir;          // results folder; empty: results/<name of the experiment>
   int jobs = 1;                 // runs in parallel, >= 1
-  std::string shard;            // "K/N"; empty: all runs
+  std::string shard;            // "K/N" or "auto" (from Slurm's array variables); empty: all runs
   bool retry_failed = false;    // recompute runs recorded as failed
   bool merge_only = false;      // only merge the folder's results into results.csv, table.md
   bool list = false;            // print the runs and whether each is done; run nothing
@@ -39,10 +40,20 @@ struct Shard {
 // "--shard: expected K/N with 1 <= K <= N, got '...'".
 Shard ParseShard(const std::string& text);
 
-// Runs the command. Returns kExitSuccess when the sweep (or merge, or list) completed, whether
-// or not some runs failed (failures are results: they are in results.csv and table.md);
-// kExitUsageError for invalid arguments; kExitInputError for a bad experiment file or results
-// folder. Writes the table to `out`, progress and "error: <message>" to `err`; never throws for
+// The shard of a Slurm array task (`--shard auto`): K = (SLURM_ARRAY_TASK_ID -
+// SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP + 1 (step 1 when unset) and
+// N = SLURM_ARRAY_TASK_COUNT, so `sbatch --array=0-7` and `--array=1-8` both give shards 1..8 of
+// 8. `environment` looks a variable up (std::getenv in the program; a map in tests) and returns
+// nullptr when it is unset. Throws std::invalid_argument "--shard auto: ..." naming the variable
+// that is missing or malformed, or the values that do not fit together (an array given as a
+// list such as 1,5,9 whose ids are not an evenly spaced range).
+Shard ShardFromSlurm(const std::function<const char*(const char*)>& environment);
+
+// Runs the command. Returns kExitSuccess when the sweep (or merge, or list) completed and every
+// run of the shard (for --merge-only: of the grid) has an ok result; kExitRunsFailed when all
+// was recorded but some runs failed (now or before) or, for --merge-only, have no result;
+// kExitUsageError for invalid arguments (including --shard auto outside a Slurm array task);
+// kExitInputError for a bad experiment file or results folder. Writes the table to `out`, progress and "error: <message>" to `err`; never throws for
 // bad input. `progress` says whether `err` is a terminal (the CLI passes isatty).
 int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds, std::ostream& out,
                   std::ostream& err, const ProgressReporter::Options& progress);

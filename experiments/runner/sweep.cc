@@ -96,6 +96,8 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
       const std::optional<RunRecord> record = store.Read(*run);
       if (!record || (options.retry_failed && record->status == RunStatus::kFailed)) {
         pending.push_back(run);
+      } else if (record->status == RunStatus::kFailed) {
+        ++summary.failed_before;
       }
     }
     summary.skipped = summary.shard_runs - static_cast<int>(pending.size());
@@ -149,6 +151,8 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
   if (options.merge_only) WriteFileAtomically(store.ExperimentYaml(), config.text);
   summary.merged = static_cast<int>(merged.rows.size());
   summary.missing = static_cast<int>(merged.missing.size());
+  summary.merged_failed = static_cast<int>(
+      std::count(merged.statuses.begin(), merged.statuses.end(), RunStatus::kFailed));
   store.WriteResultsCsv(merged);
   if (!merged.missing.empty()) {
     err << "note: " << merged.missing.size() << " of " << runs.size() << " runs have no result in "
@@ -169,6 +173,14 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
   } else {
     err << "merged " << summary.merged << " of " << summary.grid_runs << " runs into "
         << store.ResultsCsv().string() << " and " << store.TableMd().string() << "\n";
+  }
+  if (summary.failed_before > 0) {
+    err << "note: " << summary.failed_before << " runs of this shard were recorded as failed "
+        << "before and kept (--retry-failed recomputes them)\n";
+  }
+  if (options.merge_only && summary.merged_failed > 0) {
+    err << "note: " << summary.merged_failed << " of the " << summary.merged
+        << " merged runs failed (status and reason in results.csv)\n";
   }
   return summary;
 }

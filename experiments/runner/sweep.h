@@ -32,11 +32,20 @@ struct SweepSummary {
   int skipped = 0;              // of those, already recorded
   int ran = 0;                  // computed now
   int failed = 0;               // of those computed now, recorded as failed
+  int failed_before = 0;        // of those already recorded, failed ones kept as they were
+  int merged_failed = 0;        // rows of results.csv whose run failed
   int merged = 0;               // rows in results.csv
   int missing = 0;              // grid runs without a result in the folder
   int removed_temporaries = 0;  // leftovers of interrupted writes
   double wall_seconds = 0;
   double run_seconds = 0;  // summed over the runs computed now
+
+  // Whether the work asked for is complete without failures: for a sweep, every run of the
+  // shard has an ok result; for a merge, every run of the grid does. A scheduler must learn
+  // otherwise (the command's exit status), or a dependent merge would build an incomplete table.
+  bool Complete(bool merge_only) const {
+    return merge_only ? missing == 0 && merged_failed == 0 : failed == 0 && failed_before == 0;
+  }
 };
 
 // Does the sweep (or, with merge_only, only the merge). Writes the table to `out` and progress,

@@ -6,10 +6,13 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "experiments/runner/csv.h"
@@ -98,7 +101,7 @@ TEST_F(RunCommandTest, HelpDescribesTheFileTheFolderShardsAndTheKinds) {
                                 HasSubstr("--jobs"), HasSubstr("--shard K/N"),
                                 HasSubstr("--retry-failed"), HasSubstr("--merge-only"),
                                 HasSubstr("--list"), HasSubstr("seed: {from: 1, count: 5}"),
-                                HasSubstr("reference:"), HasSubstr("$SLURM_ARRAY_TASK_ID/8"),
+                                HasSubstr("reference:"), HasSubstr("--shard auto"), HasSubstr("afterok"),
                                 HasSubstr("kill -9"), HasSubstr("Exit status: 0 done")));
   EXPECT_THAT(result.out, HasSubstr("  fake: a fake kind for tests\n"));
   EXPECT_THAT(result.out,
@@ -208,13 +211,137 @@ TEST_F(RunCommandTest, BadInputExitsWithInputErrorAndTheMessage) {
   EXPECT_TRUE(probe_->Calls().empty());
 }
 
-TEST_F(RunCommandTest, FailedRunsStillExitZero) {
-  const CliResult result = Cli({Yaml("name: f\nkind: fake\nsettings: {fail_seed: 1}\ngrid:\n"
-                                     "  seed: [1, 2]\n"),
-                                "--out", Dir("out")});
-  EXPECT_EQ(result.exit_code, kExitSuccess);
+TEST_F(RunCommandTest, FailedRunsAreRecordedAndTheExitStatusSaysSo) {
+  const std::string yaml =
+      Yaml("name: f\nkind: fake\nsettings: {fail_seed: 1}\ngrid:\n  seed: [1, 2]\n");
+  const CliResult result = Cli({yaml, "--out", Dir("out")});
+  EXPECT_EQ(result.exit_code, kExitRunsFailed);
   EXPECT_THAT(result.out, HasSubstr("| 1 | 0 | 1 | – | – |\n| 2 | 1 | 0 | 4 | 3 |\n"));
   EXPECT_THAT(result.err, HasSubstr("failed 0.0 s  seed=1: fake divergence"));
+  EXPECT_TRUE(fs::exists(fs::path(Dir("out")) / "runs" / "seed=2.csv"))
+      << "the other runs are recorded before the command fails";
+
+  // A rerun keeps the failure (a result) and still reports it, so a scheduler's afterok merge
+  // is not released by a resubmission that had nothing to do.
+  probe_->calls.clear();
+  const CliResult again = Cli({yaml, "--out", Dir("out")});
+  EXPECT_EQ(again.exit_code, kExitRunsFailed);
+  EXPECT_TRUE(probe_->Calls().empty());
+  EXPECT_THAT(again.err, HasSubstr("1 runs of this shard were recorded as failed before"));
+
+  // The shard without the failing run succeeds.
+  const CliResult shard = Cli({yaml, "--out", Dir("out2"), "--shard", "2/2"});
+  EXPECT_EQ(shard.exit_code, kExitSuccess) << shard.err;
+
+  // The merge of a folder with a failed run reports it.
+  const CliResult merged = Cli({yaml, "--out", Dir("out"), "--merge-only"});
+  EXPECT_EQ(merged.exit_code, kExitRunsFailed);
+  EXPECT_THAT(merged.err, HasSubstr("1 of the 2 merged runs failed"));
+}
+
+TEST_F(RunCommandTest, MergingAnIncompleteFolderExitsWithRunsFailed) {
+  const std::string yaml = Yaml();
+  ASSERT_EQ(Cli({yaml, "--out", Dir("out"), "--shard", "1/2"}).exit_code, kExitSuccess);
+  const CliResult partial = Cli({yaml, "--out", Dir("out"), "--merge-only"});
+  EXPECT_EQ(partial.exit_code, kExitRunsFailed);
+  EXPECT_THAT(partial.err, HasSubstr("3 of 6 runs have no result"));
+  ASSERT_EQ(Cli({yaml, "--out", Dir("out"), "--shard", "2/2"}).exit_code, kExitSuccess);
+  EXPECT_EQ(Cli({yaml, "--out", Dir("out"), "--merge-only"}).exit_code, kExitSuccess);
+}
+
+// Sets environment variables for one test and restores them after it.
+class ScopedEnvironment {
+ public:
+  void Set(const std::string& name, const char* value) {
+    const char* old = std::getenv(name.c_str());
+    saved_.emplace_back(name, old != nullptr ? std::optional<std::string>(old) : std::nullopt);
+    if (value != nullptr) {
+      ::setenv(name.c_str(), value, 1);
+    } else {
+      ::unsetenv(name.c_str());
+    }
+  }
+  ~ScopedEnvironment() {
+    for (auto it = saved_.rbegin(); it != saved_.rend(); ++it) {
+      if (it->second) {
+        ::setenv(it->first.c_str(), it->second->c_str(), 1);
+      } else {
+        ::unsetenv(it->first.c_str());
+      }
+    }
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::optional<std::string>>> saved_;
+};
+
+TEST_F(RunCommandTest, ShardAutoTakesKAndNFromSlurmsArrayVariables) {
+  const std::string yaml = Yaml();
+  ScopedEnvironment environment;
+  environment.Set("SLURM_ARRAY_TASK_ID", "3");
+  environment.Set("SLURM_ARRAY_TASK_MIN", "2");
+  environment.Set("SLURM_ARRAY_TASK_COUNT", "2");
+  environment.Set("SLURM_ARRAY_TASK_STEP", nullptr);
+  const CliResult result = Cli({yaml, "--out", Dir("auto"), "--shard", "auto"});
+  ASSERT_EQ(result.exit_code, kExitSuccess) << result.err;
+  EXPECT_THAT(result.err, HasSubstr("shard 2/2 has 3"));
+  EXPECT_THAT(Cli({yaml, "--out", Dir("auto"), "--list", "--shard", "auto"}).out,
+              HasSubstr("3 runs in shard 2/2 of 6: 3 done, 0 failed, 0 pending"));
+
+  environment.Set("SLURM_ARRAY_TASK_ID", nullptr);
+  const CliResult outside = Cli({yaml, "--out", Dir("auto"), "--shard", "auto"});
+  EXPECT_EQ(outside.exit_code, kExitUsageError);
+  EXPECT_THAT(outside.err, HasSubstr("--shard auto: expected Slurm's array variables"));
+  EXPECT_THAT(outside.err, HasSubstr("got no SLURM_ARRAY_TASK_ID"));
+}
+
+TEST(ShardFromSlurm, CountsFromTheArraysFirstIdInSteps) {
+  const auto shard = [](std::map<std::string, std::string> values) {
+    return ShardFromSlurm([values](const char* name) -> const char* {
+      const auto it = values.find(name);
+      return it == values.end() ? nullptr : it->second.c_str();
+    });
+  };
+  const auto check = [&](std::map<std::string, std::string> values, int k, int n) {
+    const Shard s = shard(values);
+    EXPECT_EQ(s.index, k);
+    EXPECT_EQ(s.count, n);
+  };
+  // --array=1-8, task 1 and task 8; --array=0-7, task 0; --array=3-11:4 (3, 7, 11), task 7.
+  check({{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_MIN", "1"},
+         {"SLURM_ARRAY_TASK_COUNT", "8"}}, 1, 8);
+  check({{"SLURM_ARRAY_TASK_ID", "8"}, {"SLURM_ARRAY_TASK_MIN", "1"},
+         {"SLURM_ARRAY_TASK_COUNT", "8"}}, 8, 8);
+  check({{"SLURM_ARRAY_TASK_ID", "0"}, {"SLURM_ARRAY_TASK_MIN", "0"},
+         {"SLURM_ARRAY_TASK_COUNT", "8"}}, 1, 8);
+  check({{"SLURM_ARRAY_TASK_ID", "7"}, {"SLURM_ARRAY_TASK_MIN", "3"},
+         {"SLURM_ARRAY_TASK_STEP", "4"}, {"SLURM_ARRAY_TASK_COUNT", "3"}}, 2, 3);
+  const auto fails = [&](std::map<std::string, std::string> values, const std::string& message) {
+    try {
+      shard(values);
+      ADD_FAILURE() << "no error, expected: " << message;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr(message));
+    }
+  };
+  fails({{"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_COUNT", "8"}},
+        "got no SLURM_ARRAY_TASK_ID");
+  fails({{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "8"}},
+        "got no SLURM_ARRAY_TASK_MIN");
+  fails({{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_MIN", "1"}},
+        "got no SLURM_ARRAY_TASK_COUNT");
+  fails({{"SLURM_ARRAY_TASK_ID", "x1"}, {"SLURM_ARRAY_TASK_MIN", "1"},
+         {"SLURM_ARRAY_TASK_COUNT", "8"}},
+        "expected SLURM_ARRAY_TASK_ID to be an integer >= 0, got 'x1'");
+  // --array=1,5,9 (a list): ids do not fit COUNT with step 1.
+  fails({{"SLURM_ARRAY_TASK_ID", "9"}, {"SLURM_ARRAY_TASK_MIN", "1"},
+         {"SLURM_ARRAY_TASK_COUNT", "3"}},
+        "expected an array task id in an evenly spaced range (e.g. --array=1-8 or 0-15:1), got "
+        "SLURM_ARRAY_TASK_ID=9, SLURM_ARRAY_TASK_MIN=1, SLURM_ARRAY_TASK_STEP=1, "
+        "SLURM_ARRAY_TASK_COUNT=3");
+  fails({{"SLURM_ARRAY_TASK_ID", "0"}, {"SLURM_ARRAY_TASK_MIN", "1"},
+         {"SLURM_ARRAY_TASK_COUNT", "3"}},
+        "evenly spaced range");
 }
 
 TEST(ParseShard, AcceptsKOfNFromOne) {
