@@ -1,7 +1,7 @@
 #pragma once
 // The `ltldmp run` subcommand: runs an experiment file (a sweep over settings and seeds) into
 // a results folder, resumable and shardable:
-//   ltldmp run FILE.yaml [--out DIR] [--jobs N] [--shard K/N] [--retry-failed]
+//   ltldmp run FILE.yaml [--out DIR] [--jobs N] [--shard K/N|auto] [--retry-failed]
 //   ltldmp run FILE.yaml --merge-only [--out DIR]
 //   ltldmp run FILE.yaml --list [--out DIR] [--shard K/N]
 // The experiment kinds it can run are handed in, so this file knows none of them.
