@@ -6,7 +6,45 @@
 namespace ltldmp::experiments {
 namespace {
 
+using runner::IntegerRange;
+using runner::Named;
+using runner::NamesOf;
+using runner::NumberRange;
 using runner::SettingType;
+
+// One name table per enum setting: its choices and how the name becomes the value.
+constexpr Named<learn::train::ImitationLoss> kImitationLosses[] = {
+    {"squared", learn::train::ImitationLoss::kSquared},
+    {"mean_distance", learn::train::ImitationLoss::kMeanDistance}};
+constexpr Named<learn::ltl::SoftNormalization> kSoftNormalizations[] = {
+    {"mean", learn::ltl::SoftNormalization::kMean}, {"sum", learn::ltl::SoftNormalization::kSum}};
+constexpr Named<learn::train::Adversary> kAdversaries[] = {
+    {"pgd", learn::train::Adversary::kProjectedGradient},
+    {"ascent", learn::train::Adversary::kConstraintAscent},
+    {"random", learn::train::Adversary::kRandomSample}};
+constexpr Named<learn::dmp::DmpForm> kDmpForms[] = {{"modified", learn::dmp::DmpForm::kModified},
+                                                    {"ijspeert", learn::dmp::DmpForm::kIjspeert}};
+constexpr Named<learn::train::RefineGradient> kRefineGradients[] = {
+    {"autodiff", learn::train::RefineGradient::kAutodiff},
+    {"adjoint", learn::train::RefineGradient::kAdjoint}};
+
+// The ranges of the number settings. The maxima are where a larger value can only be a typo
+// (epochs: 99999999999999 runs until killed): 10 to 100 times the largest value the committed
+// experiment files use (epochs 300, batch_size 32, iterations 10, basis 30, log_every 50,
+// refine_iterations 300, learning_rate 0.001, eta 1, gamma 0.005, epsilon 0.01,
+// refine_margin 0.01), rounded to a number that is easy to remember.
+const IntegerRange kEpochs{1, 10000};
+const IntegerRange kBatchSize{1, 1000};
+const IntegerRange kIterations{1, 1000};
+const IntegerRange kBasis{2, 1000};
+const IntegerRange kLogEvery{1, 10000};
+const IntegerRange kRefineIterations{1, 10000};
+const NumberRange kLearningRate{0, 1, /*exclude_minimum=*/true};
+const NumberRange kWeight{0, 100};                                    // eta, refine_eta
+const NumberRange kPositiveWeight{0, 100, /*exclude_minimum=*/true};  // zeta, false_loss
+const NumberRange kGamma{0, 1};
+const NumberRange kEpsilon{0, 1};  // the inputs are positions of about unit size
+const NumberRange kRefineMargin{0, 1};
 
 std::vector<int> ParseWidths(const runner::Settings& settings, const std::string& name) {
   std::vector<int> widths;
@@ -41,9 +79,10 @@ std::vector<runner::SettingSpec> LearningSettings() {
       {"eta", SettingType::kDouble, "1", "weight of the constraint loss (eq. 10)", {}},
       {"imitation", SettingType::kString, "squared",
        "imitation loss: squared (paper eq. 4) or mean_distance (authors' code)",
-       {"squared", "mean_distance"}},
+       NamesOf(kImitationLosses)},
       {"gamma", SettingType::kDouble, "0.005", "soft max/min temperature", {}},
-      {"soft", SettingType::kString, "mean", "soft max normalisation", {"mean", "sum"}},
+      {"soft", SettingType::kString, "mean", "soft max normalisation",
+       NamesOf(kSoftNormalizations)},
       {"zeta", SettingType::kDouble, "1", "loss of a violated != and of ties in < >", {}},
       {"false_loss", SettingType::kDouble, "1", "loss of false / empty minimum", {}},
       {"epsilon", SettingType::kDouble, "0.01", "adversary: L-infinity radius", {}},
@@ -51,15 +90,14 @@ std::vector<runner::SettingSpec> LearningSettings() {
       {"adversary", SettingType::kString, "pgd",
        "adversary: pgd (gradient steps on the negated spec, Algorithm 1), ascent (gradient "
        "steps up the spec's own loss) or random (authors' code: one uniform draw)",
-       {"pgd", "ascent", "random"}},
+       NamesOf(kAdversaries)},
       {"hidden", SettingType::kString, "256,256", "hidden layer widths (authors' code: 1024)", {}},
-      {"dmp_form", SettingType::kString, "modified", "DMP formulation",
-       {"modified", "ijspeert"}},
+      {"dmp_form", SettingType::kString, "modified", "DMP formulation", NamesOf(kDmpForms)},
       {"basis", SettingType::kInt, "30", "DMP basis functions", {}},
       {"log_every", SettingType::kInt, "1", "epochs between logged evaluations", {}},
       {"refine_eta", SettingType::kDouble, "1", "refine: initial eta", {}},
       {"refine_gradient", SettingType::kString, "autodiff",
-       "refine: Ceres Jets (autodiff) or the analytic adjoint", {"autodiff", "adjoint"}},
+       "refine: Ceres Jets (autodiff) or the analytic adjoint", NamesOf(kRefineGradients)},
       {"refine_margin", SettingType::kDouble, "0.0001", "refine: robustness margin", {}},
       {"refine_iterations", SettingType::kInt, "300", "refine: L-BFGS iterations per round", {}},
   };
@@ -69,63 +107,47 @@ LearningConfig ReadLearningSettings(const runner::Settings& s) {
   LearningConfig config;
   config.hidden = ParseWidths(s, "hidden");
   config.dmp.basis = static_cast<int>(s.GetInt("basis"));
-  config.dmp.form = s.GetString("dmp_form") == "ijspeert" ? learn::dmp::DmpForm::kIjspeert
-                                                          : learn::dmp::DmpForm::kModified;
+  config.dmp.form = s.GetEnum("dmp_form", kDmpForms);
   learn::train::TrainOptions& train = config.train;
   train.epochs = static_cast<int>(s.GetInt("epochs"));
   train.batch_size = static_cast<int>(s.GetInt("batch_size"));
   train.learning_rate = s.GetDouble("learning_rate");
   train.eta = s.GetDouble("eta");
-  train.imitation = s.GetString("imitation") == "mean_distance"
-                        ? learn::train::ImitationLoss::kMeanDistance
-                        : learn::train::ImitationLoss::kSquared;
+  train.imitation = s.GetEnum("imitation", kImitationLosses);
   train.ltl.gamma = s.GetDouble("gamma");
-  train.ltl.normalization = s.GetString("soft") == "sum" ? learn::ltl::SoftNormalization::kSum
-                                                         : learn::ltl::SoftNormalization::kMean;
+  train.ltl.normalization = s.GetEnum("soft", kSoftNormalizations);
   train.ltl.zeta = s.GetDouble("zeta");
   train.ltl.false_loss = s.GetDouble("false_loss");
   train.epsilon = s.GetDouble("epsilon");
   train.iterations = static_cast<int>(s.GetInt("iterations"));
-  const std::string adversary = s.GetString("adversary");
-  train.adversary = adversary == "random"   ? learn::train::Adversary::kRandomSample
-                    : adversary == "ascent" ? learn::train::Adversary::kConstraintAscent
-                                            : learn::train::Adversary::kProjectedGradient;
+  train.adversary = s.GetEnum("adversary", kAdversaries);
   train.log_every = static_cast<int>(s.GetInt("log_every"));
   learn::train::RefineOptions& refine = config.refine;
   refine.eta = s.GetDouble("refine_eta");
-  refine.gradient = s.GetString("refine_gradient") == "adjoint"
-                        ? learn::train::RefineGradient::kAdjoint
-                        : learn::train::RefineGradient::kAutodiff;
+  refine.gradient = s.GetEnum("refine_gradient", kRefineGradients);
   refine.margin = s.GetDouble("refine_margin");
   refine.max_iterations = static_cast<int>(s.GetInt("refine_iterations"));
   return config;
 }
 
 void ValidateLearningSettings(const runner::Settings& s) {
-  auto at_least = [&](const char* name, std::int64_t minimum) {
-    if (s.GetInt(name) < minimum) s.Reject(name, "an integer >= " + std::to_string(minimum));
-  };
-  at_least("epochs", 1);
-  at_least("batch_size", 1);
-  at_least("iterations", 1);
-  at_least("log_every", 1);
-  at_least("basis", 2);
-  at_least("refine_iterations", 1);
-  auto positive = [&](const char* name, bool allow_zero) {
-    const double value = s.GetDouble(name);
-    if (!(allow_zero ? value >= 0 : value > 0)) {
-      s.Reject(name, allow_zero ? "a number >= 0" : "a number > 0");
-    }
-  };
-  positive("learning_rate", false);
-  positive("eta", true);
-  positive("gamma", true);
-  positive("zeta", false);
-  positive("false_loss", false);
-  positive("epsilon", true);
-  positive("refine_eta", true);
-  positive("refine_margin", true);
-  ParseWidths(s, "hidden");
+  s.RequireIn("epochs", kEpochs);
+  s.RequireIn("batch_size", kBatchSize);
+  s.RequireIn("iterations", kIterations);
+  s.RequireIn("log_every", kLogEvery);
+  s.RequireIn("basis", kBasis);
+  s.RequireIn("refine_iterations", kRefineIterations);
+  s.RequireIn("learning_rate", kLearningRate);
+  s.RequireIn("eta", kWeight);
+  s.RequireIn("gamma", kGamma);
+  s.RequireIn("zeta", kPositiveWeight);
+  s.RequireIn("false_loss", kPositiveWeight);
+  s.RequireIn("epsilon", kEpsilon);
+  s.RequireIn("refine_eta", kWeight);
+  s.RequireIn("refine_margin", kRefineMargin);
+  // Every enum setting through its table, so a name the table lacks stops the sweep before
+  // any run instead of failing the first run that reads it.
+  ReadLearningSettings(s);
 }
 
 }  // namespace ltldmp::experiments

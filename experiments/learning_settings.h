@@ -3,6 +3,7 @@
 // adversary and Ceres refinement, as runner settings with their defaults and checks, read into
 // learn/'s option structs. One list, so a setting means the same in every kind's YAML.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -25,11 +26,17 @@ struct LearningConfig {
 /// refine_gradient, refine_margin, refine_iterations) with the defaults of the paper.
 std::vector<runner::SettingSpec> LearningSettings();
 
-/// Reads them (Settings that hold LearningSettings()).
+/// Reads them (Settings that hold LearningSettings()). Throws ConfigError for a name that is
+/// not in its setting's table.
 LearningConfig ReadLearningSettings(const runner::Settings& settings);
 
-/// Range checks of the shared settings; Settings::Reject names the setting.
+/// Range checks of the shared settings (each number has a documented maximum beyond which it
+/// can only be a typo) and the enum names; Settings::Reject names the setting.
 void ValidateLearningSettings(const runner::Settings& settings);
+
+/// The largest seed a kind accepts: seeds are names of runs, not sizes, so any number a person
+/// would write is fine; beyond this it is a typo.
+inline constexpr std::int64_t kMaxSeed = 1000000000;
 
 /// "%.9g": how kinds format metric values.
 std::string FormatMetric(double value);

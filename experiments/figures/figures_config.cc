@@ -1,137 +1,86 @@
 #include "experiments/figures/figures_config.h"
 
-#include <yaml-cpp/yaml.h>
-
-#include <cmath>
-#include <fstream>
-#include <set>
 #include <sstream>
+#include <utility>
 
-#include "experiments/runner/config_error.h"
+#include "base/parse_number.h"
+#include "experiments/runner/yaml_input.h"
 
 namespace ltldmp::experiments::figures {
 namespace {
 
-using runner::SourceLocation;
-using runner::ThrowConfigError;
+using runner::FieldAt;
+using runner::YamlEntry;
+using runner::YamlMap;
+using runner::YamlValue;
 
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  SourceLocation At(const YAML::Node& node) const {
-    const YAML::Mark mark = node.Mark();
-    return {file_, mark.line + 1, mark.column + 1, ""};
-  }
-
-  std::string Scalar(const YAML::Node& node, const std::string& what) const {
-    if (!node.IsScalar()) ThrowConfigError(At(node), what, "a text or number", Kind(node));
-    return node.Scalar();
-  }
-
-  int Int(const YAML::Node& node, const std::string& what) const {
-    const std::string text = Scalar(node, what);
-    try {
-      size_t used = 0;
-      const int value = std::stoi(text, &used);
-      if (used == text.size() && value >= 0) return value;
-    } catch (const std::exception&) {
-    }
-    ThrowConfigError(At(node), what, "an integer >= 0", runner::Quote(text));
-  }
-
-  std::vector<std::string> List(const YAML::Node& node, const std::string& what) const {
-    if (!node.IsSequence() || node.size() == 0) {
-      ThrowConfigError(At(node), what, "a non-empty list", Kind(node));
-    }
-    std::vector<std::string> values;
-    for (const YAML::Node& item : node) values.push_back(Scalar(item, what + " entry"));
-    return values;
-  }
-
-  static std::string Kind(const YAML::Node& node) {
-    switch (node.Type()) {
-      case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
-      case YAML::NodeType::Sequence: return "a list";
-      case YAML::NodeType::Map: return "a map";
-      default: return "nothing";
-    }
-  }
-
- private:
-  std::string file_;
+constexpr runner::Named<FigureType> kFigureTypes[] = {
+    {"one_shot", FigureType::kOneShot},       {"elaboration", FigureType::kElaboration},
+    {"loss_curve", FigureType::kLossCurve},   {"pose_dimensions", FigureType::kPoseDimensions},
+    {"spill_chart", FigureType::kSpillChart},
 };
 
-FigureType ParseType(const Reader& reader, const YAML::Node& node) {
-  const std::string text = reader.Scalar(node, "type");
-  if (text == "one_shot") return FigureType::kOneShot;
-  if (text == "elaboration") return FigureType::kElaboration;
-  if (text == "loss_curve") return FigureType::kLossCurve;
-  if (text == "pose_dimensions") return FigureType::kPoseDimensions;
-  if (text == "spill_chart") return FigureType::kSpillChart;
-  ThrowConfigError(reader.At(node), "type",
-                   "one of one_shot, elaboration, loss_curve, pose_dimensions, spill_chart",
-                   runner::Quote(text));
-}
+// The formats the figure writers know; the values are unused, the table is the list of names.
+constexpr runner::Named<int> kFormats[] = {{"png", 0}, {"svg", 0}, {"pdf", 0}};
 
-FigureEntry ParseEntry(const Reader& reader, const YAML::Node& node,
-                       const std::filesystem::path& folder) {
-  if (!node.IsMap()) ThrowConfigError(reader.At(node), "figure", "a map", Reader::Kind(node));
+// The seed of the run a figure draws. Seeds of the committed experiments are below 20; a seed
+// beyond this is a typo (the experiments' own seeds have the same bound).
+constexpr std::int64_t kMaxSeed = 1000000000;
+
+const std::vector<std::string> kFigureKeys = {"name",         "type", "experiment", "seed",
+                                              "learned_mode", "task", "metric",     "modes",
+                                              "draw",         "title"};
+
+FigureEntry ParseEntry(const YamlValue& value, const std::filesystem::path& folder) {
+  const YamlMap map(value, "a map with name, type and experiment");
+  map.AllowOnly(kFigureKeys);
   FigureEntry entry;
-  entry.where = reader.At(node).ToString();
-  std::set<std::string> seen;
-  for (const auto& item : node) {
-    const std::string key = reader.Scalar(item.first, "key");
-    const YAML::Node& value = item.second;
-    if (!seen.insert(key).second) {
-      ThrowConfigError(reader.At(item.first), "key '" + key + "'", "each key once", "a repeat");
-    }
-    if (key == "name") {
-      entry.name = reader.Scalar(value, "name");
-    } else if (key == "type") {
-      entry.type = ParseType(reader, value);
-    } else if (key == "experiment") {
-      entry.experiment = folder / reader.Scalar(value, "experiment");
-    } else if (key == "seed") {
-      entry.seed = reader.Int(value, "seed");
-    } else if (key == "learned_mode") {
-      entry.learned_mode = reader.Scalar(value, "learned_mode");
-    } else if (key == "task") {
-      entry.task = reader.Scalar(value, "task");
-    } else if (key == "metric") {
-      entry.metric = reader.Scalar(value, "metric");
-    } else if (key == "modes") {
-      entry.modes = reader.List(value, "modes");
-    } else if (key == "draw") {
-      entry.draw = reader.List(value, "draw");
-      for (const std::string& what : entry.draw) {
-        if (!ParseDrawItem(what)) {
-          ThrowConfigError(reader.At(value), "draw entry",
-                           "avoid:<object>:<radius>, patrol:<object> or steady:<low>:<high>",
-                           runner::Quote(what));
+  entry.where = value.place.at.ToString();
+  for (const YamlEntry& item : map.entries()) {
+    const YamlValue& v = item.value;
+    if (item.key == "name") {
+      entry.name = runner::ReadScalar(v, "a name");
+    } else if (item.key == "type") {
+      entry.type = runner::ReadEnum(v, kFigureTypes);
+    } else if (item.key == "experiment") {
+      entry.experiment = folder / runner::ReadScalar(v, "a path to an experiment file");
+    } else if (item.key == "seed") {
+      entry.seed = static_cast<int>(runner::ReadInteger(v, runner::IntegerRange{0, kMaxSeed}));
+    } else if (item.key == "learned_mode") {
+      entry.learned_mode = runner::ReadScalar(v, "a mode");
+    } else if (item.key == "task") {
+      entry.task = runner::ReadScalar(v, "a task");
+    } else if (item.key == "metric") {
+      entry.metric = runner::ReadScalar(v, "a column of the runs' epoch logs");
+    } else if (item.key == "modes") {
+      entry.modes = runner::ReadTexts(v, 1);
+    } else if (item.key == "draw") {
+      const std::vector<YamlValue> items = runner::ListItems(v, "a non-empty list", 1);
+      for (const YamlValue& draw : items) {
+        const std::string text = runner::ReadScalar(draw, "a text");
+        if (!ParseDrawItem(text)) {
+          draw.place.Reject("avoid:<object>:<radius>, patrol:<object> or steady:<low>:<high>",
+                            runner::Quote(text));
         }
+        entry.draw.push_back(text);
       }
-    } else if (key == "title") {
-      entry.title = reader.Scalar(value, "title");
     } else {
-      ThrowConfigError(reader.At(item.first), "figure key",
-                       "one of name, type, experiment, seed, learned_mode, task, metric, modes, "
-                       "draw, title",
-                       runner::Quote(key));
+      entry.title = runner::ReadScalar(v, "a text");
     }
   }
-  auto require = [&](bool present, const char* key) {
-    if (!present) ThrowConfigError(reader.At(node), std::string("figure key '") + key + "'",
-                                   "present", "none");
+  auto require = [&](const char* key) {
+    if (map.Find(key) == nullptr) {
+      value.place.Reject(std::string("a '") + key + "' key", "none");
+    }
   };
-  require(!entry.name.empty(), "name");
-  require(seen.count("type") == 1, "type");
-  require(!entry.experiment.empty(), "experiment");
+  require("name");
+  require("type");
+  require("experiment");
   if (entry.type == FigureType::kLossCurve || entry.type == FigureType::kPoseDimensions) {
-    require(!entry.task.empty(), "task");
+    require("task");
   }
   if (entry.type == FigureType::kLossCurve || entry.type == FigureType::kSpillChart) {
-    require(!entry.modes.empty(), "modes");
+    require("modes");
   }
   return entry;
 }
@@ -143,13 +92,7 @@ std::optional<DrawItem> ParseDrawItem(const std::string& text) {
   std::stringstream stream(text);
   for (std::string part; std::getline(stream, part, ':');) parts.push_back(part);
   auto number = [](const std::string& field, double* value) {
-    try {
-      size_t used = 0;
-      *value = std::stod(field, &used);
-      return used == field.size() && std::isfinite(*value);
-    } catch (const std::exception&) {
-      return false;
-    }
+    return base::ParseFiniteNumber(field, value).empty();
   };
   auto object = [](const std::string& name) {
     return name == "o1" || name == "o2" || name == "o3" || name == "start" || name == "goal";
@@ -175,62 +118,41 @@ std::optional<DrawItem> ParseDrawItem(const std::string& text) {
 }
 
 FiguresConfig ParseFiguresConfig(const std::string& text, const std::filesystem::path& file) {
-  const Reader reader(file.string());
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    ThrowConfigError({file.string(), e.mark.line + 1, e.mark.column + 1, ""}, "YAML",
-                     "well-formed YAML", e.msg);
-  }
-  if (!root.IsMap()) ThrowConfigError(reader.At(root), "figures file", "a map", Reader::Kind(root));
+  const YamlValue document = runner::LoadYamlDocument(text, file.string(), "figures file");
+  const YamlMap top(document, "a map with name, formats, figures");
+  top.AllowOnly({"name", "formats", "figures"});
   FiguresConfig config;
-  std::set<std::string> names;
-  bool have_figures = false;
-  for (const auto& item : root) {
-    const std::string key = reader.Scalar(item.first, "key");
-    if (key == "name") {
-      config.name = reader.Scalar(item.second, "name");
-    } else if (key == "formats") {
-      config.formats = reader.List(item.second, "formats");
-      for (const std::string& format : config.formats) {
-        if (format != "png" && format != "svg" && format != "pdf") {
-          ThrowConfigError(reader.At(item.second), "formats entry", "png, svg or pdf",
-                           runner::Quote(format));
-        }
-      }
-    } else if (key == "figures") {
-      if (!item.second.IsSequence() || item.second.size() == 0) {
-        ThrowConfigError(reader.At(item.second), "figures", "a non-empty list",
-                         Reader::Kind(item.second));
-      }
-      have_figures = true;
-      for (const YAML::Node& node : item.second) {
-        FigureEntry entry = ParseEntry(reader, node, file.parent_path());
-        if (!names.insert(entry.name).second) {
-          ThrowConfigError(reader.At(node), "figure name", "unique names",
-                           runner::Quote(entry.name));
-        }
-        config.figures.push_back(std::move(entry));
-      }
-    } else {
-      ThrowConfigError(reader.At(item.first), "key", "one of name, formats, figures",
-                       runner::Quote(key));
+  if (const YamlEntry* name = top.Find("name")) {
+    config.name = runner::ReadScalar(name->value, "a name");
+  }
+  if (const YamlEntry* formats = top.Find("formats")) {
+    config.formats.clear();
+    for (const YamlValue& item : runner::ListItems(formats->value, "a non-empty list", 1)) {
+      runner::ReadEnum(item, kFormats);
+      config.formats.push_back(item.node.Scalar());
     }
   }
-  if (!have_figures) ThrowConfigError(reader.At(root), "key 'figures'", "present", "none");
+  const YamlEntry* figures = top.Find("figures");
+  if (figures == nullptr) document.place.Reject("a 'figures' key", "none");
+  std::vector<std::pair<std::string, runner::SourceLocation>> names;
+  for (const YamlValue& node : runner::ListItems(figures->value, "a non-empty list", 1)) {
+    FigureEntry entry = ParseEntry(node, file.parent_path());
+    for (const auto& [name, first] : names) {
+      if (name == entry.name) {
+        FieldAt{node.place.at, node.place.field + ".name", ""}.Reject(
+            "unique names",
+            runner::Quote(entry.name) + " again (first at " + runner::LineAndColumn(first) + ")");
+      }
+    }
+    names.emplace_back(entry.name, node.place.at);
+    config.figures.push_back(std::move(entry));
+  }
   if (config.name.empty()) config.name = file.stem().string();
   return config;
 }
 
 FiguresConfig LoadFiguresConfig(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    throw runner::ConfigError(file.string() + ": cannot read the figures file");
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseFiguresConfig(text.str(), file);
+  return ParseFiguresConfig(runner::ReadYamlFile(file.string(), "figures file"), file);
 }
 
 }  // namespace ltldmp::experiments::figures

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "base/parse_number.h"
 #include "experiments/learning_settings.h"
 #include "experiments/robot/robot_run.h"
 #include "experiments/robot/scene_config.h"
@@ -13,7 +14,27 @@
 namespace ltldmp::experiments::robot {
 namespace {
 
+using runner::IntegerRange;
+using runner::Named;
+using runner::NamesOf;
+using runner::NumberRange;
 using runner::SettingType;
+
+constexpr Named<sim::Carrier> kCarriers[] = {{"pr2", sim::Carrier::kPr2},
+                                             {"floating_hands", sim::Carrier::kFloatingHands}};
+constexpr Named<sim::ArmControl> kControllers[] = {
+    {"joint_trajectory", sim::ArmControl::kJointTrajectory},
+    {"position_servo", sim::ArmControl::kPositionServo}};
+constexpr Named<bool> kInputs[] = {{"ground_truth", false}, {"camera", true}};
+constexpr Named<sim::PourStyle> kPourStyles[] = {{"tip_early", sim::PourStyle::kTipEarly},
+                                                 {"careful", sim::PourStyle::kCareful}};
+
+// Maxima beyond which a value is a typo: 10 to 100 times the committed files' largest
+// (train_scenes 50, test_scenes 20, hold_after_s 1); seeds as every kind's.
+const IntegerRange kSeed{0, kMaxSeed};
+const IntegerRange kTrainScenes{1, 1000};
+const IntegerRange kTestScenes{0, 1000};
+const NumberRange kHoldAfter{0, 60};  // s
 
 std::filesystem::path ScenePath(const runner::Settings& s) {
   const std::string& scene = s.GetString("scene");
@@ -24,17 +45,14 @@ std::filesystem::path ScenePath(const runner::Settings& s) {
 RobotConfig ToConfig(const runner::Settings& s) {
   RobotConfig config;
   config.scene = LoadSceneConfig(ScenePath(s));
-  config.carrier = s.GetString("carrier") == "floating_hands" ? sim::Carrier::kFloatingHands
-                                                              : sim::Carrier::kPr2;
-  config.episode.execution.control.mode = s.GetString("controller") == "position_servo"
-                                              ? sim::ArmControl::kPositionServo
-                                              : sim::ArmControl::kJointTrajectory;
+  config.carrier = s.GetEnum("carrier", kCarriers);
+  config.episode.execution.control.mode = s.GetEnum("controller", kControllers);
   config.mode = ParseRobotMode(s.GetString("mode"));
   config.seed = static_cast<std::uint64_t>(s.GetInt("seed"));
   config.train_scenes = static_cast<int>(s.GetInt("train_scenes"));
   config.test_scenes = static_cast<int>(s.GetInt("test_scenes"));
   config.spec = s.GetString("spec");
-  config.camera_inputs = s.GetString("inputs") == "camera";
+  config.camera_inputs = s.GetEnum("inputs", kInputs);
   config.video_camera = s.GetString("video_camera");
   const LearningConfig learning = ReadLearningSettings(s);
   config.hidden = learning.hidden;
@@ -42,9 +60,7 @@ RobotConfig ToConfig(const runner::Settings& s) {
   config.dmp.samples = config.scene.episode_samples;
   config.train = learning.train;
   config.refine = learning.refine;
-  config.demonstrator.pour_style = s.GetString("pour_style") == "careful"
-                                       ? sim::PourStyle::kCareful
-                                       : sim::PourStyle::kTipEarly;
+  config.demonstrator.pour_style = s.GetEnum("pour_style", kPourStyles);
   config.episode.hold_after_s = s.GetDouble("hold_after_s");
   return config;
 }
@@ -54,33 +70,31 @@ bool WantsVideo(const runner::Settings& s) {
   std::stringstream list(s.GetString("video_seeds"));
   bool listed = false;
   for (std::string item; std::getline(list, item, ',');) {
-    long long seed = -1;
-    try {
-      size_t used = 0;
-      seed = std::stoll(item, &used);
-      if (used != item.size()) seed = -1;
-    } catch (const std::exception&) {
+    std::int64_t seed = -1;
+    if (!base::ParseInteger(item, kSeed.minimum, kSeed.maximum, &seed).empty()) {
+      s.Reject("video_seeds", "a comma-separated list of seeds from 0 to " +
+                                  std::to_string(kSeed.maximum) + " such as 0,3");
     }
-    if (seed < 0) s.Reject("video_seeds", "a comma-separated list of seeds >= 0 such as 0,3");
     listed = listed || seed == s.GetInt("seed");
   }
   return listed;
 }
 
 void Validate(const runner::Settings& s) {
-  auto at_least = [&](const char* name, std::int64_t minimum) {
-    if (s.GetInt(name) < minimum) s.Reject(name, "an integer >= " + std::to_string(minimum));
-  };
-  at_least("seed", 0);
-  at_least("train_scenes", 1);
-  at_least("test_scenes", 0);
+  s.RequireIn("seed", kSeed);
+  s.RequireIn("train_scenes", kTrainScenes);
+  s.RequireIn("test_scenes", kTestScenes);
   ValidateLearningSettings(s);
-  if (!(s.GetDouble("hold_after_s") >= 0)) s.Reject("hold_after_s", "a number >= 0");
+  s.RequireIn("hold_after_s", kHoldAfter);
+  // The enum settings through their tables.
+  const bool on_pr2 = s.GetEnum("carrier", kCarriers) == sim::Carrier::kPr2;
+  s.GetEnum("controller", kControllers);
+  s.GetEnum("pour_style", kPourStyles);
   WantsVideo(s);  // checks the list
-  if (s.GetString("video_camera") == "head_camera" && s.GetString("carrier") != "pr2") {
+  if (s.GetString("video_camera") == "head_camera" && !on_pr2) {
     s.Reject("video_camera", "overview with floating hands (the head camera is on the PR-2)");
   }
-  if (s.GetString("inputs") == "camera" && s.GetString("carrier") != "pr2") {
+  if (s.GetEnum("inputs", kInputs) && !on_pr2) {
     s.Reject("inputs", "ground_truth with floating hands (the head camera is on the PR-2)");
   }
   const RobotTask task = ParseRobotTask(s.GetString("task"));
@@ -233,12 +247,12 @@ runner::ExperimentKind RobotKind() {
        "scene file (YAML); empty: scenes/<task>.yaml of this checkout", {}},
       {"carrier", SettingType::kString, "pr2",
        "who holds the cup / tool: the PR-2 (IK + physics) or floating hands (exact motion)",
-       {"pr2", "floating_hands"}},
+       NamesOf(kCarriers)},
       {"controller", SettingType::kString, "joint_trajectory",
        "how the PR-2 arm follows the plan: joint_trajectory (spline, inverse-dynamics "
        "feed-forward, PID with the real PR-2's gains) or position_servo (the earlier "
        "executor, which lags fast plans)",
-       {"joint_trajectory", "position_servo"}},
+       NamesOf(kControllers)},
       {"train_scenes", SettingType::kInt, "1", "scenes to train on (1: one-shot)", {}},
       {"test_scenes", SettingType::kInt, "0",
        "unseen scenes to execute (0: execute the training scene)", {}},
@@ -247,14 +261,14 @@ runner::ExperimentKind RobotKind() {
       {"inputs", SettingType::kString, "ground_truth",
        "object positions fed to the network: the simulator's (ground_truth) or estimated from "
        "the PR-2 head camera's colour and depth images (camera; needs carrier pr2)",
-       {"ground_truth", "camera"}},
+       NamesOf(kInputs)},
       {"video_seeds", SettingType::kString, "",
        "comma-separated seeds whose runs also write files/<run>/episode.mp4 (empty: none)", {}},
       {"video_camera", SettingType::kString, "overview", "camera of the videos",
        {"overview", "head_camera"}},
       {"pour_style", SettingType::kString, "tip_early",
        "scripted demonstrator: tip_early (the paper's failure) or careful",
-       {"tip_early", "careful"}},
+       NamesOf(kPourStyles)},
       {"hold_after_s", SettingType::kDouble, "1", "seconds held at the last pose", {}},
       {"save_trajectories", SettingType::kBool, "true",
        "write demonstration.csv, planned.csv and executed.csv into files/<run>/", {}},

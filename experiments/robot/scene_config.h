@@ -4,9 +4,11 @@
 // `episode_duration_s`, `episode_samples`, `timestep_s`, and the maps `pour` and `reach` whose
 // keys are the fields of PourSpec / ReachSpec. Vectors are YAML lists (3 numbers, 2 for the
 // table's xy, 6 for poses), ranges are maps {lo: [x, y, z], hi: [x, y, z]}. Keys left out keep
-// SceneSpec's defaults; `task` is required. Unknown or repeated keys, wrong types and values
-// SceneSpec::Validate rejects are runner::ConfigError "file:line:col: what: expected ..., got
-// ...", pointing at the offending key or value.
+// SceneSpec's defaults; `task` is required. Every number has a maximum beyond which it can only
+// be a typo (scene_config.cc: 10 to 100 times what scenes/*.yaml hold). Unknown or repeated
+// keys, wrong types, values out of range and values SceneSpec::Validate rejects are
+// runner::ConfigError "file:line:col: what: expected ..., got ...", pointing at the offending
+// key or value, with field() the value's path ("pour.ball_count", "reach.start_base[2]").
 
 #include <filesystem>
 #include <string>

@@ -25,15 +25,19 @@ add_library(ltldmp_runner STATIC
   progress.cc
   result_store.cc
   run_command.cc
+  scalar_input.cc
   settings.cc
   sweep.cc
   table.cc
+  yaml_input.cc
 )
 add_library(ltldmp::runner ALIAS ltldmp_runner)
 # The repository root, so includes read "experiments/runner/...". Computed from this folder,
 # not PROJECT_SOURCE_DIR, so the library also builds inside another top-level project.
 get_filename_component(LTLDMP_RUNNER_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
 target_include_directories(ltldmp_runner PUBLIC ${LTLDMP_RUNNER_ROOT})
-# CLI11 PUBLIC: run_command.h takes a CLI::App. yaml-cpp PRIVATE: only config.cc sees it.
-target_link_libraries(ltldmp_runner PUBLIC CLI11::CLI11 Threads::Threads PRIVATE yaml-cpp)
+# CLI11 PUBLIC: run_command.h takes a CLI::App. yaml-cpp PUBLIC: yaml_input.h, the one way
+# experiments/ reads YAML (experiment, scene and figures files), hands out YAML::Node. base
+# PUBLIC: ConfigError is a base::InputError.
+target_link_libraries(ltldmp_runner PUBLIC ltldmp::base CLI11::CLI11 Threads::Threads yaml-cpp)
 ltldmp_target_defaults(ltldmp_runner)

@@ -90,7 +90,7 @@ std::vector<RunSpec> ExpandGrid(const ExperimentConfig& config) {
       try {
         kind.validate(run.settings);
       } catch (const ConfigError& e) {
-        throw ConfigError(std::string(e.what()) + " (in run " + run.id + ")");
+        throw ConfigError(std::string(e.what()) + " (in run " + run.id + ")", e.field());
       }
     }
     runs.push_back(std::move(run));

@@ -2,57 +2,10 @@
 
 #include <charconv>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
-#include <system_error>
 
 namespace ltldmp::experiments::runner {
 namespace {
-
-std::string JoinChoices(const std::vector<std::string>& choices) {
-  std::string text;
-  for (const std::string& choice : choices) text += (text.empty() ? "" : ", ") + choice;
-  return text;
-}
-
-// YAML allows a leading '+' on numbers; std::from_chars does not.
-std::string_view WithoutPlus(std::string_view text) {
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  return text;
-}
-
-bool ParseInt(std::string_view text, std::int64_t* value) {
-  text = WithoutPlus(text);
-  if (text.empty()) return false;
-  const auto result = std::from_chars(text.data(), text.data() + text.size(), *value);
-  return result.ec == std::errc() && result.ptr == text.data() + text.size();
-}
-
-bool ParseDouble(std::string_view text, double* value) {
-  text = WithoutPlus(text);
-  if (text.empty()) return false;
-  const auto result =
-      std::from_chars(text.data(), text.data() + text.size(), *value, std::chars_format::general);
-  return result.ec == std::errc() && result.ptr == text.data() + text.size();
-}
-
-// The YAML 1.2 core schema Booleans; "yes"/"on" (YAML 1.1) are rejected as ambiguous.
-bool ParseBool(const std::string& text, bool* value) {
-  if (text == "true" || text == "True" || text == "TRUE") {
-    *value = true;
-    return true;
-  }
-  if (text == "false" || text == "False" || text == "FALSE") {
-    *value = false;
-    return true;
-  }
-  return false;
-}
-
-std::string Got(const std::string& text, bool plain) {
-  if (plain) return Quote(text);
-  return "the quoted string " + Quote(text) + " (write numbers and true/false without quotes)";
-}
 
 const char* GetterName(SettingType type) {
   switch (type) {
@@ -97,39 +50,23 @@ std::string FormatSettingValue(const SettingValue& value) {
 
 SettingValue ParseSettingValue(const SettingSpec& spec, const std::string& text, bool plain,
                                const SourceLocation& where) {
-  const std::string what = "setting '" + spec.name + "'";
+  const FieldAt place{where, "settings." + spec.name, "setting '" + spec.name + "'"};
   SettingValue value;
   switch (spec.type) {
-    case SettingType::kInt: {
-      std::int64_t parsed = 0;
-      if (!plain || !ParseInt(text, &parsed)) {
-        ThrowConfigError(where, what, "an integer", Got(text, plain));
-      }
-      value = parsed;
+    case SettingType::kInt:
+      value = ParseIntegerText(text, plain, IntegerRange{}, place);
       break;
-    }
-    case SettingType::kDouble: {
-      double parsed = 0;
-      if (!plain || !ParseDouble(text, &parsed)) {
-        ThrowConfigError(where, what, "a number", Got(text, plain));
-      }
-      // inf and nan parse, but a setting that is not finite is a typo far more often than
+    case SettingType::kDouble:
+      // inf and nan are refused: a setting that is not finite is a typo far more often than
       // an intention, and it would poison every mean in the table.
-      if (!std::isfinite(parsed)) ThrowConfigError(where, what, "a finite number", Quote(text));
-      value = parsed;
+      value = ParseNumberText(text, plain, NumberRange{}, place);
       break;
-    }
     case SettingType::kString:
       value = text;
       break;
-    case SettingType::kBool: {
-      bool parsed = false;
-      if (!plain || !ParseBool(text, &parsed)) {
-        ThrowConfigError(where, what, "true or false", Got(text, plain));
-      }
-      value = parsed;
+    case SettingType::kBool:
+      value = ParseBoolText(text, plain, place);
       break;
-    }
   }
   if (!spec.choices.empty()) {
     // Compare canonical texts so "0.50" matches the choice "0.5".
@@ -142,7 +79,7 @@ SettingValue ParseSettingValue(const SettingSpec& spec, const std::string& text,
           ParseSettingValue(unrestricted, choice, true, SourceLocation{"", 0, 0, "a choice"});
       if (FormatSettingValue(choice_value) == canonical) allowed = true;
     }
-    if (!allowed) ThrowConfigError(where, what, "one of " + JoinChoices(spec.choices), Quote(text));
+    if (!allowed) place.Reject("one of " + JoinNames(spec.choices), Quote(text));
   }
   return value;
 }
@@ -195,10 +132,19 @@ const SourceLocation& Settings::Location(const std::string& name) const {
   return Find(name).location;
 }
 
+void Settings::RequireIn(const std::string& name, const IntegerRange& range) const {
+  const std::int64_t value = GetInt(name);
+  if (value < range.minimum || value > range.maximum) Reject(name, range.Describe());
+}
+
+void Settings::RequireIn(const std::string& name, const NumberRange& range) const {
+  if (!range.Contains(GetDouble(name))) Reject(name, range.Describe());
+}
+
 void Settings::Reject(const std::string& name, const std::string& expected) const {
   const Entry& entry = Find(name);
   ThrowConfigError(entry.location, "setting '" + name + "'", expected,
-                   Quote(FormatSettingValue(entry.value)));
+                   Quote(FormatSettingValue(entry.value)), "settings." + name);
 }
 
 }  // namespace ltldmp::experiments::runner

@@ -6,12 +6,15 @@
 // when a kind asks for a setting with the wrong type, and Reject() lets a kind turn its own
 // range checks into the same "file:line:col: ... expected ..., got ..." messages.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "experiments/runner/config_error.h"
+#include "experiments/runner/name_table.h"
+#include "experiments/runner/scalar_input.h"
 
 namespace ltldmp::experiments::runner {
 
@@ -37,9 +40,10 @@ using SettingValue = std::variant<std::int64_t, double, std::string, bool>;
 // comparing values.
 std::string FormatSettingValue(const SettingValue& value);
 
-// Parses `text` as a value of `spec`, checking the type and the choices. `plain` says whether
-// the YAML scalar was unquoted: numbers and Booleans must be plain (a quoted "3" is a string).
-// Throws ConfigError at `where` naming the setting, what was expected and what was got.
+// Parses `text` as a value of `spec`, checking the type and the choices. `plain` says
+// whether the YAML scalar was unquoted: numbers and Booleans must be plain (a quoted "3" is a
+// string). Throws ConfigError at `where` naming the setting, what was expected and what was got,
+// with field() "settings.<name>".
 SettingValue ParseSettingValue(const SettingSpec& spec, const std::string& text, bool plain,
                                const SourceLocation& where);
 
@@ -69,8 +73,27 @@ class Settings {
   // Where the value of `name` came from.
   const SourceLocation& Location(const std::string& name) const;
 
-  // Throws ConfigError "<location of name>: setting 'name': expected <expected>, got <value>",
-  // for a kind's own checks, e.g. settings.Reject("epochs", "at least 1").
+  // The value of the string setting `name` looked up in `table`. A name missing from the table
+  // is a ConfigError through Reject (never a default), so a kind whose choices and table
+  // disagree fails loudly; give the setting NamesOf(table) as its choices to keep them one.
+  template <typename Enum, std::size_t N>
+  Enum GetEnum(const std::string& name, const Named<Enum> (&table)[N]) const {
+    const Named<Enum>* found = FindNamed(table, GetString(name));
+    if (found == nullptr) Reject(name, OneOfNames(table));
+    return found->value;
+  }
+
+  // Reject()s unless the value of the int setting `name` is in `range`, e.g. "expected an
+  // integer from 1 to 100000, got '0'". Kinds give every number setting a range whose maximum
+  // is where a larger value can only be a typo (`epochs: 99999999999999` would run until
+  // killed), so the maxima are generous.
+  void RequireIn(const std::string& name, const IntegerRange& range) const;
+  // The same for the double setting `name`: "expected a number > 0 and <= 10, got '0'".
+  void RequireIn(const std::string& name, const NumberRange& range) const;
+
+  // Throws ConfigError "<location of name>: setting 'name': expected <expected>, got <value>"
+  // with field() "settings.<name>", for a kind's own checks, e.g.
+  // settings.Reject("video_camera", "overview with floating hands").
   [[noreturn]] void Reject(const std::string& name, const std::string& expected) const;
 
   const std::vector<Entry>& entries() const { return entries_; }

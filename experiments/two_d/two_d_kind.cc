@@ -12,7 +12,15 @@
 namespace ltldmp::experiments {
 namespace {
 
+using runner::IntegerRange;
 using runner::SettingType;
+
+// Maxima beyond which a value is a typo: 100 times the committed files' largest (train_count
+// 100, test_count 20, save_scenes 1, rounded up); seeds as every kind's.
+const IntegerRange kSeed{0, kMaxSeed};
+const IntegerRange kTrainCount{1, 10000};
+const IntegerRange kTestCount{0, 10000};
+const IntegerRange kSaveScenes{0, 1000};
 
 std::string Format(double value) { return FormatMetric(value); }
 
@@ -35,13 +43,10 @@ TwoDConfig ToConfig(const runner::Settings& s) {
 }
 
 void Validate(const runner::Settings& s) {
-  auto at_least = [&](const char* name, std::int64_t minimum) {
-    if (s.GetInt(name) < minimum) s.Reject(name, "an integer >= " + std::to_string(minimum));
-  };
-  at_least("train_count", 1);
-  at_least("test_count", 0);
-  at_least("seed", 0);
-  at_least("save_scenes", 0);
+  s.RequireIn("train_count", kTrainCount);
+  s.RequireIn("test_count", kTestCount);
+  s.RequireIn("seed", kSeed);
+  s.RequireIn("save_scenes", kSaveScenes);
   ValidateLearningSettings(s);
   if (!s.GetString("spec").empty()) {
     try {

@@ -23,7 +23,7 @@ std::string Str(double v) {
 
 [[noreturn]] void Bad(const std::string& field, const std::string& expected,
                       const std::string& got) {
-  throw std::invalid_argument("SceneSpec." + field + ": expected " + expected + ", got " + got);
+  throw InvalidSceneSpec(field, expected, got);
 }
 
 void Positive(const std::string& field, double v) {

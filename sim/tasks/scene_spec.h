@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 namespace ltldmp::sim {
@@ -97,9 +98,28 @@ struct SceneSpec {
   PourSpec pour;
   ReachSpec reach;
 
-  /// Throws std::invalid_argument naming the bad field, e.g.
+  /// Throws InvalidSceneSpec naming the bad field, e.g.
   /// "SceneSpec.pour.ball_count: expected >= 1, got 0".
   void Validate() const;
+};
+
+/// What SceneSpec::Validate throws: the message, and its parts as data, so a reader of a scene
+/// file can point at the field's place without reading the message back.
+class InvalidSceneSpec : public std::invalid_argument {
+ public:
+  /// `field`: the path below SceneSpec, e.g. "pour.ball_count", "reach.table_size_xy[1]".
+  InvalidSceneSpec(const std::string& field, const std::string& expected, const std::string& got)
+      : std::invalid_argument("SceneSpec." + field + ": expected " + expected + ", got " + got),
+        field_(field),
+        expected_(expected),
+        got_(got) {}
+
+  const std::string& field() const { return field_; }
+  const std::string& expected() const { return expected_; }
+  const std::string& got() const { return got_; }
+
+ private:
+  std::string field_, expected_, got_;
 };
 
 /// A concrete placement drawn from a spec. Poses are tool poses in the torso frame; positions

@@ -4,6 +4,7 @@ add_executable(ltldmp_experiments_test
   check_command_test.cc
   cli_test.cc
   examples_test.cc
+  learning_settings_test.cc
   let_constant_test.cc
   sim_command_test.cc
   trace_csv_test.cc
@@ -18,8 +19,11 @@ add_executable(ltldmp_experiments_test
 target_link_libraries(ltldmp_experiments_test PRIVATE ltldmp::experiments GTest::gmock
                                                       GTest::gtest_main)
 # The committed example traces (experiments/examples/README.md) reach the tests here.
+# The committed experiment files too: every one must load and validate.
 target_compile_definitions(ltldmp_experiments_test PRIVATE
-  LTLDMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/experiments/examples")
+  LTLDMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/experiments/examples"
+  LTLDMP_EXPERIMENTS_DIR="${PROJECT_SOURCE_DIR}/experiments"
+  LTLDMP_PAPER_DIR="${PROJECT_SOURCE_DIR}/experiments/paper")
 ltldmp_target_defaults(ltldmp_experiments_test)
 # Generous discovery timeout: sanitizer builds start slowly.
 gtest_discover_tests(ltldmp_experiments_test TEST_PREFIX "experiments." DISCOVERY_TIMEOUT 60)

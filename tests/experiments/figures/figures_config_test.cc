@@ -61,29 +61,69 @@ TEST(ParseFiguresConfig, BadValuesAreErrorsWithWhatWasExpected) {
   EXPECT_THAT(ErrorOf("figures:\n  - {name: a, type: pie, experiment: e.yaml}\n"),
               HasSubstr("expected one of one_shot, elaboration"));
   EXPECT_THAT(ErrorOf("formats: [gif]\nfigures:\n  - {name: a, type: one_shot, experiment: e}\n"),
-              HasSubstr("f.yaml:1:10: formats entry: expected png, svg or pdf, got 'gif'"));
+              HasSubstr("f.yaml:1:11: formats[0]: expected one of png, svg, pdf, got 'gif'"));
   EXPECT_THAT(ErrorOf("figures:\n  - {name: a, type: one_shot, experiment: e, seed: -1}\n"),
-              HasSubstr("seed: expected an integer >= 0"));
+              HasSubstr("f.yaml:2:52: figures[0].seed: expected an integer from 0 to 1000000000, "
+                        "got '-1'"));
+  EXPECT_THAT(ErrorOf("figures:\n  - {name: a, type: one_shot, experiment: e, seed: 1e12}\n"),
+              HasSubstr("figures[0].seed: expected an integer from 0 to 1000000000, got '1e12'"));
+  EXPECT_THAT(
+      ErrorOf("figures:\n  - {name: a, type: one_shot, experiment: e, seed: 99999999999}\n"),
+              HasSubstr("got '99999999999'"));
   EXPECT_THAT(
       ErrorOf("figures:\n  - {name: a, type: elaboration, experiment: e, draw: [avoid:o7:1]}\n"),
-      HasSubstr("draw entry: expected avoid:<object>:<radius>"));
+      HasSubstr("f.yaml:2:56: figures[0].draw[0]: expected avoid:<object>:<radius>"));
+  EXPECT_THAT(
+      ErrorOf("figures:\n  - {name: a, type: elaboration, experiment: e, "
+              "draw: [\"avoid:o1:0,1\"]}\n"),
+      HasSubstr("figures[0].draw[0]: expected avoid:<object>:<radius>"));
 }
 
 TEST(ParseFiguresConfig, MissingKeysATypeNeedsAreNamed) {
   EXPECT_THAT(ErrorOf("figures:\n  - {name: a, type: loss_curve, experiment: e, modes: [x]}\n"),
-              HasSubstr("figure key 'task': expected present"));
+              HasSubstr("f.yaml:2:5: figures[0]: expected a 'task' key, got none"));
   EXPECT_THAT(ErrorOf("figures:\n  - {name: a, type: spill_chart, experiment: e}\n"),
-              HasSubstr("figure key 'modes'"));
+              HasSubstr("expected a 'modes' key"));
   EXPECT_THAT(ErrorOf("figures:\n  - {type: one_shot, experiment: e}\n"),
-              HasSubstr("figure key 'name'"));
-  EXPECT_THAT(ErrorOf("name: x\n"), HasSubstr("key 'figures': expected present"));
+              HasSubstr("expected a 'name' key"));
+  EXPECT_EQ(ErrorOf("name: x\n"),
+            "f.yaml:1:1: figures file: expected a 'figures' key, got none");
 }
 
 TEST(ParseFiguresConfig, DuplicateNamesAndMalformedYamlAreErrors) {
   EXPECT_THAT(ErrorOf("figures:\n  - {name: a, type: one_shot, experiment: e}\n"
                       "  - {name: a, type: one_shot, experiment: e}\n"),
-              HasSubstr("f.yaml:3:5: figure name: expected unique names, got 'a'"));
+              HasSubstr("f.yaml:3:5: figures[1].name: expected unique names, got 'a' again "
+                        "(first at line 2, column 5)"));
   EXPECT_THAT(ErrorOf("figures: [\n"), HasSubstr("f.yaml:"));
+}
+
+TEST(ParseFiguresConfig, RepeatedKeysAreErrorsAtEveryLevel) {
+  // The top level too: yaml-cpp would silently keep one of the two.
+  EXPECT_EQ(ErrorOf("name: a\nname: b\nfigures:\n  - {name: a, type: one_shot, experiment: e}\n"),
+            "f.yaml:2:1: figures file: expected each key once, got 'name' again (first at line "
+            "1, column 1)");
+  EXPECT_EQ(ErrorOf("figures:\n  - {name: a, type: one_shot, experiment: e, seed: 1, seed: 2}\n"),
+            "f.yaml:2:55: figures[0]: expected each key once, got 'seed' again (first at line "
+            "2, column 46)");
+}
+
+TEST(ParseFiguresConfig, ErrorsCarryTheFieldPath) {
+  try {
+    ParseFiguresConfig("figures:\n  - {name: a, type: pie, experiment: e}\n", "f.yaml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "figures[0].type");
+    EXPECT_EQ(std::string(e.what()),
+              "f.yaml:2:21: figures[0].type: expected one of one_shot, elaboration, loss_curve, "
+              "pose_dimensions, spill_chart, got 'pie'");
+  }
+}
+
+TEST(ParseFiguresConfig, TheCommittedFiguresFileLoads) {
+  const FiguresConfig config = LoadFiguresConfig(LTLDMP_PAPER_DIR "/figures.yaml");
+  EXPECT_EQ(config.name, "paper_figures");
+  EXPECT_EQ(config.figures.size(), 5u);
 }
 
 TEST(ParseDrawItem, ParsesTheThreeShapes) {
@@ -98,6 +138,8 @@ TEST(ParseDrawItem, ParsesTheThreeShapes) {
   EXPECT_FALSE(ParseDrawItem("steady:0.8:0.2"));
   EXPECT_FALSE(ParseDrawItem("avoid:o1:-1"));
   EXPECT_FALSE(ParseDrawItem("patrol"));
+  EXPECT_FALSE(ParseDrawItem("avoid:o1:0,1"));
+  EXPECT_FALSE(ParseDrawItem("avoid:o1:inf"));
 }
 
 TEST(LoadFiguresConfig, MissingFileNamesThePath) {

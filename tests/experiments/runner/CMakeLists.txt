@@ -13,6 +13,7 @@ add_executable(ltldmp_runner_test
   settings_test.cc
   sweep_test.cc
   table_test.cc
+  yaml_input_test.cc
 )
 target_link_libraries(ltldmp_runner_test PRIVATE ltldmp::runner GTest::gmock GTest::gtest_main)
 # The committed example experiments reach the tests here.

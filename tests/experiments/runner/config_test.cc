@@ -3,8 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <clocale>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "experiments/runner/demo_kind.h"
@@ -21,15 +23,17 @@ class ConfigTest : public ::testing::Test {
   ExperimentConfig Parse(const std::string& yaml) {
     return ParseExperimentConfig(yaml, "exp.yaml", kinds_);
   }
-  // The ConfigError message of parsing `yaml`, or "no error".
-  std::string Error(const std::string& yaml) {
+  // The message and the field() of the ConfigError of parsing `yaml`, or "no error" twice.
+  std::pair<std::string, std::string> Caught(const std::string& yaml) {
     try {
       Parse(yaml);
     } catch (const ConfigError& e) {
-      return e.what();
+      return {e.what(), e.field()};
     }
-    return "no error";
+    return {"no error", "no error"};
   }
+  std::string Error(const std::string& yaml) { return Caught(yaml).first; }
+  std::string Field(const std::string& yaml) { return Caught(yaml).second; }
 
   const std::vector<ExperimentKind> kinds_ = {test::FakeKind(std::make_shared<test::FakeProbe>()),
                                               DemoKind()};
@@ -137,7 +141,7 @@ TEST_F(ConfigTest, WrongTypes) {
   EXPECT_EQ(Error("name: x\nkind: fake\nsettings:\n  verbose: yes\n"),
             "exp.yaml:4:12: setting 'verbose': expected true or false, got 'yes'");
   EXPECT_EQ(Error("name: x\nkind: fake\ngrid:\n  lr: [0.1, fast]\n"),
-            "exp.yaml:4:13: setting 'lr': expected a number, got 'fast'");
+            "exp.yaml:4:13: setting 'lr': expected a finite number, got 'fast'");
   EXPECT_EQ(Error("name: x\nkind: fake\nsettings:\n  lr: [0.1, 0.2]\n"),
             "exp.yaml:4:7: setting 'lr': expected a single double value (lists of values belong "
             "under grid), got a list");
@@ -196,6 +200,58 @@ TEST_F(ConfigTest, DuplicateKeysAndValues) {
   EXPECT_EQ(Error("name: x\nkind: fake\ngrid: {seed: [1]}\ntable:\n  columns: [score, score]\n"),
             "exp.yaml:5:20: table.columns: expected each name once, got 'score' again (first at "
             "line 5, column 13)");
+}
+
+TEST_F(ConfigTest, DuplicateKeysAtEveryLevel) {
+  EXPECT_EQ(Error("name: x\nkind: fake\ngrid:\n  seed: [1]\n  seed: [2]\n"),
+            "exp.yaml:5:3: grid: expected each key once, got 'seed' again (first at line 4, "
+            "column 3)");
+  EXPECT_EQ(Error("name: x\nkind: fake\ngrid:\n  seed: {from: 1, count: 2, from: 3}\n"),
+            "exp.yaml:4:29: grid setting 'seed': expected each key once, got 'from' again (first "
+            "at line 4, column 10)");
+  EXPECT_EQ(Error("name: x\nkind: fake\ngrid: {seed: [1]}\ntable:\n  columns: [score]\n"
+                  "  columns: [seconds]\n"),
+            "exp.yaml:6:3: table: expected each key once, got 'columns' again (first at line 5, "
+            "column 3)");
+  EXPECT_EQ(Error("name: x\nkind: fake\ngrid: {task: [avoid]}\ntable:\n  columns: [score]\n"
+                  "  reference:\n    - {task: avoid, score: 1, score: 2}\n"),
+            "exp.yaml:7:31: table.reference entry: expected each key once, got 'score' again "
+            "(first at line 7, column 21)");
+  // Flow maps too, and the field path names the map.
+  EXPECT_EQ(Field("name: x\nkind: fake\nsettings: {lr: 0.1, lr: 0.2}\n"), "settings");
+  EXPECT_EQ(Field("name: x\nname: y\nkind: fake\n"), "");
+}
+
+TEST_F(ConfigTest, ErrorsCarryTheFieldPath) {
+  EXPECT_EQ(Field("name: x\nkind: fake\nsettings:\n  epochs: ten\n"), "settings.epochs");
+  EXPECT_EQ(Field("name: x\nkind: fake\ngrid:\n  lr: [0.1, fast]\n"), "settings.lr");
+  EXPECT_EQ(Field("name: x\nkind: fake\ngrid:\n  seed: {from: a, count: 2}\n"),
+            "grid.seed.from");
+  EXPECT_EQ(Field("name: x\nkind: fake\ngrid:\n  seed: {from: 1, count: 0}\n"),
+            "grid.seed.count");
+  EXPECT_EQ(Field("name: x\nkind: fake\ngrid:\n  seeds: [1]\n"), "grid.seeds");
+  EXPECT_EQ(Field("name: x\nkind: fak\n"), "kind");
+  EXPECT_EQ(Field("name: x\nkind: fake\ntable:\n  colums: [a]\n"), "table.colums");
+  EXPECT_EQ(Field("name: x\nkind: fake\ntable:\n  columns: [seed]\n"), "table.columns");
+  EXPECT_EQ(Field("name: x\nkind: fake\nsettings:\n  task: avod\n"), "settings.task");
+  EXPECT_EQ(Field("name: x\nkind: fake\ngrid:\n  seed: [1, 1]\n"), "grid.seed");
+}
+
+TEST_F(ConfigTest, NumbersIgnoreTheLocale) {
+  // A comma decimal is not a number in a YAML file, whatever LC_NUMERIC says.
+  EXPECT_EQ(Error("name: x\nkind: fake\nsettings:\n  lr: 0,5\n"),
+            "exp.yaml:4:7: setting 'lr': expected a finite number, got '0,5'");
+  const char* previous = std::setlocale(LC_NUMERIC, nullptr);
+  const std::string saved = previous == nullptr ? "C" : previous;
+  if (std::setlocale(LC_NUMERIC, "de_DE.UTF-8") == nullptr &&
+      std::setlocale(LC_NUMERIC, "de_DE") == nullptr) {
+    GTEST_SKIP() << "no de_DE locale installed";
+  }
+  const ExperimentConfig config = Parse("name: x\nkind: fake\nsettings:\n  lr: 0.25\n");
+  const std::string comma = Error("name: x\nkind: fake\nsettings:\n  lr: 0,25\n");
+  std::setlocale(LC_NUMERIC, saved.c_str());
+  EXPECT_EQ(std::get<double>(config.settings[0].value.value), 0.25);
+  EXPECT_EQ(comma, "exp.yaml:4:7: setting 'lr': expected a finite number, got '0,25'");
 }
 
 TEST_F(ConfigTest, TableErrors) {

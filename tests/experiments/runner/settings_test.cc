@@ -54,7 +54,14 @@ TEST(ParseSettingValue, WrongTypeNamesTheLocationExpectedAndGot) {
   EXPECT_EQ(ParseError(integer, "3", false),
             "exp.yaml:4:9: setting 'seed': expected an integer, got the quoted string '3' (write "
             "numbers and true/false without quotes)");
-  EXPECT_EQ(ParseError(real, "fast"), "exp.yaml:4:9: setting 'lr': expected a number, got 'fast'");
+  EXPECT_EQ(ParseError(real, "fast"),
+            "exp.yaml:4:9: setting 'lr': expected a finite number, got 'fast'");
+  EXPECT_EQ(ParseError(real, "0,5"),
+            "exp.yaml:4:9: setting 'lr': expected a finite number, got '0,5'");
+  EXPECT_EQ(ParseError(real, "1e999"),
+            "exp.yaml:4:9: setting 'lr': expected a finite number, got '1e999'");
+  EXPECT_EQ(ParseError(integer, "+-3"),
+            "exp.yaml:4:9: setting 'seed': expected an integer, got '+-3'");
   EXPECT_EQ(ParseError(real, "inf"),
             "exp.yaml:4:9: setting 'lr': expected a finite number, got 'inf'");
   EXPECT_EQ(ParseError(flag, "yes"),
@@ -117,6 +124,73 @@ TEST(Settings, RejectGivesAKindsOwnCheckTheSameMessageShape) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
               "exp.yaml:5:7: setting 'lr': expected a number in (0.5, 1], got '0.25'");
+  }
+}
+
+TEST(Settings, ErrorsCarryTheSettingAsField) {
+  const Settings settings = Example();
+  try {
+    settings.Reject("lr", "a number in (0.5, 1]");
+    FAIL() << "no error";
+  } catch (const base::InputError& e) {
+    // A ConfigError is an InputError: the command line reports both the same way.
+    ASSERT_NE(dynamic_cast<const ConfigError*>(&e), nullptr);
+    EXPECT_EQ(static_cast<const ConfigError&>(e).field(), "settings.lr");
+  }
+  try {
+    ParseSettingValue(SettingSpec{"seed", SettingType::kInt, "0", "", {}}, "x", true, kWhere);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "settings.seed");
+  }
+}
+
+std::string RequireError(const Settings& settings, const std::string& name,
+                         const IntegerRange& integers, const NumberRange& numbers) {
+  try {
+    if (name == "seed") {
+      settings.RequireIn(name, integers);
+    } else {
+      settings.RequireIn(name, numbers);
+    }
+  } catch (const ConfigError& e) {
+    return std::string(e.what()) + " [" + e.field() + "]";
+  }
+  return "no error";
+}
+
+TEST(Settings, RequireInChecksBothEndsOfTheRange) {
+  const Settings settings = Example();  // seed 3, lr 0.25
+  EXPECT_EQ(RequireError(settings, "seed", {0, 3}, {}), "no error");
+  EXPECT_EQ(RequireError(settings, "seed", {4, 10}, {}),
+            "exp.yaml:4:9: setting 'seed': expected an integer from 4 to 10, got '3' "
+            "[settings.seed]");
+  EXPECT_EQ(RequireError(settings, "seed", {0, 2}, {}),
+            "exp.yaml:4:9: setting 'seed': expected an integer from 0 to 2, got '3' "
+            "[settings.seed]");
+  EXPECT_EQ(RequireError(settings, "lr", {}, {0.25, 1}), "no error");
+  EXPECT_EQ(RequireError(settings, "lr", {}, {0.25, 1, true}),
+            "exp.yaml:5:7: setting 'lr': expected a number > 0.25 and <= 1, got '0.25' "
+            "[settings.lr]");
+  EXPECT_EQ(RequireError(settings, "lr", {}, {0, 0.1}),
+            "exp.yaml:5:7: setting 'lr': expected a number from 0 to 0.1, got '0.25' "
+            "[settings.lr]");
+}
+
+enum class Task { kAvoid, kPatrol };
+constexpr Named<Task> kTasks[] = {{"avoid", Task::kAvoid}, {"patrol", Task::kPatrol}};
+
+TEST(Settings, GetEnumReadsThroughTheNameTableAndRefusesOtherNames) {
+  EXPECT_EQ(Example().GetEnum("task", kTasks), Task::kAvoid);
+  EXPECT_EQ(NamesOf(kTasks), (std::vector<std::string>{"avoid", "patrol"}));
+  const Settings other({{"task", SettingType::kString, std::string("slow"), kWhere}});
+  try {
+    other.GetEnum("task", kTasks);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "exp.yaml:4:9: setting 'task': expected one of avoid, patrol, got 'slow'");
+    EXPECT_EQ(e.field(), "settings.task");
   }
 }
 
