@@ -120,10 +120,13 @@ TEST(ParseFiguresConfig, ErrorsCarryTheFieldPath) {
   }
 }
 
-TEST(ParseFiguresConfig, TheCommittedFiguresFileLoads) {
-  const FiguresConfig config = LoadFiguresConfig(LTLDMP_PAPER_DIR "/figures.yaml");
-  EXPECT_EQ(config.name, "paper_figures");
-  EXPECT_EQ(config.figures.size(), 5u);
+TEST(ParseFiguresConfig, TheCommittedFiguresFilesLoad) {
+  const FiguresConfig paper = LoadFiguresConfig(LTLDMP_PAPER_DIR "/figures.yaml");
+  EXPECT_EQ(paper.name, "paper_figures");
+  EXPECT_EQ(paper.figures.size(), 5u);
+  const FiguresConfig pour =
+      LoadFiguresConfig(LTLDMP_EXPERIMENTS_DIR "/robot/quick_pour_figures.yaml");
+  EXPECT_EQ(pour.figures.size(), 2u);
 }
 
 TEST(ParseDrawItem, ParsesTheThreeShapes) {
