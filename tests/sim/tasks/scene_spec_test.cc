@@ -49,6 +49,21 @@ TEST(SceneSpec, ValidateNamesTheBadFieldAndTheValue) {
                   HasSubstr("SceneSpec.episode_duration_s: expected a finite value > 0, got nan")));
 }
 
+TEST(SceneSpec, ValidateGivesTheFieldAsData) {
+  SceneSpec spec;
+  spec.reach.table_size_xy[1] = -1;
+  try {
+    spec.Validate();
+    FAIL() << "no error";
+  } catch (const InvalidSceneSpec& e) {
+    EXPECT_EQ(e.field(), "reach.table_size_xy[1]");
+    EXPECT_EQ(e.expected(), "a finite value > 0");
+    EXPECT_EQ(e.got(), "-1");
+    EXPECT_EQ(std::string(e.what()),
+              "SceneSpec.reach.table_size_xy[1]: expected a finite value > 0, got -1");
+  }
+}
+
 TEST(UniformFromBits, MapsTheExtremesIntoTheInterval) {
   EXPECT_EQ(UniformFromBits(0, -1.0, 2.0), -1.0);
   const double top = UniformFromBits(~std::uint64_t{0}, -1.0, 2.0);
