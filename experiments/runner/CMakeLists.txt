@@ -14,10 +14,8 @@ endif()
 find_package(Threads REQUIRED)
 
 add_library(ltldmp_runner STATIC
-  atomic_file.cc
   config.cc
   config_error.cc
-  csv.cc
   demo_kind.cc
   experiment_kind.cc
   grid.cc

@@ -7,6 +7,9 @@
 #include <string>
 #include <utility>
 
+#include "base/check.h"
+#include "base/uniform.h"
+
 namespace ltldmp::learn::nn {
 namespace {
 
@@ -143,9 +146,7 @@ void Gradients::GetFlat(Eigen::VectorXd* out) const {
 // ---------------------------------------------------------------------------------------
 
 const Eigen::MatrixXd& Workspace::outputs() const {
-  if (!has_forward_) {
-    throw std::logic_error("Workspace::outputs: no Forward has been run on this workspace");
-  }
+  LTLDMP_DEMAND(has_forward_);  // outputs exist only after a Forward
   return activations_.back();
 }
 
@@ -165,7 +166,7 @@ Mlp::Mlp(const MlpShape& shape, std::mt19937_64& rng) : Mlp(shape) {
     const Eigen::Index end = s.bias_offset + s.outputs;
     for (Eigen::Index i = s.weight_offset; i < end; ++i) {
       // 53 random bits -> a double in [0, 1), exactly; then the affine map to [-k, k).
-      const double u = static_cast<double>(rng() >> 11) * 0x1p-53;
+      const double u = base::UniformUnit(rng);
       parameters_[i] = -k + 2.0 * k * u;
     }
   }
