@@ -8,8 +8,10 @@ std::string SourceLocation::ToString() const {
 }
 
 void ThrowConfigError(const SourceLocation& where, const std::string& what,
-                      const std::string& expected, const std::string& got) {
-  throw ConfigError(where.ToString() + ": " + what + ": expected " + expected + ", got " + got);
+                      const std::string& expected, const std::string& got,
+                      const std::string& field) {
+  throw ConfigError(where.ToString() + ": " + what + ": expected " + expected + ", got " + got,
+                    field);
 }
 
 }  // namespace ltldmp::experiments::runner

@@ -1,40 +1,11 @@
 #include "experiments/runner/settings.h"
 
 #include <charconv>
-#include <limits>
+#include <cmath>
 #include <stdexcept>
-#include <system_error>
-
-#include "base/parse_number.h"
-#include "base/quote.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
-
-std::string JoinChoices(const std::vector<std::string>& choices) {
-  std::string text;
-  for (const std::string& choice : choices) text += (text.empty() ? "" : ", ") + choice;
-  return text;
-}
-
-// The YAML 1.2 core schema Booleans; "yes"/"on" (YAML 1.1) are rejected as ambiguous.
-bool ParseBool(const std::string& text, bool* value) {
-  if (text == "true" || text == "True" || text == "TRUE") {
-    *value = true;
-    return true;
-  }
-  if (text == "false" || text == "False" || text == "FALSE") {
-    *value = false;
-    return true;
-  }
-  return false;
-}
-
-std::string Got(const std::string& text, bool plain) {
-  if (plain) return base::Quote(text);
-  return "the quoted string " + base::Quote(text) +
-         " (write numbers and true/false without quotes)";
-}
 
 const char* GetterName(SettingType type) {
   switch (type) {
@@ -79,40 +50,23 @@ std::string FormatSettingValue(const SettingValue& value) {
 
 SettingValue ParseSettingValue(const SettingSpec& spec, const std::string& text, bool plain,
                                const SourceLocation& where) {
-  const std::string what = "setting '" + spec.name + "'";
+  const FieldAt place{where, "settings." + spec.name, "setting '" + spec.name + "'"};
   SettingValue value;
   switch (spec.type) {
-    case SettingType::kInt: {
-      std::int64_t parsed = 0;
-      if (!plain || !base::ParseInteger(text, std::numeric_limits<std::int64_t>::min(),
-                                        std::numeric_limits<std::int64_t>::max(), &parsed)
-                         .empty()) {
-        ThrowConfigError(where, what, "an integer", Got(text, plain));
-      }
-      value = parsed;
+    case SettingType::kInt:
+      value = ParseIntegerText(text, plain, IntegerRange{}, place);
       break;
-    }
-    case SettingType::kDouble: {
-      double parsed = 0;
-      if (!plain) ThrowConfigError(where, what, "a number", Got(text, plain));
+    case SettingType::kDouble:
       // inf and nan are refused: a setting that is not finite is a typo far more often than
       // an intention, and it would poison every mean in the table.
-      const std::string problem = base::ParseFiniteNumber(text, &parsed);
-      if (!problem.empty()) throw ConfigError(where.ToString() + ": " + what + ": " + problem);
-      value = parsed;
+      value = ParseNumberText(text, plain, NumberRange{}, place);
       break;
-    }
     case SettingType::kString:
       value = text;
       break;
-    case SettingType::kBool: {
-      bool parsed = false;
-      if (!plain || !ParseBool(text, &parsed)) {
-        ThrowConfigError(where, what, "true or false", Got(text, plain));
-      }
-      value = parsed;
+    case SettingType::kBool:
+      value = ParseBoolText(text, plain, place);
       break;
-    }
   }
   if (!spec.choices.empty()) {
     // Compare canonical texts so "0.50" matches the choice "0.5".
@@ -125,8 +79,7 @@ SettingValue ParseSettingValue(const SettingSpec& spec, const std::string& text,
           ParseSettingValue(unrestricted, choice, true, SourceLocation{"", 0, 0, "a choice"});
       if (FormatSettingValue(choice_value) == canonical) allowed = true;
     }
-    if (!allowed)
-      ThrowConfigError(where, what, "one of " + JoinChoices(spec.choices), base::Quote(text));
+    if (!allowed) place.Reject("one of " + JoinNames(spec.choices), Quote(text));
   }
   return value;
 }
@@ -179,10 +132,19 @@ const SourceLocation& Settings::Location(const std::string& name) const {
   return Find(name).location;
 }
 
+void Settings::RequireIn(const std::string& name, const IntegerRange& range) const {
+  const std::int64_t value = GetInt(name);
+  if (value < range.minimum || value > range.maximum) Reject(name, range.Describe());
+}
+
+void Settings::RequireIn(const std::string& name, const NumberRange& range) const {
+  if (!range.Contains(GetDouble(name))) Reject(name, range.Describe());
+}
+
 void Settings::Reject(const std::string& name, const std::string& expected) const {
   const Entry& entry = Find(name);
   ThrowConfigError(entry.location, "setting '" + name + "'", expected,
-                   base::Quote(FormatSettingValue(entry.value)));
+                   Quote(FormatSettingValue(entry.value)), "settings." + name);
 }
 
 }  // namespace ltldmp::experiments::runner
