@@ -50,15 +50,23 @@ const NumberRange kGamma{0, 1};
 const NumberRange kEpsilon{0, 1};  // the inputs are positions of about unit size
 const NumberRange kRefineMargin{0, 1};
 
+// Bounds of the hidden layers: the paper's networks are 2 x 256; wider or deeper ones than these
+// can only be a typo (a 10^8-wide layer would try to allocate terabytes).
+constexpr std::int64_t kMaxHiddenWidth = 16384;
+constexpr size_t kMaxHiddenLayers = 16;
+
 std::vector<int> ParseWidths(const runner::Settings& settings, const std::string& name) {
   std::vector<int> widths;
   std::stringstream stream(settings.GetString(name));
   std::string item;
+  const std::string expected = "a comma-separated list of at most " +
+                               std::to_string(kMaxHiddenLayers) + " layer widths from 1 to " +
+                               std::to_string(kMaxHiddenWidth) + " such as 256,256";
   while (std::getline(stream, item, ',')) {
     std::int64_t width = 0;
-    if (!base::ParseInteger(base::TrimBlanks(item), 1, std::numeric_limits<int>::max(), &width)
-             .empty()) {
-      settings.Reject(name, "a comma-separated list of layer widths >= 1 such as 256,256");
+    if (!base::ParseInteger(base::TrimBlanks(item), 1, kMaxHiddenWidth, &width).empty() ||
+        widths.size() == kMaxHiddenLayers) {
+      settings.Reject(name, expected);
     }
     widths.push_back(static_cast<int>(width));
   }

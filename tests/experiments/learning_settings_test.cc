@@ -100,6 +100,15 @@ TEST(LearningSettings, NumbersBeyondTheirMaximumAreRefusedWithTheRange) {
               HasSubstr("setting 'save_scenes': expected an integer from 0 to 1000"));
   EXPECT_THAT(ErrorOf(TwoD("seed: -1")),
               HasSubstr("setting 'seed': expected an integer from 0 to 1000000000"));
+  // Hidden layers: each width and their number are bounded.
+  EXPECT_THAT(ErrorOf(TwoD("hidden: \"256,99999999\"")),
+              HasSubstr("setting 'hidden': expected a comma-separated list of at most 16 layer "
+                        "widths from 1 to 16384 such as 256,256"));
+  std::string seventeen = "8";
+  for (int i = 1; i < 17; ++i) seventeen += ",8";
+  EXPECT_THAT(ErrorOf(TwoD("hidden: \"" + seventeen + "\"")),
+              HasSubstr("at most 16 layer widths"));
+  EXPECT_EQ(ErrorOf(TwoD("hidden: \"16384,1\"")), "no error");
   // A swept value is checked at its own place in the list.
   EXPECT_EQ(ErrorOf("name: x\nkind: two_d\ngrid:\n  epochs: [200, 2000000]\n"),
             "exp.yaml:4:17: setting 'epochs': expected an integer from 1 to 10000, got "
