@@ -1,12 +1,24 @@
 # ltldmp::figures: the paper's figures (PNG, SVG, PDF) through cairo. Takes plain data structs;
 # depends on neither MuJoCo nor learn/ nor experiments/.
 add_library(ltldmp_figures
-  plot.cc
+  # The plotting layer (plot.h), one job per file.
+  axes.cc
+  axes_drawing.cc
+  checks.cc
+  draw.cc
+  figure.cc
+  figure_layout.cc
+  figure_output.cc
+  legend.cc
+  ranges.cc
+  series_drawing.cc
+  ticks.cc
+  # The paper's figures on top of it (figures.h).
   figures.cc
 )
 add_library(ltldmp::figures ALIAS ltldmp_figures)
 target_include_directories(ltldmp_figures PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ltldmp_figures PUBLIC PkgConfig::Cairo Eigen3::Eigen)
+target_link_libraries(ltldmp_figures PUBLIC PkgConfig::Cairo Eigen3::Eigen PRIVATE ltldmp::base)
 ltldmp_target_defaults(ltldmp_figures)
 
 # Renders every figure with made-up data into examples/ (run by hand, not by the tests).

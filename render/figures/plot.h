@@ -4,8 +4,9 @@
 // "nice" linear ticks or decade ticks on a log y-axis, axis labels, a title and a legend; series
 // are polylines, markers, translucent filled circles, shaded bands (mean +- std), grouped
 // vertical bars with error bars, horizontal lines and text. Figure::Save writes PNG, SVG or PDF
-// chosen by the file extension, atomically (a temporary file in the same folder, then rename).
-// Series are checked when added (sizes, finiteness) and the message names the series.
+// chosen by the file extension, atomically (base::AtomicFile: a temporary file in the same
+// folder, then rename). Series are checked when added (sizes, finiteness) and the message names
+// the series.
 
 #include <Eigen/Core>
 #include <memory>
@@ -189,10 +190,12 @@ class Figure {
   void SetTitle(const std::string& title);
 
   /// Writes the figure; the format follows the extension of `path` (".png", ".svg", ".pdf",
-  /// case-insensitive). Writes "<path>.tmp-XXXXXX" in the same folder first and renames it, so
-  /// `path` is either the old file or the complete new one. Throws std::runtime_error naming
-  /// the path (and cairo's status string or the system error) if it cannot be written, and
-  /// std::invalid_argument for an unknown extension or data a log axis cannot show.
+  /// case-insensitive). Missing parent folders are created. The figure goes to a temporary
+  /// file in the same folder first, which is renamed to `path` when complete (base::AtomicFile),
+  /// so `path` is either the old file or the complete new one, and a failed save leaves no
+  /// temporary file. Throws std::runtime_error naming the path (and cairo's status string or
+  /// the system error) if it cannot be written, and std::invalid_argument for an unknown
+  /// extension or data a log axis cannot show.
   void Save(const std::string& path) const;
 
  private:

@@ -1,7 +1,10 @@
-# Tests of render/figures/ (issue 5): cairo figures in the paper's style.
+# Tests of render/figures/: cairo figures in the paper's style.
 add_executable(ltldmp_figures_test
-  plot_test.cc
+  axes_test.cc
+  figure_output_test.cc
   figures_test.cc
+  plot_test.cc
+  ticks_test.cc
 )
 target_link_libraries(ltldmp_figures_test PRIVATE ltldmp::figures GTest::gmock GTest::gtest_main)
 ltldmp_target_defaults(ltldmp_figures_test)

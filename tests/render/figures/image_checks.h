@@ -1,17 +1,16 @@
 #pragma once
-// Helpers shared by the figure tests: a scratch folder per test, reading a PNG back through
-// cairo, counting pixels near a colour inside a region, and a small XML well-formedness check for
-// the SVG output (no XML library is a dependency of ltldmp).
+// Helpers shared by the figure tests: a small test figure, reading a PNG back through cairo,
+// counting pixels near a colour inside a region, and a small XML well-formedness check for the
+// SVG output (no XML library is a dependency of ltldmp). Scratch folders and exception messages:
+// tests/support/.
 
 #include <cairo.h>
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <cctype>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -21,34 +20,17 @@
 
 namespace ltldmp::figures::testing {
 
-/// A fresh folder under the test temp dir, removed with its contents on destruction.
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string pattern = ::testing::TempDir() + "/ltldmp_figures_XXXXXX";
-    std::vector<char> buffer(pattern.begin(), pattern.end());
-    buffer.push_back('\0');
-    const char* dir = mkdtemp(buffer.data());
-    path_ = dir ? dir : "";
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
-  }
-  std::string File(const std::string& name) const { return path_ + "/" + name; }
-  const std::string& path() const { return path_; }
-  /// Names of the files in the folder.
-  std::vector<std::string> List() const {
-    std::vector<std::string> names;
-    for (const auto& e : std::filesystem::directory_iterator(path_)) {
-      names.push_back(e.path().filename().string());
-    }
-    return names;
-  }
-
- private:
-  std::string path_;
-};
+/// Saves to `path` a figure with one blue (colors::kLearned) diagonal from the lower-left to
+/// the upper-right corner of its axes, ranges [0, 1] x [0, 1].
+inline void DiagonalFigure(const std::string& path, const FigureOptions& options = {}) {
+  Figure figure(1, 1, options);
+  Axes& ax = figure.At(0, 0);
+  ax.SetXRange(0, 1);
+  ax.SetYRange(0, 1);
+  ax.AddLine(std::vector<double>{0, 1}, std::vector<double>{0, 1},
+             {colors::kLearned, 2.0, Dash::kSolid}, "diagonal");
+  figure.Save(path);
+}
 
 /// An 8-bit RGB image read back from a PNG (alpha dropped; our figures are opaque).
 struct Image {
