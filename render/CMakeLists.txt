@@ -1,5 +1,5 @@
 # ltldmp::render: off-screen rendering of MuJoCo scenes through OSMesa, PNG frames, MP4 video
-# through the ffmpeg program, and colour+depth perception (issue 5).
+# through the ffmpeg program, colour+depth perception, and videos of simulated episodes.
 add_library(ltldmp_render
   episode_video.cc
   osmesa_context.cc

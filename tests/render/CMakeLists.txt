@@ -1,4 +1,4 @@
-# Tests of render/ (issue 5): off-screen context, MuJoCo renders, video, PNG, perception.
+# Tests of render/: off-screen context, MuJoCo renders, video, PNG, perception, episode videos.
 # ffprobe (from the ffmpeg package) checks the frame count, size and duration of written videos.
 find_program(LTLDMP_FFPROBE ffprobe)
 if(NOT LTLDMP_FFPROBE)
