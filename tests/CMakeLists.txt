@@ -1,5 +1,6 @@
 # Tests mirror the code folders; benchmarks and fuzz targets live beside them.
 if(LTLDMP_BUILD_TESTS)
+  add_subdirectory(support)
   add_subdirectory(base)
   add_subdirectory(learn)
   add_subdirectory(learn/dmp)

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/error_message.h"
+
 namespace ltldmp::experiments {
 namespace {
 
@@ -14,13 +16,8 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 std::string ParseError(const std::string& argument) {
-  try {
-    ParseLetConstant(argument);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no error for " << argument;
-  return {};
+  SCOPED_TRACE("argument: " + argument);
+  return ::ltldmp::test::ThrowMessage<std::invalid_argument>([&] { ParseLetConstant(argument); });
 }
 
 TraceData TraceWithSignalP() {

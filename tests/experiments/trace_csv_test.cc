@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/support/error_message.h"
 #include "tests/support/scratch_dir.h"
 
 namespace ltldmp::experiments {
@@ -25,13 +26,8 @@ class TraceCsvTest : public ::testing::Test {
   }
   // The message of the std::invalid_argument that reading `content` throws ("" if none).
   std::string ErrorOf(const std::string& content) {
-    try {
-      Read(content);
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    ADD_FAILURE() << "no error for:\n" << content;
-    return {};
+    SCOPED_TRACE("content:\n" + content);
+    return ::ltldmp::test::ThrowMessage<std::invalid_argument>([&] { Read(content); });
   }
   const std::string& path() const { return path_; }
 

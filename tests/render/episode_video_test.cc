@@ -2,12 +2,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <Eigen/Core>
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -16,41 +13,18 @@
 
 #include "render/png.h"
 #include "sim/tasks/demonstrator.h"
-
-#ifndef LTLDMP_FFPROBE
-#error "LTLDMP_FFPROBE must be defined by the build"
-#endif
+#include "tests/support/episode_equality.h"
+#include "tests/support/ffprobe.h"
+#include "tests/support/scratch_dir.h"
 
 namespace ltldmp::render {
 namespace {
 
+using ::ltldmp::test::EpisodesBitEqual;
+using ::ltldmp::test::ProbeVideo;
+using ::ltldmp::test::ScratchDir;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
-
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "ltldmp_episode_video_test_" + std::to_string(::getpid()) + "_" +
-         name;
-}
-
-// Fields of `ffprobe -count_frames` for the first video stream.
-std::map<std::string, std::string> Probe(const std::string& path) {
-  const std::string command = std::string(LTLDMP_FFPROBE) +
-                              " -v error -count_frames -select_streams v:0 -show_entries "
-                              "stream=codec_name,width,height,nb_read_frames"
-                              " -of default=noprint_wrappers=1 '" +
-                              path + "' 2>&1";
-  std::map<std::string, std::string> fields;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  if (!pipe) return fields;
-  std::array<char, 512> line;
-  while (std::fgets(line.data(), line.size(), pipe.get()) != nullptr) {
-    std::string text(line.data());
-    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-    const size_t eq = text.find('=');
-    if (eq != std::string::npos) fields[text.substr(0, eq)] = text.substr(eq + 1);
-  }
-  return fields;
-}
 
 // A 1 s pour with 10 balls and floating hands: fast enough for a unit test.
 struct ShortPour {
@@ -82,10 +56,11 @@ EpisodeVideoOptions SmallVideo(const std::string& path) {
 }
 
 TEST(RecordEpisode, ShortPourGivesAnH264VideoWithOneFramePerPeriodAndTheSameResult) {
+  const ScratchDir dir;
   const ShortPour pour;
   sim::EpisodeOptions episode;
   episode.hold_after_s = 0.5;
-  const std::string path = TempPath("short.mp4");
+  const std::string path = dir.File("short.mp4");
   EpisodeVideoOptions video = SmallVideo(path);
   int verdict_calls = 0;
   video.verdict = [&](const sim::EpisodeResult&) {
@@ -98,19 +73,12 @@ TEST(RecordEpisode, ShortPourGivesAnH264VideoWithOneFramePerPeriodAndTheSameResu
   const sim::EpisodeResult plain = sim::RunEpisode(*pour.scene, pour.planned, episode);
 
   EXPECT_TRUE(recorded.completed) << recorded.stop_reason;
-  EXPECT_EQ(recorded.executed, plain.executed);
-  EXPECT_EQ(recorded.tracking_error_m, plain.tracking_error_m);
-  EXPECT_EQ(recorded.max_tracking_error_m, plain.max_tracking_error_m);
-  EXPECT_EQ(recorded.sim_seconds, plain.sim_seconds);
-  EXPECT_EQ(recorded.pour.balls_in_container, plain.pour.balls_in_container);
-  EXPECT_EQ(recorded.pour.balls_spilled, plain.pour.balls_spilled);
-  EXPECT_EQ(recorded.pour.balls_in_cup, plain.pour.balls_in_cup);
-  EXPECT_EQ(recorded.issues.size(), plain.issues.size());
+  EXPECT_TRUE(EpisodesBitEqual(recorded, plain));
   EXPECT_EQ(verdict_calls, 1);
 
   const int expected_frames = static_cast<int>(std::floor(1.5 * 30)) + 1;  // 46
   EXPECT_NEAR(stats.frames, expected_frames, 1);
-  const std::map<std::string, std::string> probe = Probe(path);
+  const std::map<std::string, std::string> probe = ProbeVideo(path);
   ASSERT_EQ(probe.count("nb_read_frames"), 1u) << "ffprobe could not read " << path;
   EXPECT_NEAR(std::stoi(probe.at("nb_read_frames")), expected_frames, 1);
   EXPECT_EQ(std::stoi(probe.at("nb_read_frames")), stats.frames);
@@ -119,14 +87,14 @@ TEST(RecordEpisode, ShortPourGivesAnH264VideoWithOneFramePerPeriodAndTheSameResu
   EXPECT_EQ(probe.at("height"), "240");
   EXPECT_GT(stats.render_s, 0);
   EXPECT_GT(stats.physics_s, 0);
-  std::remove(path.c_str());
 }
 
 TEST(RecordEpisode, EndHoldRepeatsTheLastFrame) {
+  const ScratchDir dir;
   const ShortPour pour;
   sim::EpisodeOptions episode;
   episode.hold_after_s = 0;
-  const std::string path = TempPath("end_hold.mp4");
+  const std::string path = dir.File("end_hold.mp4");
   EpisodeVideoOptions video = SmallVideo(path);
   video.fps = 10;
   video.end_hold_s = 1.0;
@@ -134,10 +102,9 @@ TEST(RecordEpisode, EndHoldRepeatsTheLastFrame) {
   RecordEpisode(*pour.scene, pour.planned, episode, video, {}, &stats);
   const int expected_frames = 11 + 10;  // floor(1.0 s * 10 fps) + 1, then 1 s at 10 fps
   EXPECT_NEAR(stats.frames, expected_frames, 1);
-  const std::map<std::string, std::string> probe = Probe(path);
+  const std::map<std::string, std::string> probe = ProbeVideo(path);
   ASSERT_EQ(probe.count("nb_read_frames"), 1u) << "ffprobe could not read " << path;
   EXPECT_EQ(std::stoi(probe.at("nb_read_frames")), stats.frames);
-  std::remove(path.c_str());
 }
 
 TEST(EpisodeVideoOptions, NegativeEndHoldIsRejected) {
@@ -161,14 +128,15 @@ Eigen::Vector2d Project(const mjModel& model, const mjData& data, int camera_id,
 }
 
 TEST(WriteEpisodeStill, PlannedPathIsBlueWhereItsPointsProject) {
+  const ScratchDir dir;
   const ShortPour pour;
   const sim::MjDataPtr data = pour.scene->MakeInitialState();
   const Path planned = PlannedToolPath(*pour.scene, pour.planned);
   ASSERT_EQ(planned.points.size(), static_cast<size_t>(pour.planned.poses.rows()));
   Decorations decorations;
   decorations.paths.push_back(planned);
-  const std::string with_path = TempPath("with_path.png");
-  const std::string without_path = TempPath("without_path.png");
+  const std::string with_path = dir.File("with_path.png");
+  const std::string without_path = dir.File("without_path.png");
   WriteEpisodeStill(*pour.scene, *data, "overview", with_path, decorations);
   WriteEpisodeStill(*pour.scene, *data, "overview", without_path);
   const RgbImage a = ReadPng(with_path);
@@ -202,8 +170,6 @@ TEST(WriteEpisodeStill, PlannedPathIsBlueWhereItsPointsProject) {
   }
   ASSERT_GT(checked, 5);
   EXPECT_GE(blue, checked * 3 / 4) << blue << " of " << checked << " projected points are blue";
-  std::remove(with_path.c_str());
-  std::remove(without_path.c_str());
 }
 
 TEST(EpisodeVideoOptions, OddWidthIsRejectedWithTheField) {
@@ -223,8 +189,9 @@ TEST(EpisodeVideoOptions, PathWithoutMp4IsRejected) {
 }
 
 TEST(RecordEpisode, UnknownCameraIsRejectedWithTheSceneCameras) {
+  const ScratchDir dir;
   const ShortPour pour;
-  EpisodeVideoOptions video = SmallVideo(TempPath("camera.mp4"));
+  EpisodeVideoOptions video = SmallVideo(dir.File("camera.mp4"));
   video.camera = "side";
   EXPECT_THAT(
       [&] { RecordEpisode(*pour.scene, pour.planned, {}, video); },

@@ -4,22 +4,19 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "render/renderer.h"
+#include "tests/support/scratch_dir.h"
 
 namespace ltldmp::render {
 namespace {
 
+using ::ltldmp::test::ScratchDir;
 using ::testing::HasSubstr;
-
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "ltldmp_png_test_" + std::to_string(::getpid()) + "_" + name;
-}
 
 std::vector<uint8_t> Gradient(int width, int height) {
   std::vector<uint8_t> rgb(static_cast<size_t>(width) * height * 3);
@@ -35,36 +32,36 @@ std::vector<uint8_t> Gradient(int width, int height) {
 }
 
 TEST(Png, RoundTripKeepsEveryByte) {
-  const std::string path = TempPath("round.png");
+  const ScratchDir dir;
+  const std::string path = dir.File("round.png");
   const std::vector<uint8_t> rgb = Gradient(37, 21);
   WritePng(path, 37, 21, rgb);
   const RgbImage image = ReadPng(path);
   EXPECT_EQ(image.width, 37);
   EXPECT_EQ(image.height, 21);
   EXPECT_EQ(image.rgb, rgb);
-  std::remove(path.c_str());
 }
 
 TEST(Png, WritesAFrame) {
-  const std::string path = TempPath("frame.png");
+  const ScratchDir dir;
+  const std::string path = dir.File("frame.png");
   Frame frame;
   frame.width = 4;
   frame.height = 2;
   frame.rgb = Gradient(4, 2);
   WritePng(path, frame);
   EXPECT_EQ(ReadPng(path).rgb, frame.rgb);
-  std::remove(path.c_str());
 }
 
 TEST(Png, OverwritesAtomicallyAndLeavesNoTemporaryFile) {
-  const std::string path = TempPath("over.png");
+  const ScratchDir dir;
+  const std::string path = dir.File("over.png");
   WritePng(path, 2, 2, std::vector<uint8_t>(12, 10));
   WritePng(path, 3, 1, std::vector<uint8_t>(9, 200));
   const RgbImage image = ReadPng(path);
   EXPECT_EQ(image.width, 3);
   EXPECT_EQ(image.rgb, std::vector<uint8_t>(9, 200));
   EXPECT_NE(::access((path + ".tmp" + std::to_string(::getpid())).c_str(), F_OK), 0);
-  std::remove(path.c_str());
 }
 
 TEST(Png, UnwritablePathNamesThePath) {
@@ -79,8 +76,9 @@ TEST(Png, UnwritablePathNamesThePath) {
 }
 
 TEST(Png, WrongBufferSizeSaysExpectedAndGot) {
+  const ScratchDir dir;
   try {
-    WritePng(TempPath("bad.png"), 2, 2, std::vector<uint8_t>(11, 0));
+    WritePng(dir.File("bad.png"), 2, 2, std::vector<uint8_t>(11, 0));
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("expected 12 bytes"));
@@ -89,7 +87,8 @@ TEST(Png, WrongBufferSizeSaysExpectedAndGot) {
 }
 
 TEST(Png, ReadingANonPngNamesThePath) {
-  const std::string path = TempPath("not.png");
+  const ScratchDir dir;
+  const std::string path = dir.File("not.png");
   std::ofstream(path) << "hello, not a png";
   try {
     ReadPng(path);
@@ -98,8 +97,7 @@ TEST(Png, ReadingANonPngNamesThePath) {
     EXPECT_THAT(e.what(), HasSubstr(path));
     EXPECT_THAT(e.what(), HasSubstr("not a readable PNG"));
   }
-  std::remove(path.c_str());
-  EXPECT_THROW(ReadPng(TempPath("missing.png")), std::runtime_error);
+  EXPECT_THROW(ReadPng(dir.File("missing.png")), std::runtime_error);
 }
 
 }  // namespace

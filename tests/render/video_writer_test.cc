@@ -5,14 +5,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <map>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -20,41 +16,17 @@
 #include "render/renderer.h"
 #include "sim/mujoco_model.h"
 #include "tests/render/test_scenes.h"
-
-#ifndef LTLDMP_FFPROBE
-#error "LTLDMP_FFPROBE must be defined by the build"
-#endif
+#include "tests/support/ffprobe.h"
+#include "tests/support/scratch_dir.h"
 
 namespace ltldmp::render {
 namespace {
 
+using ::ltldmp::test::ProbeVideo;
+using ::ltldmp::test::ScratchDir;
 using ::testing::HasSubstr;
 
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "ltldmp_video_test_" + std::to_string(::getpid()) + "_" + name;
-}
-
 bool Exists(const std::string& path) { return ::access(path.c_str(), F_OK) == 0; }
-
-// Fields of `ffprobe -count_frames` for the first video stream and the container.
-std::map<std::string, std::string> Probe(const std::string& path) {
-  const std::string command = std::string(LTLDMP_FFPROBE) +
-                              " -v error -count_frames -select_streams v:0 -show_entries "
-                              "stream=codec_name,pix_fmt,width,height,nb_read_frames,r_frame_rate"
-                              " -show_entries format=duration -of default=noprint_wrappers=1 '" +
-                              path + "' 2>&1";
-  std::map<std::string, std::string> fields;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  if (!pipe) return fields;
-  std::array<char, 512> line;
-  while (std::fgets(line.data(), line.size(), pipe.get()) != nullptr) {
-    std::string text(line.data());
-    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-    const size_t eq = text.find('=');
-    if (eq != std::string::npos) fields[text.substr(0, eq)] = text.substr(eq + 1);
-  }
-  return fields;
-}
 
 VideoOptions Small(int width, int height, double fps) {
   VideoOptions options;
@@ -71,14 +43,15 @@ std::vector<uint8_t> Solid(int width, int height, int k) {
 }
 
 TEST(VideoWriter, VideoDecodesWithTheFrameCountSizeAndDuration) {
-  const std::string path = TempPath("count.mp4");
+  const ScratchDir dir;
+  const std::string path = dir.File("count.mp4");
   VideoWriter writer(path, Small(160, 120, 30.0));
   for (int k = 0; k < 45; ++k) writer.AddFrame(Solid(160, 120, k));
   EXPECT_FALSE(Exists(path)) << "final name appears only on Close()";
   writer.Close();
   EXPECT_EQ(writer.frames_written(), 45);
   ASSERT_TRUE(Exists(path));
-  const auto fields = Probe(path);
+  const auto fields = ProbeVideo(path);
   EXPECT_EQ(fields.at("codec_name"), "h264");
   EXPECT_EQ(fields.at("pix_fmt"), "yuv420p");
   EXPECT_EQ(fields.at("width"), "160");
@@ -86,10 +59,10 @@ TEST(VideoWriter, VideoDecodesWithTheFrameCountSizeAndDuration) {
   EXPECT_EQ(fields.at("nb_read_frames"), "45");
   EXPECT_EQ(fields.at("r_frame_rate"), "30/1");
   EXPECT_NEAR(std::stod(fields.at("duration")), 1.5, 0.05);
-  std::remove(path.c_str());
 }
 
 TEST(VideoWriter, RecordsRenderedFramesOfASimulation) {
+  const ScratchDir dir;
   sim::MjModelPtr model = sim::LoadMjcfString(testing::CubesScene(), "scene");
   sim::MjDataPtr data = sim::MakeData(*model);
   RenderOptions render_options;
@@ -97,7 +70,7 @@ TEST(VideoWriter, RecordsRenderedFramesOfASimulation) {
   render_options.height = 96;
   render_options.depth = false;
   Renderer renderer(*model, render_options);
-  const std::string path = TempPath("sim.mp4");
+  const std::string path = dir.File("sim.mp4");
   VideoWriter writer(path, Small(128, 96, 25.0));
   FrameClock clock(25.0);
   mj_forward(model.get(), data.get());
@@ -109,31 +82,26 @@ TEST(VideoWriter, RecordsRenderedFramesOfASimulation) {
   }
   writer.Close();
   EXPECT_EQ(sim::DescribeWarnings(*data), "");
-  EXPECT_EQ(Probe(path).at("nb_read_frames"), std::to_string(writer.frames_written()));
+  EXPECT_EQ(ProbeVideo(path).at("nb_read_frames"), std::to_string(writer.frames_written()));
   EXPECT_EQ(writer.frames_written(), 25);
-  std::remove(path.c_str());
 }
 
 TEST(VideoWriter, DestroyedWithoutCloseLeavesNoFile) {
-  const std::string path = TempPath("abandoned.mp4");
+  const ScratchDir dir;
+  const std::string path = dir.File("abandoned.mp4");
   {
     VideoWriter writer(path, Small(32, 32, 10.0));
     writer.AddFrame(Solid(32, 32, 0));
   }
   EXPECT_FALSE(Exists(path));
   // No temporary file left beside it either.
-  const std::string dir = ::testing::TempDir();
-  const std::string command =
-      "ls '" + dir + "' | grep -c 'ltldmp_video_test_" + std::to_string(::getpid()) + "_abandoned'";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  char count[16] = {0};
-  ASSERT_NE(std::fgets(count, sizeof(count), pipe.get()), nullptr);
-  EXPECT_EQ(std::string(count), "0\n");
+  EXPECT_EQ(dir.List(), std::vector<std::string>{});
 }
 
 TEST(VideoOptions, OddSizeIsRejectedWithTheReason) {
+  const ScratchDir dir;
   try {
-    VideoWriter writer(TempPath("odd.mp4"), Small(641, 480, 30.0));
+    VideoWriter writer(dir.File("odd.mp4"), Small(641, 480, 30.0));
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("VideoOptions.width"));
@@ -156,7 +124,8 @@ TEST(VideoWriter, UnwritablePathNamesThePath) {
 }
 
 TEST(VideoWriter, WrongFrameSizeSaysExpectedAndGot) {
-  VideoWriter writer(TempPath("wrong.mp4"), Small(32, 32, 30.0));
+  const ScratchDir dir;
+  VideoWriter writer(dir.File("wrong.mp4"), Small(32, 32, 30.0));
   try {
     writer.AddFrame(std::vector<uint8_t>(10, 0));
     FAIL() << "no exception";
@@ -166,13 +135,14 @@ TEST(VideoWriter, WrongFrameSizeSaysExpectedAndGot) {
 }
 
 TEST(VideoWriter, FailingEncoderReportsItsStatusAndErrorOutput) {
+  const ScratchDir dir;
   // A stand-in for ffmpeg that reads nothing, complains and fails.
-  const std::string script = TempPath("fake_ffmpeg.sh");
+  const std::string script = dir.File("fake_ffmpeg.sh");
   std::ofstream(script) << "#!/bin/sh\necho 'Unknown encoder libx264' >&2\nexit 3\n";
   ::chmod(script.c_str(), 0755);
   VideoOptions options = Small(32, 32, 30.0);
   options.ffmpeg = script;
-  const std::string path = TempPath("failing.mp4");
+  const std::string path = dir.File("failing.mp4");
   try {
     VideoWriter writer(path, options);
     // The fake exits at once; writing may already fail or Close() reports it.
@@ -184,14 +154,14 @@ TEST(VideoWriter, FailingEncoderReportsItsStatusAndErrorOutput) {
     EXPECT_THAT(e.what(), HasSubstr(path));
   }
   EXPECT_FALSE(Exists(path));
-  std::remove(script.c_str());
 }
 
 TEST(VideoWriter, MissingProgramIsNamed) {
+  const ScratchDir dir;
   VideoOptions options = Small(32, 32, 30.0);
   options.ffmpeg = "/nonexistent-ltldmp-dir/ffmpeg";
   try {
-    VideoWriter writer(TempPath("noprog.mp4"), options);
+    VideoWriter writer(dir.File("noprog.mp4"), options);
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("cannot run ffmpeg '/nonexistent-ltldmp-dir/ffmpeg'"));
@@ -199,7 +169,8 @@ TEST(VideoWriter, MissingProgramIsNamed) {
 }
 
 TEST(VideoWriter, CloseWithoutFramesIsAnError) {
-  const std::string path = TempPath("empty.mp4");
+  const ScratchDir dir;
+  const std::string path = dir.File("empty.mp4");
   VideoWriter writer(path, Small(32, 32, 30.0));
   EXPECT_THROW(
       {
@@ -246,6 +217,7 @@ TEST(FrameTimes, FiveSecondsAtThirtyFpsIs150Frames) {
 // Reported, never asserted: a 5 s, 30 fps, 640x480 video of 100 falling spheres, physics
 // included. Run with --gtest_also_run_disabled_tests --gtest_filter='VideoWriterSpeed.*'.
 TEST(VideoWriterSpeed, DISABLED_ReportsTheTimeOfAFiveSecondVideo) {
+  const ScratchDir dir;
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   sim::MjModelPtr model = sim::LoadMjcfString(testing::SpheresInABox(100), "spheres");
@@ -254,7 +226,7 @@ TEST(VideoWriterSpeed, DISABLED_ReportsTheTimeOfAFiveSecondVideo) {
   render_options.depth = false;
   Renderer renderer(*model, render_options);
   const double setup_s = std::chrono::duration<double>(Clock::now() - start).count();
-  const std::string path = TempPath("speed.mp4");
+  const std::string path = dir.File("speed.mp4");
   VideoWriter writer(path, VideoOptions());
   FrameClock clock(30.0);
   double physics_s = 0.0;
@@ -278,7 +250,7 @@ TEST(VideoWriterSpeed, DISABLED_ReportsTheTimeOfAFiveSecondVideo) {
   writer.Close();
   encode_s += std::chrono::duration<double>(Clock::now() - c).count();
   const double total = std::chrono::duration<double>(Clock::now() - start).count();
-  const auto fields = Probe(path);
+  const auto fields = ProbeVideo(path);
   std::cout << "[ measured ] 150 frames 640x480 30 fps, " << model->ngeom << " geoms, sim time "
             << data->time << " s: total " << total << " s (model + renderer set-up " << setup_s
             << " s, physics " << physics_s << " s, render " << render_s << " s, pipe+encode "
@@ -286,7 +258,6 @@ TEST(VideoWriterSpeed, DISABLED_ReportsTheTimeOfAFiveSecondVideo) {
             << fields.at("duration") << " s\n";
   EXPECT_EQ(fields.at("nb_read_frames"), "150");
   EXPECT_EQ(sim::DescribeWarnings(*data), "");
-  std::remove(path.c_str());
 }
 
 }  // namespace

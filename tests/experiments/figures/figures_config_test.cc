@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "experiments/runner/config_error.h"
+#include "tests/support/error_message.h"
 
 namespace ltldmp::experiments::figures {
 namespace {
@@ -42,12 +43,7 @@ TEST(ParseFiguresConfig, ReadsEveryFigureAndResolvesExperimentsAgainstTheFilesFo
 }
 
 std::string ErrorOf(const std::string& text) {
-  try {
-    ParseFiguresConfig(text, "f.yaml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return ::ltldmp::test::ThrowMessage<ConfigError>([&] { ParseFiguresConfig(text, "f.yaml"); });
 }
 
 TEST(ParseFiguresConfig, UnknownKeyNamesTheLineAndColumn) {

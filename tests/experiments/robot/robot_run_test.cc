@@ -9,6 +9,7 @@
 
 #include "experiments/robot/scene_config.h"
 #include "tests/experiments/run_cli.h"
+#include "tests/support/episode_equality.h"
 #include "tests/support/scratch_dir.h"
 
 namespace ltldmp::experiments::robot {
@@ -75,8 +76,7 @@ TEST(RunRobot, SameSeedGivesBitIdenticalMetricsAndPaths) {
   const RobotResult b = RunRobot(SmallPour(RobotMode::kConstrained));
   ASSERT_EQ(a.executed.size(), 1u);
   EXPECT_EQ(a.executed[0].planned.poses, b.executed[0].planned.poses);
-  EXPECT_EQ(a.executed[0].episode.executed, b.executed[0].episode.executed);
-  EXPECT_EQ(a.executed[0].episode.pour.balls_spilled, b.executed[0].episode.pour.balls_spilled);
+  EXPECT_TRUE(::ltldmp::test::EpisodesBitEqual(a.executed[0].episode, b.executed[0].episode));
   EXPECT_EQ(a.executed[0].executed_exact, b.executed[0].executed_exact);
 }
 

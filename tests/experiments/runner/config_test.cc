@@ -9,6 +9,7 @@
 
 #include "experiments/runner/demo_kind.h"
 #include "tests/experiments/runner/fake_kind.h"
+#include "tests/support/error_message.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
@@ -21,14 +22,9 @@ class ConfigTest : public ::testing::Test {
   ExperimentConfig Parse(const std::string& yaml) {
     return ParseExperimentConfig(yaml, "exp.yaml", kinds_);
   }
-  // The ConfigError message of parsing `yaml`, or "no error".
+  // The ConfigError message of parsing `yaml` (a test failure if it parses).
   std::string Error(const std::string& yaml) {
-    try {
-      Parse(yaml);
-    } catch (const ConfigError& e) {
-      return e.what();
-    }
-    return "no error";
+    return ::ltldmp::test::ThrowMessage<ConfigError>([&] { Parse(yaml); });
   }
 
   const std::vector<ExperimentKind> kinds_ = {test::FakeKind(std::make_shared<test::FakeProbe>()),

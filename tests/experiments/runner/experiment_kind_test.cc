@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/experiments/runner/fake_kind.h"
+#include "tests/support/error_message.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
@@ -15,12 +16,7 @@ namespace {
 using ::testing::HasSubstr;
 
 std::string KindError(const ExperimentKind& kind) {
-  try {
-    ValidateKind(kind);
-  } catch (const std::logic_error& e) {
-    return e.what();
-  }
-  return "no error";
+  return ::ltldmp::test::ThrowMessage<std::logic_error>([&] { ValidateKind(kind); });
 }
 
 ExperimentKind Minimal() {

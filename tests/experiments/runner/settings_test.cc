@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/support/error_message.h"
+
 namespace ltldmp::experiments::runner {
 namespace {
 
@@ -14,12 +16,8 @@ using ::testing::HasSubstr;
 const SourceLocation kWhere{"exp.yaml", 4, 9, ""};
 
 std::string ParseError(const SettingSpec& spec, const std::string& text, bool plain = true) {
-  try {
-    ParseSettingValue(spec, text, plain, kWhere);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
+  return ::ltldmp::test::ThrowMessage<ConfigError>(
+      [&] { ParseSettingValue(spec, text, plain, kWhere); });
 }
 
 TEST(ParseSettingValue, ParsesEachTypeToItsCanonicalText) {

@@ -7,8 +7,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/support/error_message.h"
+
 namespace ltldmp::learn::demos {
 namespace {
+
+using ::ltldmp::test::ThrowMessage;
 
 constexpr int kNumTrials = 200;
 
@@ -22,16 +26,6 @@ Eigen::MatrixXd RandomKnots(std::mt19937_64& rng, int count, int dim = 2) {
     } while (k > 0 && (knots.row(k) - knots.row(k - 1)).norm() < 0.05);
   }
   return knots;
-}
-
-template <typename F>
-std::string ThrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
 }
 
 // Relative spread (max - min) / mean of the distances between consecutive rows.
@@ -153,31 +147,30 @@ TEST(NaturalCubicSpline, SampleAgreesWithEvaluate) {
 }
 
 TEST(NaturalCubicSpline, RejectsBadKnotsWithClearMessages) {
-  EXPECT_NE(ThrownMessage([] {
+  EXPECT_NE(ThrowMessage([] {
               NaturalCubicSpline(Eigen::MatrixXd::Zero(1, 2));
             }).find("expected at least 2 knots (rows) of dimension >= 1, got 1 x 2"),
             std::string::npos);
   Eigen::MatrixXd repeated(3, 2);
   repeated << 0, 0, 0.5, 0.5, 0.5, 0.5;
-  EXPECT_NE(ThrownMessage([&] { NaturalCubicSpline{repeated}; }).find("knots 1 and 2 coincide"),
+  EXPECT_NE(ThrowMessage([&] { NaturalCubicSpline{repeated}; }).find("knots 1 and 2 coincide"),
             std::string::npos);
   Eigen::MatrixXd nan = Eigen::MatrixXd::Zero(2, 2);
   nan(1, 0) = std::nan("");
-  EXPECT_NE(ThrownMessage([&] {
+  EXPECT_NE(ThrowMessage([&] {
               NaturalCubicSpline{nan};
             }).find("knot entry (1, 0) must be finite, got nan"),
             std::string::npos);
   Eigen::MatrixXd line(2, 2);
   line << 0, 0, 1, 0;
   const NaturalCubicSpline spline(line);
-  EXPECT_NE(ThrownMessage([&] {
+  EXPECT_NE(ThrowMessage([&] {
               spline.Evaluate(1.5);
             }).find("parameter s = 1.5 outside the spline's range [0, 1]"),
             std::string::npos);
-  EXPECT_NE(
-      ThrownMessage([&] { spline.Derivative(0.5, 4); }).find("order must be 1, 2 or 3, got 4"),
-      std::string::npos);
-  EXPECT_NE(ThrownMessage([&] { spline.Sample(1); }).find("count must be >= 2, got 1"),
+  EXPECT_NE(ThrowMessage([&] { spline.Derivative(0.5, 4); }).find("order must be 1, 2 or 3, got 4"),
+            std::string::npos);
+  EXPECT_NE(ThrowMessage([&] { spline.Sample(1); }).find("count must be >= 2, got 1"),
             std::string::npos);
 }
 
@@ -230,21 +223,21 @@ TEST(ResampleByArcLength, SkipsRepeatedVertices) {
 }
 
 TEST(ResampleByArcLength, RejectsBadInputWithClearMessages) {
-  EXPECT_NE(ThrownMessage([] {
+  EXPECT_NE(ThrowMessage([] {
               ResampleByArcLength(Eigen::MatrixXd::Zero(1, 2), 10);
             }).find("expected a polyline of at least 2 rows and 1 column, got 1 x 2"),
             std::string::npos);
-  EXPECT_NE(ThrownMessage([] {
+  EXPECT_NE(ThrowMessage([] {
               ResampleByArcLength(Eigen::MatrixXd::Zero(3, 2), 10);
             }).find("zero length"),
             std::string::npos);
-  EXPECT_NE(ThrownMessage([] {
+  EXPECT_NE(ThrowMessage([] {
               ResampleByArcLength(Eigen::MatrixXd::Identity(2, 2), 1);
             }).find("count must be >= 2, got 1"),
             std::string::npos);
   Eigen::VectorXd fractions(2);
   fractions << 0.5, 1.5;
-  EXPECT_NE(ThrownMessage([&] {
+  EXPECT_NE(ThrowMessage([&] {
               ResampleAtFractions(Eigen::MatrixXd::Identity(2, 2), fractions);
             }).find("fraction 1 must lie in [0, 1], got 1.5"),
             std::string::npos);
@@ -271,7 +264,7 @@ TEST(FastMiddleFractions, IsIncreasingFromZeroToOneAndFastestInTheMiddle) {
       EXPECT_LT(steps.maxCoeff() - steps.minCoeff(), 1e-15);
     }
   }
-  EXPECT_NE(ThrownMessage([] { FastMiddleFractions(10, 1.0); }).find("contrast must lie in [0, 1)"),
+  EXPECT_NE(ThrowMessage([] { FastMiddleFractions(10, 1.0); }).find("contrast must lie in [0, 1)"),
             std::string::npos);
 }
 

@@ -7,32 +7,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/support/error_message.h"
 #include "tests/support/scratch_dir.h"
 
 namespace ltldmp::learn::demos {
 namespace {
 
+using ::ltldmp::test::ExpectContainsAll;
 using ::ltldmp::test::ScratchDir;
-
-template <typename F>
-std::string ThrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
-}
-
-// Asserts that `f` throws and that its message contains every one of `parts`.
-template <typename F>
-void ExpectMessageHas(F&& f, std::initializer_list<std::string> parts) {
-  const std::string message = ThrownMessage(f);
-  for (const std::string& part : parts) {
-    EXPECT_NE(message.find(part), std::string::npos)
-        << "message: " << message << "\nexpected to contain: " << part;
-  }
-}
+using ::ltldmp::test::ThrowMessage;
 
 // A folder of two valid 2-D pairs (T = 3) the tests then break one file of.
 void WriteTwoPairs(const ScratchDir& dir) {
@@ -97,8 +80,8 @@ TEST(DemoFolder, ReadsTheAuthorsLayoutOfOnePointPerLine) {
   EXPECT_EQ(scene.objects[2], Eigen::Vector2d(0.2, 0.3));    // distractor 1
 
   // As a 2-D folder it is refused, with a pointer to the mapping.
-  ExpectMessageHas([&] { ReadDemonstrations2d(dir.path()); },
-                   {"start-state-0.txt: expected 10 values", "got 12", "SceneFromAuthorsInputs"});
+  ExpectContainsAll(ThrowMessage([&] { ReadDemonstrations2d(dir.path()); }),
+                    {"start-state-0.txt: expected 10 values", "got 12", "SceneFromAuthorsInputs"});
 }
 
 TEST(DemoFolder, MapsTheAuthorsPatrolSteadyAndSlowStartStates) {
@@ -118,7 +101,7 @@ TEST(DemoFolder, MapsTheAuthorsPatrolSteadyAndSlowStartStates) {
     EXPECT_EQ(s.objects[1], Eigen::Vector2d(4, 5));
     EXPECT_EQ(s.objects[2], Eigen::Vector2d(6, 7));
   }
-  EXPECT_EQ(ThrownMessage([&] { SceneFromAuthorsInputs(Task::kPatrol, slow); }),
+  EXPECT_EQ(ThrowMessage([&] { SceneFromAuthorsInputs(Task::kPatrol, slow); }),
             "SceneFromAuthorsInputs: the authors' patrol start state has 16 values (8 points), "
             "got 10");
 }
@@ -126,21 +109,22 @@ TEST(DemoFolder, MapsTheAuthorsPatrolSteadyAndSlowStartStates) {
 TEST(DemoFolder, MissingFolderAndEmptyFolderAreNamed) {
   const ScratchDir dir;
   const std::string missing = (dir.path() / "nope").string();
-  EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path() / "nope"); }),
+  EXPECT_EQ(ThrowMessage([&] { ReadDemoFolder(dir.path() / "nope"); }),
             "demo folder '" + missing + "': does not exist");
   dir.Write("notes.txt", "not a demo\n");
-  ExpectMessageHas(
-      [&] { ReadDemoFolder(dir.path()); },
+  ExpectContainsAll(
+      ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
       {"demo folder '" + dir.path().string() + "': no demonstrations", "start-state-0.txt"});
-  ExpectMessageHas([&] { ReadDemoFolder(dir.path() / "notes.txt"); }, {"not a directory"});
+  ExpectContainsAll(ThrowMessage([&] { ReadDemoFolder(dir.path() / "notes.txt"); }),
+                    {"not a directory"});
 }
 
 TEST(DemoFolder, MissingFileOfAPairIsNamed) {
   const ScratchDir dir;
   WriteTwoPairs(dir);
   std::filesystem::remove(dir.path() / "rollout-1.txt");
-  ExpectMessageHas([&] { ReadDemoFolder(dir.path()); },
-                   {"missing rollout-1.txt", "numbered 0..1 without gaps", "start-state-1.txt"});
+  ExpectContainsAll(ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
+                    {"missing rollout-1.txt", "numbered 0..1 without gaps", "start-state-1.txt"});
 }
 
 TEST(DemoFolder, GapInTheNumberingIsNamed) {
@@ -148,15 +132,15 @@ TEST(DemoFolder, GapInTheNumberingIsNamed) {
   WriteTwoPairs(dir);
   dir.Write("start-state-3.txt", "0 0 1 1 0.5 0.5 0.2 0.2 0.8 0.8\n");
   dir.Write("rollout-3.txt", "0 0\n0.5 0.5\n1 1\n");
-  ExpectMessageHas([&] { ReadDemoFolder(dir.path()); },
-                   {"missing start-state-2.txt", "numbered 0..3", "start-state-3.txt"});
+  ExpectContainsAll(ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
+                    {"missing start-state-2.txt", "numbered 0..3", "start-state-3.txt"});
 }
 
 TEST(DemoFolder, WrongFieldCountNamesFileAndLine) {
   const ScratchDir dir;
   WriteTwoPairs(dir);
   dir.Write("rollout-1.txt", "0.1 0\n0.5 0.4 7\n1 0.9\n");
-  EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
+  EXPECT_EQ(ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
             (dir.path() / "rollout-1.txt").string() + ":2: expected 2 numbers like line 1, got 3");
 }
 
@@ -165,7 +149,7 @@ TEST(DemoFolder, BadNumberNamesFileLineAndField) {
   WriteTwoPairs(dir);
   dir.Write("start-state-1.txt", "0.1 0 1 0.9 0.5 0.4 0.3 0.2x 0.7 0.8\n");
   EXPECT_EQ(
-      ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
+      ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
       (dir.path() / "start-state-1.txt").string() + ":1: field 8 is not a number, got '0.2x'");
 }
 
@@ -173,10 +157,10 @@ TEST(DemoFolder, NonFiniteNumberIsRefused) {
   const ScratchDir dir;
   WriteTwoPairs(dir);
   dir.Write("rollout-0.txt", "0 0\n\n0.5 nan\n1 1\n");
-  EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
+  EXPECT_EQ(ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
             (dir.path() / "rollout-0.txt").string() + ":3: field 2 must be finite, got 'nan'");
   dir.Write("rollout-0.txt", "0 0\n0.5 1e999\n1 1\n");
-  EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
+  EXPECT_EQ(ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
             (dir.path() / "rollout-0.txt").string() +
                 ":2: field 2 is out of the range of a double, got '1e999'");
 }
@@ -185,7 +169,7 @@ TEST(DemoFolder, InconsistentLengthIsNamed) {
   const ScratchDir dir;
   WriteTwoPairs(dir);
   dir.Write("rollout-1.txt", "0.1 0\n1 0.9\n");
-  EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
+  EXPECT_EQ(ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
             (dir.path() / "rollout-1.txt").string() +
                 ": 2 samples (lines), expected 3 like rollout-0.txt");
 }
@@ -194,12 +178,12 @@ TEST(DemoFolder, InconsistentDimensionAndInputCountAreNamed) {
   const ScratchDir dir;
   WriteTwoPairs(dir);
   dir.Write("rollout-1.txt", "0.1 0 0\n0.5 0.4 0\n1 0.9 0\n");
-  EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
+  EXPECT_EQ(ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
             (dir.path() / "rollout-1.txt").string() +
                 ": 3 coordinates per line, expected 2 like rollout-0.txt");
   WriteTwoPairs(dir);
   dir.Write("start-state-1.txt", "0.1 0 1 0.9\n");
-  EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
+  EXPECT_EQ(ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
             (dir.path() / "start-state-1.txt").string() +
                 ": 4 values, expected 10 like start-state-0.txt");
 }
@@ -208,7 +192,7 @@ TEST(DemoFolder, EmptyFileIsNamed) {
   const ScratchDir dir;
   WriteTwoPairs(dir);
   dir.Write("start-state-0.txt", "# nothing\n\n");
-  EXPECT_EQ(ThrownMessage([&] { ReadDemoFolder(dir.path()); }),
+  EXPECT_EQ(ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
             (dir.path() / "start-state-0.txt").string() +
                 ": no numbers (the file is empty or only comments)");
 }
@@ -229,7 +213,7 @@ TEST(DemoFolder, WriteRefusesAFolderThatHoldsDemos) {
   WriteTwoPairs(dir);
   std::mt19937_64 rng(1);
   const auto demos = GenerateDemonstrations(Task::kAvoid, 1, 10, rng);
-  EXPECT_EQ(ThrownMessage([&] { WriteDemonstrations2d(dir.path(), demos); }),
+  EXPECT_EQ(ThrowMessage([&] { WriteDemonstrations2d(dir.path(), demos); }),
             "demo folder '" + dir.path().string() +
                 "': already holds demonstrations (start-state-0.txt); write into a new or empty "
                 "folder");
@@ -239,27 +223,27 @@ TEST(DemoFolder, WriteRefusesInconsistentOrNonFiniteRecords) {
   const ScratchDir dir;
   DemoRecord a{Eigen::VectorXd::Zero(10), Eigen::MatrixXd::Zero(5, 2)};
   DemoRecord b{Eigen::VectorXd::Zero(10), Eigen::MatrixXd::Zero(4, 2)};
-  EXPECT_EQ(ThrownMessage([&] {
+  EXPECT_EQ(ThrowMessage([&] {
               WriteDemoFolder(dir.path() / "x", {a, b});
             }),
             "WriteDemoFolder: record 1 has a 4 x 2 trajectory, expected 5 x 2 like record 0");
   b.trajectory = Eigen::MatrixXd::Zero(5, 2);
   b.inputs(3) = std::nan("");
-  EXPECT_EQ(ThrownMessage([&] {
+  EXPECT_EQ(ThrowMessage([&] {
               WriteDemoFolder(dir.path() / "x", {a, b});
             }),
             "WriteDemoFolder: record 1 has a non-finite input");
-  EXPECT_EQ(ThrownMessage([&] { WriteDemoFolder(dir.path() / "x", {}); }),
+  EXPECT_EQ(ThrowMessage([&] { WriteDemoFolder(dir.path() / "x", {}); }),
             "WriteDemoFolder: no records to write");
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "x"));
 }
 
 TEST(DemoFolder, FromRecordChecksTheShape) {
-  EXPECT_EQ(ThrownMessage([] {
+  EXPECT_EQ(ThrowMessage([] {
               FromRecord({Eigen::VectorXd::Zero(10), Eigen::MatrixXd::Zero(5, 3)});
             }),
             "FromRecord: expected a T x 2 trajectory (T >= 1), got 5 x 3");
-  EXPECT_EQ(ThrownMessage([] {
+  EXPECT_EQ(ThrowMessage([] {
               FromRecord({Eigen::VectorXd::Zero(9), Eigen::MatrixXd::Zero(5, 2)});
             }),
             "Scene2d::FromInputs: expected 10 values (start, goal, o1, o2, o3 as x y pairs), "

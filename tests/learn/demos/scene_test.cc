@@ -6,18 +6,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/support/error_message.h"
+
 namespace ltldmp::learn::demos {
 namespace {
 
-template <typename F>
-std::string ThrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
-}
+using ::ltldmp::test::ThrowMessage;
 
 Scene2d ExampleScene() {
   Scene2d scene;
@@ -41,12 +35,12 @@ TEST(Scene2d, FromInputsInvertsInputs) {
 }
 
 TEST(Scene2d, FromInputsRejectsWrongSizeAndNonFiniteValues) {
-  EXPECT_EQ(ThrownMessage([] { Scene2d::FromInputs(Eigen::VectorXd::Zero(12)); }),
+  EXPECT_EQ(ThrowMessage([] { Scene2d::FromInputs(Eigen::VectorXd::Zero(12)); }),
             "Scene2d::FromInputs: expected 10 values (start, goal, o1, o2, o3 as x y pairs), "
             "got 12");
   Eigen::VectorXd inputs = Eigen::VectorXd::Zero(10);
   inputs(7) = INFINITY;
-  EXPECT_EQ(ThrownMessage([&] { Scene2d::FromInputs(inputs); }),
+  EXPECT_EQ(ThrowMessage([&] { Scene2d::FromInputs(inputs); }),
             "Scene2d::FromInputs: value 7 (o2.y) must be finite");
 }
 
@@ -65,9 +59,9 @@ TEST(Scene2d, ConstantsAreNamedLikeTheSpecifications) {
 }
 
 TEST(Scene2d, UnknownConstantNamesListTheValidOnes) {
-  EXPECT_EQ(ThrownMessage([] { SceneInputOffset("o4"); }),
+  EXPECT_EQ(ThrowMessage([] { SceneInputOffset("o4"); }),
             "unknown scene constant 'o4'; expected one of: start, goal, o1, o2, o3");
-  EXPECT_EQ(ThrownMessage([] { ExampleScene().Constant("obstacle"); }),
+  EXPECT_EQ(ThrowMessage([] { ExampleScene().Constant("obstacle"); }),
             "unknown scene constant 'obstacle'; expected one of: start, goal, o1, o2, o3");
 }
 

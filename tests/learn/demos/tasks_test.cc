@@ -11,22 +11,15 @@
 #include "learn/demos/curves.h"
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
+#include "tests/support/error_message.h"
 
 namespace ltldmp::learn::demos {
 namespace {
 
+using ::ltldmp::test::ThrowMessage;
+
 constexpr int kNumSeeds = 200;
 constexpr int kSamples = 100;
-
-template <typename F>
-std::string ThrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
-}
 
 bool InBox(const Eigen::Vector2d& p, const Box2d& box) {
   return (p.array() >= box.lo.array()).all() && (p.array() <= box.hi.array()).all();
@@ -71,9 +64,9 @@ TEST(Task, NamesRoundTrip) {
 }
 
 TEST(Task, UnknownNamesListTheValidOnes) {
-  EXPECT_EQ(ThrownMessage([] { ParseTask("Avoid"); }),
+  EXPECT_EQ(ThrowMessage([] { ParseTask("Avoid"); }),
             "unknown 2-D task 'Avoid'; expected one of: avoid, patrol, steady, slow");
-  EXPECT_EQ(ThrownMessage([] { ParseSpecVariant("mine"); }),
+  EXPECT_EQ(ThrowMessage([] { ParseSpecVariant("mine"); }),
             "unknown specification variant 'mine'; expected one of: paper, authors");
 }
 
@@ -272,9 +265,9 @@ TEST(GenerateDemonstrations, HonoursTheSampleCount) {
 
 TEST(GenerateDemonstrations, RejectsBadArgumentsWithClearMessages) {
   std::mt19937_64 rng(10);
-  EXPECT_EQ(ThrownMessage([&] { GenerateDemonstrations(Task::kAvoid, -1, kSamples, rng); }),
+  EXPECT_EQ(ThrowMessage([&] { GenerateDemonstrations(Task::kAvoid, -1, kSamples, rng); }),
             "GenerateDemonstrations: count must be >= 0, got -1");
-  EXPECT_EQ(ThrownMessage([&] { GenerateDemonstration(Task::kAvoid, 1, rng); }),
+  EXPECT_EQ(ThrowMessage([&] { GenerateDemonstration(Task::kAvoid, 1, rng); }),
             "GenerateDemonstration: samples must be >= 2, got 1");
 }
 
@@ -284,34 +277,34 @@ TEST(GeneratorOptions, ValidateNamesTheBadField) {
     GeneratorOptions options;
     options.goal_box.lo = {1.0, 0.9};
     options.goal_box.hi = {0.9, 1.0};
-    EXPECT_EQ(ThrownMessage([&] { options.Validate(); }),
+    EXPECT_EQ(ThrowMessage([&] { options.Validate(); }),
               "GeneratorOptions.goal_box: lo must be <= hi component-wise, got lo (1, 0.9), hi "
               "(0.9, 1)");
   }
   {
     GeneratorOptions options;
     options.patrol_offset_max = 0.01;
-    EXPECT_EQ(ThrownMessage([&] { options.Validate(); }),
+    EXPECT_EQ(ThrowMessage([&] { options.Validate(); }),
               "GeneratorOptions.patrol_offset_max: must be finite and >= patrol_offset_min "
               "(0.05), got 0.01");
   }
   {
     GeneratorOptions options;
     options.slow_contrast = 1.0;
-    EXPECT_EQ(ThrownMessage([&] { options.Validate(); }),
+    EXPECT_EQ(ThrowMessage([&] { options.Validate(); }),
               "GeneratorOptions.slow_contrast: must lie in [0, 1), got 1");
   }
   {
     GeneratorOptions options;
     options.avoid_radius = 0.0;
-    EXPECT_EQ(ThrownMessage([&] { options.Validate(); }),
+    EXPECT_EQ(ThrowMessage([&] { options.Validate(); }),
               "GeneratorOptions.avoid_radius: must be finite and > 0, got 0");
   }
   {
     GeneratorOptions options;
     options.dense_samples = 1;
     std::mt19937_64 rng(11);
-    EXPECT_EQ(ThrownMessage([&] { GenerateDemonstration(Task::kSlow, kSamples, rng, options); }),
+    EXPECT_EQ(ThrowMessage([&] { GenerateDemonstration(Task::kSlow, kSamples, rng, options); }),
               "GeneratorOptions.dense_samples: must be >= 2, got 1");
   }
 }

@@ -1,14 +1,18 @@
 #include "learn/dmp/dmp.h"
 
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
 #include <string>
 
-#include <ceres/jet.h>
-#include <gtest/gtest.h>
+#include "tests/support/error_message.h"
 
 namespace ltldmp::learn::dmp {
 namespace {
+
+using ::ltldmp::test::ThrowMessage;
 
 constexpr int kNumTrials = 50;
 
@@ -30,27 +34,20 @@ Eigen::MatrixXd SmoothDemonstration(int samples) {
   return demo;
 }
 
-// The message of the std::invalid_argument that `f` throws ("" if none).
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(DmpOptions, ValidateNamesTheBadField) {
   DmpOptions options;
   options.basis = 1;
-  EXPECT_NE(ErrorOf([&] { options.Validate(); }).find("DmpOptions.basis"), std::string::npos);
+  EXPECT_NE(
+      ThrowMessage<std::invalid_argument>([&] { options.Validate(); }).find("DmpOptions.basis"),
+      std::string::npos);
   options = DmpOptions();
   options.dt = -0.01;
-  EXPECT_NE(ErrorOf([&] { options.Validate(); }).find("DmpOptions.dt"), std::string::npos);
+  EXPECT_NE(ThrowMessage<std::invalid_argument>([&] { options.Validate(); }).find("DmpOptions.dt"),
+            std::string::npos);
   options = DmpOptions();
   options.alpha_x = 200;  // alpha_x * dt = 2: the canonical system would flip sign
-  EXPECT_NE(ErrorOf([&] { Dmp dmp(options); }).find("overshoot"), std::string::npos);
+  EXPECT_NE(ThrowMessage<std::invalid_argument>([&] { Dmp dmp(options); }).find("overshoot"),
+            std::string::npos);
 }
 
 TEST(Dmp, BasisCentresAndWidthsFollowTheAuthorsFormula) {
@@ -221,15 +218,18 @@ TEST(Dmp, JetRolloutCarriesExactDerivatives) {
 TEST(Dmp, BadShapesAreRejectedWithTheSizes) {
   const Dmp dmp;
   const Eigen::VectorXd y0 = Eigen::VectorXd::Zero(2);
-  const std::string message = ErrorOf(
+  const std::string message = ThrowMessage<std::invalid_argument>(
       [&] { dmp.Rollout<double>(y0, y0, Eigen::MatrixXd::Zero(29, 2)); });
   EXPECT_NE(message.find("expected weights 30 x D"), std::string::npos) << message;
   EXPECT_NE(message.find("got weights 29 x 2"), std::string::npos) << message;
-  const std::string fit = ErrorOf([&] { dmp.FitLeastSquares(Eigen::MatrixXd::Zero(50, 2)); });
+  const std::string fit = ThrowMessage<std::invalid_argument>(
+      [&] { dmp.FitLeastSquares(Eigen::MatrixXd::Zero(50, 2)); });
   EXPECT_NE(fit.find("expected a demonstration of 100 samples"), std::string::npos) << fit;
   Eigen::MatrixXd nan_demo = Eigen::MatrixXd::Zero(100, 2);
   nan_demo(3, 1) = std::nan("");
-  EXPECT_NE(ErrorOf([&] { dmp.FitLocallyWeighted(nan_demo); }).find("non-finite"),
+  EXPECT_NE(ThrowMessage<std::invalid_argument>([&] {
+              dmp.FitLocallyWeighted(nan_demo);
+            }).find("non-finite"),
             std::string::npos);
 }
 

@@ -3,59 +3,44 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
-#include <initializer_list>
 #include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
 
 #include "learn/nn/mlp.h"
+#include "tests/support/error_message.h"
 
 namespace ltldmp::learn::nn {
 namespace {
 
-template <typename E>
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const E& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "expected an exception";
-  return "";
-}
-
-void ExpectContains(const std::string& text, std::initializer_list<const char*> parts) {
-  for (const char* part : parts) {
-    EXPECT_NE(text.find(part), std::string::npos) << "'" << part << "' not in: " << text;
-  }
-}
+using ::ltldmp::test::ExpectContainsAll;
+using ::ltldmp::test::ThrowMessage;
 
 std::string ValidateMessage(const AdamOptions& options) {
-  return MessageOf<std::invalid_argument>([&] { options.Validate(); });
+  return ThrowMessage<std::invalid_argument>([&] { options.Validate(); });
 }
 
 TEST(AdamOptions, ValidateNamesTheBadField) {
   EXPECT_NO_THROW(AdamOptions().Validate());
   AdamOptions options;
   options.learning_rate = 0;
-  ExpectContains(ValidateMessage(options),
-                 {"AdamOptions.learning_rate", "expected a finite number > 0", "got 0"});
+  ExpectContainsAll(ValidateMessage(options),
+                    {"AdamOptions.learning_rate", "expected a finite number > 0", "got 0"});
   options.learning_rate = std::numeric_limits<double>::quiet_NaN();
-  ExpectContains(ValidateMessage(options), {"AdamOptions.learning_rate", "got nan"});
+  ExpectContainsAll(ValidateMessage(options), {"AdamOptions.learning_rate", "got nan"});
   options = AdamOptions();
   options.beta1 = 1;
-  ExpectContains(ValidateMessage(options),
-                 {"AdamOptions.beta1", "expected a number in [0, 1)", "got 1"});
+  ExpectContainsAll(ValidateMessage(options),
+                    {"AdamOptions.beta1", "expected a number in [0, 1)", "got 1"});
   options = AdamOptions();
   options.beta2 = -0.5;
-  ExpectContains(ValidateMessage(options), {"AdamOptions.beta2", "got -0.5"});
+  ExpectContainsAll(ValidateMessage(options), {"AdamOptions.beta2", "got -0.5"});
   options = AdamOptions();
   options.epsilon = 0;
-  ExpectContains(ValidateMessage(options), {"AdamOptions.epsilon", "got 0"});
-  ExpectContains(MessageOf<std::invalid_argument>([&] { Adam adam(options); }),
-                 {"AdamOptions.epsilon"});
+  ExpectContainsAll(ValidateMessage(options), {"AdamOptions.epsilon", "got 0"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { Adam adam(options); }),
+                    {"AdamOptions.epsilon"});
 }
 
 TEST(Adam, DefaultsAreTorchs) {
@@ -191,28 +176,30 @@ TEST(Adam, TrainingIsBitReproducible) {
 TEST(Adam, RejectsBadStepsAndLeavesEverythingUnchanged) {
   Adam adam;
   Eigen::Vector3d p(1, 2, 3);
-  ExpectContains(MessageOf<std::invalid_argument>([&] { adam.Step(Eigen::Vector2d(1, 1), p); }),
-                 {"Adam::Step", "expected 3 entries", "got 2"});
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([&] { adam.Step(Eigen::Vector2d(1, 1), p); }),
+      {"Adam::Step", "expected 3 entries", "got 2"});
   adam.Step(Eigen::Vector3d(1, 1, 1), p);
   const Eigen::Vector3d after_one = p;
   Eigen::Vector2d q(0, 0);
-  ExpectContains(MessageOf<std::invalid_argument>([&] { adam.Step(Eigen::Vector2d(1, 1), q); }),
-                 {"expected 3 entries (the size at the first step)", "got 2"});
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([&] { adam.Step(Eigen::Vector2d(1, 1), q); }),
+      {"expected 3 entries (the size at the first step)", "got 2"});
   Eigen::Vector3d bad(0, std::numeric_limits<double>::quiet_NaN(), 0);
-  ExpectContains(MessageOf<std::invalid_argument>([&] { adam.Step(bad, p); }),
-                 {"expected finite values", "got nan", "index 1"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { adam.Step(bad, p); }),
+                    {"expected finite values", "got nan", "index 1"});
   EXPECT_EQ(adam.step_count(), 1);
   EXPECT_EQ(p, after_one);
 
   std::mt19937_64 rng(1);
   Mlp mlp(MlpShape{2, {3}, 1}, rng);
   const Gradients wrong(MlpShape{2, {4}, 1});
-  ExpectContains(MessageOf<std::invalid_argument>([&] { adam.Step(wrong, &mlp); }),
-                 {"expected the network's shape 2 -> 3 -> 1", "got 2 -> 4 -> 1"});
-  ExpectContains(MessageOf<std::invalid_argument>([&] { adam.Step(Gradients(), &mlp); }),
-                 {"got an empty set"});
-  ExpectContains(MessageOf<std::invalid_argument>([&] { adam.Step(wrong, nullptr); }),
-                 {"null network"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { adam.Step(wrong, &mlp); }),
+                    {"expected the network's shape 2 -> 3 -> 1", "got 2 -> 4 -> 1"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { adam.Step(Gradients(), &mlp); }),
+                    {"got an empty set"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { adam.Step(wrong, nullptr); }),
+                    {"null network"});
 }
 
 TEST(Adam, ResetStartsAfresh) {

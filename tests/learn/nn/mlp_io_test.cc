@@ -1,13 +1,9 @@
 #include "learn/nn/mlp_io.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <functional>
-#include <initializer_list>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -15,30 +11,22 @@
 #include <vector>
 
 #include "learn/nn/mlp.h"
+#include "tests/support/error_message.h"
+#include "tests/support/scratch_dir.h"
 
 namespace ltldmp::learn::nn {
 namespace {
 
 namespace fs = std::filesystem;
+using ::ltldmp::test::ExpectContainsAll;
 
 // A fresh empty folder per test, removed afterwards.
 class MlpIoTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = fs::path(::testing::TempDir()) /
-              ("ltldmp_mlp_io_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-
-  fs::path Path(const std::string& name) const { return folder_ / name; }
+  fs::path Path(const std::string& name) const { return scratch_.path() / name; }
 
   fs::path Write(const std::string& name, const std::string& text) const {
-    const fs::path path = Path(name);
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
+    return scratch_.Write(name, text);
   }
 
   // The MlpFileError of loading `text` from a file (a test failure if it loads).
@@ -54,22 +42,8 @@ class MlpIoTest : public ::testing::Test {
     return MlpFileError("", 0, "");
   }
 
-  std::vector<std::string> FolderEntries() const {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(folder_)) {
-      names.push_back(entry.path().filename().string());
-    }
-    return names;
-  }
-
-  fs::path folder_;
+  const ::ltldmp::test::ScratchDir scratch_;
 };
-
-void ExpectContains(const std::string& text, std::initializer_list<std::string> parts) {
-  for (const std::string& part : parts) {
-    EXPECT_NE(text.find(part), std::string::npos) << "'" << part << "' not in: " << text;
-  }
-}
 
 Mlp RandomMlp(const MlpShape& shape, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -160,7 +134,7 @@ TEST_F(MlpIoTest, SaveReplacesAtomicallyAndLeavesNoTemporaryFile) {
   SaveMlp(RandomMlp(MlpShape{3, {4}, 2}, 1), path);
   const Mlp second = RandomMlp(MlpShape{3, {5, 5}, 2}, 2);
   SaveMlp(second, path);
-  EXPECT_EQ(FolderEntries(), std::vector<std::string>{"net.txt"});
+  EXPECT_EQ(scratch_.List(), std::vector<std::string>{"net.txt"});
   EXPECT_EQ(LoadMlp(path).parameters(), second.parameters());
 }
 
@@ -171,10 +145,10 @@ TEST_F(MlpIoTest, SaveIntoAMissingFolderNamesThePath) {
     ADD_FAILURE() << "saved into a missing folder";
   } catch (const MlpFileError& error) {
     EXPECT_EQ(error.line(), 0);
-    ExpectContains(error.what(), {path.string() + ": ", "cannot create the temporary file",
-                                  "No such file or directory"});
+    ExpectContainsAll(error.what(), {path.string() + ": ", "cannot create the temporary file",
+                                     "No such file or directory"});
   }
-  EXPECT_TRUE(FolderEntries().empty());
+  EXPECT_TRUE(scratch_.List().empty());
 }
 
 TEST_F(MlpIoTest, LoadOfAMissingFileOrAFolderNamesThePath) {
@@ -183,27 +157,28 @@ TEST_F(MlpIoTest, LoadOfAMissingFileOrAFolderNamesThePath) {
     LoadMlp(path);
     ADD_FAILURE() << "loaded a missing file";
   } catch (const MlpFileError& error) {
-    ExpectContains(error.what(),
-                   {path.string(), "cannot open for reading", "No such file or directory"});
+    ExpectContainsAll(error.what(),
+                      {path.string(), "cannot open for reading", "No such file or directory"});
   }
   try {
-    LoadMlp(folder_);
+    LoadMlp(scratch_.path());
     ADD_FAILURE() << "loaded a folder";
   } catch (const MlpFileError& error) {
-    ExpectContains(error.what(), {folder_.string(), "expected a network file, got a folder"});
+    ExpectContainsAll(error.what(),
+                      {scratch_.path().string(), "expected a network file, got a folder"});
   }
 }
 
 TEST_F(MlpIoTest, WrongMagicNamesFileAndLine) {
   const MlpFileError error = LoadError("hello world\ninputs 2\n");
   EXPECT_EQ(error.line(), 1);
-  ExpectContains(error.what(), {"net.txt:1: ", "expected the magic line \"ltldmp-mlp 1\"",
-                                "got \"hello world\""});
+  ExpectContainsAll(error.what(), {"net.txt:1: ", "expected the magic line \"ltldmp-mlp 1\"",
+                                   "got \"hello world\""});
   const MlpFileError version = LoadError("ltldmp-mlp 2\n");
-  ExpectContains(version.what(), {"net.txt:1: ", "unsupported format version 2, expected 1"});
+  ExpectContainsAll(version.what(), {"net.txt:1: ", "unsupported format version 2, expected 1"});
   const MlpFileError empty = LoadError("");
-  ExpectContains(empty.what(),
-                 {"net.txt:1: ", "unexpected end of file", "expected the magic line"});
+  ExpectContainsAll(empty.what(),
+                    {"net.txt:1: ", "unexpected end of file", "expected the magic line"});
 }
 
 TEST_F(MlpIoTest, EveryTruncationIsAnErrorAtTheMissingLine) {
@@ -212,11 +187,11 @@ TEST_F(MlpIoTest, EveryTruncationIsAnErrorAtTheMissingLine) {
   for (size_t kept = 0; kept < lines.size(); ++kept) {
     const MlpFileError error = LoadError(Join(lines, kept));
     EXPECT_EQ(error.line(), static_cast<int>(kept) + 1) << "kept " << kept << " lines";
-    ExpectContains(error.what(),
-                   {"net.txt:" + std::to_string(kept + 1) + ": ", "unexpected end of file"});
+    ExpectContainsAll(error.what(),
+                      {"net.txt:" + std::to_string(kept + 1) + ": ", "unexpected end of file"});
   }
   const MlpFileError before_end = LoadError(Join(lines, 13));
-  ExpectContains(before_end.what(), {"net.txt:14: ", "expected \"end\""});
+  ExpectContainsAll(before_end.what(), {"net.txt:14: ", "expected \"end\""});
 
   // Cut inside a row: the row is short.
   const Mlp mlp = RandomMlp(MlpShape{3, {4}, 2}, 5);
@@ -224,8 +199,9 @@ TEST_F(MlpIoTest, EveryTruncationIsAnErrorAtTheMissingLine) {
   const size_t row_end = text.find('\n', text.find("layer 0 weight")) + 1;  // header done
   const size_t cut = text.find(' ', row_end) + 1;  // keep one number and a space of row 0
   const MlpFileError short_row = LoadError(text.substr(0, cut));
-  ExpectContains(short_row.what(),
-                 {"net.txt:6: ", "expected 3 numbers in row 0 of layer 0 weight (4 x 3)", "got 1"});
+  ExpectContainsAll(
+      short_row.what(),
+      {"net.txt:6: ", "expected 3 numbers in row 0 of layer 0 weight (4 x 3)", "got 1"});
 }
 
 TEST_F(MlpIoTest, CorruptLinesNameFileLineAndWhatWasExpected) {
@@ -255,15 +231,15 @@ TEST_F(MlpIoTest, CorruptLinesNameFileLineAndWhatWasExpected) {
     lines[c.line - 1] = c.replacement;
     const MlpFileError error = LoadError(Join(lines, lines.size()));
     EXPECT_EQ(error.line(), c.line) << c.replacement;
-    ExpectContains(error.what(), {"net.txt:" + std::to_string(c.line) + ": "});
-    for (const std::string& part : c.message_parts) ExpectContains(error.reason(), {part});
+    ExpectContainsAll(error.what(), {"net.txt:" + std::to_string(c.line) + ": "});
+    for (const std::string& part : c.message_parts) ExpectContainsAll(error.reason(), {part});
   }
   const MlpFileError trailing = LoadError(std::string(kSmallMlpText) + "\n0.5\n");
   EXPECT_EQ(trailing.line(), 16);
-  ExpectContains(trailing.what(), {"expected nothing after \"end\", got \"0.5\""});
+  ExpectContainsAll(trailing.what(), {"expected nothing after \"end\", got \"0.5\""});
   const MlpFileError huge =
       LoadError("ltldmp-mlp 1\ninputs 10\nhidden 2 100000 100000\noutputs 3\n", "huge.txt");
-  ExpectContains(huge.what(), {"huge.txt:4: ", "bad network shape", "expected at most"});
+  ExpectContainsAll(huge.what(), {"huge.txt:4: ", "bad network shape", "expected at most"});
 }
 
 TEST_F(MlpIoTest, ToleratesWindowsLineEndingsAndTrailingBlankLines) {

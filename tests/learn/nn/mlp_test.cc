@@ -4,34 +4,19 @@
 
 #include <cmath>
 #include <cstdint>
-#include <functional>
-#include <initializer_list>
 #include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "tests/support/error_message.h"
+
 namespace ltldmp::learn::nn {
 namespace {
 
-// The message of the E that `f` throws ("" and a test failure if it throws nothing).
-template <typename E>
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const E& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "expected an exception";
-  return "";
-}
-
-void ExpectContains(const std::string& text, std::initializer_list<const char*> parts) {
-  for (const char* part : parts) {
-    EXPECT_NE(text.find(part), std::string::npos) << "'" << part << "' not in: " << text;
-  }
-}
+using ::ltldmp::test::ExpectContainsAll;
+using ::ltldmp::test::ThrowMessage;
 
 // Uniform on [lo, hi), from the generator directly (independent of the library's sampler).
 Eigen::MatrixXd RandomMatrix(int rows, int cols, std::mt19937_64& rng, double lo = -1,
@@ -123,24 +108,24 @@ void ExpectClose(double finite_difference, double backprop, const std::string& w
 // ---------------------------------------------------------------------------------------
 
 TEST(MlpShape, ValidateNamesTheBadField) {
-  ExpectContains(MessageOf<std::invalid_argument>([] {
-                   MlpShape{0, {4}, 2}.Validate();
-                 }),
-                 {"MlpShape.inputs", "expected a width >= 1", "got 0"});
-  ExpectContains(MessageOf<std::invalid_argument>([] {
-                   MlpShape{3, {4, 0}, 2}.Validate();
-                 }),
-                 {"MlpShape.hidden[1]", "got 0"});
-  ExpectContains(MessageOf<std::invalid_argument>([] {
-                   MlpShape{3, {4}, -2}.Validate();
-                 }),
-                 {"MlpShape.outputs", "got -2"});
-  ExpectContains(MessageOf<std::invalid_argument>([] { MlpShape().Validate(); }),
-                 {"MlpShape.inputs"});
-  ExpectContains(MessageOf<std::invalid_argument>([] {
-                   MlpShape{10, {100000, 100000}, 3}.Validate();
-                 }),
-                 {"MlpShape", "expected at most 134217728 parameters", "got 10001500003"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] {
+                      MlpShape{0, {4}, 2}.Validate();
+                    }),
+                    {"MlpShape.inputs", "expected a width >= 1", "got 0"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] {
+                      MlpShape{3, {4, 0}, 2}.Validate();
+                    }),
+                    {"MlpShape.hidden[1]", "got 0"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] {
+                      MlpShape{3, {4}, -2}.Validate();
+                    }),
+                    {"MlpShape.outputs", "got -2"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] { MlpShape().Validate(); }),
+                    {"MlpShape.inputs"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] {
+                      MlpShape{10, {100000, 100000}, 3}.Validate();
+                    }),
+                    {"MlpShape", "expected at most 134217728 parameters", "got 10001500003"});
   EXPECT_NO_THROW((MlpShape{10, {256, 256}, 60}.Validate()));
   EXPECT_NO_THROW((MlpShape{1, {}, 1}.Validate()));
 }
@@ -156,14 +141,14 @@ TEST(MlpShape, CountsParametersAndPrints) {
 
 TEST(Mlp, ConstructorRejectsABadShapeNamingTheField) {
   std::mt19937_64 rng(1);
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   static_cast<void>(Mlp(MlpShape{2, {0}, 1}, rng));
-                 }),
-                 {"MlpShape.hidden[0]"});
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   static_cast<void>(Mlp(MlpShape{2, {3}, 0}, Eigen::VectorXd::Zero(13)));
-                 }),
-                 {"MlpShape.outputs"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      static_cast<void>(Mlp(MlpShape{2, {0}, 1}, rng));
+                    }),
+                    {"MlpShape.hidden[0]"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      static_cast<void>(Mlp(MlpShape{2, {3}, 0}, Eigen::VectorXd::Zero(13)));
+                    }),
+                    {"MlpShape.outputs"});
 }
 
 // 2-2-1 network with dyadic numbers, so every value below is exact in binary and the
@@ -458,13 +443,13 @@ TEST(Mlp, ForwardRejectsTheWrongInputRowsNamingExpectedAndGot) {
   std::mt19937_64 rng(1);
   const Mlp mlp(MlpShape{3, {4}, 2}, rng);
   Workspace workspace;
-  const std::string message = MessageOf<std::invalid_argument>(
+  const std::string message = ThrowMessage<std::invalid_argument>(
       [&] { mlp.Forward(Eigen::MatrixXd::Zero(4, 2), &workspace); });
-  ExpectContains(message, {"Mlp::Forward", "expected 3 rows", "one example per column",
-                           "3 -> 4 -> 2", "got 4 x 2"});
-  ExpectContains(
-      MessageOf<std::invalid_argument>([&] { mlp.Forward(Eigen::MatrixXd::Zero(3, 2), nullptr); }),
-      {"null workspace"});
+  ExpectContainsAll(message, {"Mlp::Forward", "expected 3 rows", "one example per column",
+                              "3 -> 4 -> 2", "got 4 x 2"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>(
+                        [&] { mlp.Forward(Eigen::MatrixXd::Zero(3, 2), nullptr); }),
+                    {"null workspace"});
 }
 
 TEST(Mlp, ForwardRejectsNonFiniteInputsNamingTheEntry) {
@@ -473,28 +458,28 @@ TEST(Mlp, ForwardRejectsNonFiniteInputsNamingTheEntry) {
   Workspace workspace;
   Eigen::MatrixXd x = Eigen::MatrixXd::Zero(3, 4);
   x(1, 2) = std::numeric_limits<double>::quiet_NaN();
-  ExpectContains(MessageOf<std::invalid_argument>([&] { mlp.Forward(x, &workspace); }),
-                 {"expected finite values", "got nan", "row 1, column 2"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { mlp.Forward(x, &workspace); }),
+                    {"expected finite values", "got nan", "row 1, column 2"});
   x(1, 2) = 0;
   x(2, 3) = -std::numeric_limits<double>::infinity();
-  ExpectContains(MessageOf<std::invalid_argument>([&] { mlp.Forward(x, &workspace); }),
-                 {"got -inf", "row 2, column 3"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { mlp.Forward(x, &workspace); }),
+                    {"got -inf", "row 2, column 3"});
 }
 
 TEST(Mlp, SetParametersRejectsBadVectorsAndKeepsTheOldValues) {
   std::mt19937_64 rng(1);
   Mlp mlp(MlpShape{3, {4}, 2}, rng);  // 26 parameters
   const Eigen::VectorXd before = mlp.parameters();
-  ExpectContains(
-      MessageOf<std::invalid_argument>([&] { mlp.SetParameters(Eigen::VectorXd::Zero(25)); }),
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([&] { mlp.SetParameters(Eigen::VectorXd::Zero(25)); }),
       {"Mlp::SetParameters", "expected 26 parameters", "got 25"});
   Eigen::VectorXd bad = Eigen::VectorXd::Zero(26);
   bad[5] = std::numeric_limits<double>::infinity();
-  ExpectContains(MessageOf<std::invalid_argument>([&] { mlp.SetParameters(bad); }),
-                 {"expected finite values", "got inf", "index 5"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { mlp.SetParameters(bad); }),
+                    {"expected finite values", "got inf", "index 5"});
   EXPECT_EQ(mlp.parameters(), before);
-  ExpectContains(MessageOf<std::invalid_argument>([&] { mlp.weight(2); }),
-                 {"expected a layer index in [0, 2)", "got 2"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { mlp.weight(2); }),
+                    {"expected a layer index in [0, 2)", "got 2"});
 }
 
 TEST(Mlp, BackwardRejectsBadArgumentsNamingExpectedAndGot) {
@@ -504,31 +489,33 @@ TEST(Mlp, BackwardRejectsBadArgumentsNamingExpectedAndGot) {
   Workspace workspace;
   Gradients gradients;
   const Eigen::MatrixXd d = Eigen::MatrixXd::Ones(2, 4);
-  ExpectContains(MessageOf<std::invalid_argument>([&] { mlp.Backward(&workspace, d, &gradients); }),
-                 {"Mlp::Backward", "workspace", "got no Forward"});
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([&] { mlp.Backward(&workspace, d, &gradients); }),
+      {"Mlp::Backward", "workspace", "got no Forward"});
   other.Forward(Eigen::MatrixXd::Zero(3, 4), &workspace);
-  ExpectContains(MessageOf<std::invalid_argument>([&] { mlp.Backward(&workspace, d, &gradients); }),
-                 {"3 -> 4 -> 2", "got one of another shape"});
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([&] { mlp.Backward(&workspace, d, &gradients); }),
+      {"3 -> 4 -> 2", "got one of another shape"});
   mlp.Forward(Eigen::MatrixXd::Zero(3, 4), &workspace);
-  ExpectContains(MessageOf<std::invalid_argument>(
-                     [&] { mlp.Backward(&workspace, Eigen::MatrixXd::Ones(2, 3), &gradients); }),
-                 {"d_outputs", "expected 2 x 4", "got 2 x 3"});
-  ExpectContains(
-      MessageOf<std::invalid_argument>([&] { mlp.Backward(&workspace, d, nullptr, nullptr); }),
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>(
+                        [&] { mlp.Backward(&workspace, Eigen::MatrixXd::Ones(2, 3), &gradients); }),
+                    {"d_outputs", "expected 2 x 4", "got 2 x 3"});
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([&] { mlp.Backward(&workspace, d, nullptr, nullptr); }),
       {"expected gradients or d_inputs"});
   Gradients wrong(other.shape());
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   mlp.Backward(&workspace, d, &wrong, nullptr, GradientMode::kAccumulate);
-                 }),
-                 {"gradients", "expected the shape 3 -> 4 -> 2", "got 3 -> 5 -> 2"});
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   mlp.Backward(&workspace, d, &gradients, nullptr, GradientMode::kAccumulate);
-                 }),
-                 {"got an empty set"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      mlp.Backward(&workspace, d, &wrong, nullptr, GradientMode::kAccumulate);
+                    }),
+                    {"gradients", "expected the shape 3 -> 4 -> 2", "got 3 -> 5 -> 2"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      mlp.Backward(&workspace, d, &gradients, nullptr, GradientMode::kAccumulate);
+                    }),
+                    {"got an empty set"});
   // Overwrite mode resizes gradients of another shape.
   mlp.Backward(&workspace, d, &wrong);
   EXPECT_EQ(wrong.shape(), mlp.shape());
-  ExpectContains(MessageOf<std::logic_error>([] { Workspace().outputs(); }), {"no Forward"});
+  ExpectContainsAll(ThrowMessage<std::logic_error>([] { Workspace().outputs(); }), {"no Forward"});
 }
 
 }  // namespace

@@ -15,12 +15,13 @@
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
 #include "tests/learn/train/test_support.h"
+#include "tests/support/error_message.h"
 
 namespace ltldmp::learn::train {
 namespace {
 
-using test_support::ExpectContains;
-using test_support::MessageOf;
+using ::ltldmp::test::ExpectContainsAll;
+using ::ltldmp::test::ThrowMessage;
 
 // A dynamic vector of `values` (assigning fixed-size temporaries to dynamic vectors trips
 // GCC 12's -Warray-bounds with -march=native).
@@ -33,7 +34,7 @@ Eigen::VectorXd Values(std::initializer_list<double> values) {
 
 std::string LayoutError(std::vector<InputSlice> slices, const std::string& start,
                         const std::string& goal) {
-  return MessageOf<std::invalid_argument>(
+  return ThrowMessage<std::invalid_argument>(
       [&] { InputLayout layout(std::move(slices), start, goal); });
 }
 
@@ -68,55 +69,57 @@ TEST(InputLayout, StartAndGoalMayBeOneSlice) {
 }
 
 TEST(InputLayout, RejectsAGapWithTheSliceAndTheExpectedOffset) {
-  ExpectContains(LayoutError({{"start", 0, 2}, {"goal", 3, 2}}, "start", "goal"),
-                 {"InputLayout", "slice 'goal'", "offset 3", "size 2", "expected offset 2",
-                  "tile"});
+  ExpectContainsAll(
+      LayoutError({{"start", 0, 2}, {"goal", 3, 2}}, "start", "goal"),
+      {"InputLayout", "slice 'goal'", "offset 3", "size 2", "expected offset 2", "tile"});
 }
 
 TEST(InputLayout, RejectsALayoutThatDoesNotBeginAtZero) {
-  ExpectContains(LayoutError({{"start", 1, 2}, {"goal", 3, 2}}, "start", "goal"),
-                 {"slice 'start'", "offset 1", "expected offset 0"});
+  ExpectContainsAll(LayoutError({{"start", 1, 2}, {"goal", 3, 2}}, "start", "goal"),
+                    {"slice 'start'", "offset 1", "expected offset 0"});
 }
 
 TEST(InputLayout, RejectsAnOverlap) {
-  ExpectContains(LayoutError({{"start", 0, 2}, {"goal", 1, 2}}, "start", "goal"),
-                 {"slice 'goal'", "offset 1", "size 2", "expected offset 2"});
+  ExpectContainsAll(LayoutError({{"start", 0, 2}, {"goal", 1, 2}}, "start", "goal"),
+                    {"slice 'goal'", "offset 1", "size 2", "expected offset 2"});
   // Two slices at the same offset.
-  ExpectContains(LayoutError({{"start", 0, 2}, {"goal", 2, 2}, {"o", 2, 2}}, "start", "goal"),
-                 {"offset 2", "expected offset 4"});
+  ExpectContainsAll(LayoutError({{"start", 0, 2}, {"goal", 2, 2}, {"o", 2, 2}}, "start", "goal"),
+                    {"offset 2", "expected offset 4"});
 }
 
 TEST(InputLayout, RejectsAnEmptySlice) {
-  ExpectContains(LayoutError({{"start", 0, 2}, {"goal", 2, 2}, {"o", 4, 0}}, "start", "goal"),
-                 {"slice 'o'", "size 0", "size >= 1"});
+  ExpectContainsAll(LayoutError({{"start", 0, 2}, {"goal", 2, 2}, {"o", 4, 0}}, "start", "goal"),
+                    {"slice 'o'", "size 0", "size >= 1"});
 }
 
 TEST(InputLayout, RejectsAnUnknownStartOrGoal) {
   const std::vector<InputSlice> slices = {{"start", 0, 2}, {"goal", 2, 2}};
-  ExpectContains(LayoutError(slices, "begin", "goal"), {"InputLayout", "no slice named 'begin'"});
-  ExpectContains(LayoutError(slices, "start", "end"), {"no slice named 'end'"});
+  ExpectContainsAll(LayoutError(slices, "begin", "goal"),
+                    {"InputLayout", "no slice named 'begin'"});
+  ExpectContainsAll(LayoutError(slices, "start", "end"), {"no slice named 'end'"});
 }
 
 TEST(InputLayout, RejectsStartAndGoalOfDifferentSizes) {
-  ExpectContains(LayoutError({{"start", 0, 2}, {"goal", 2, 3}}, "start", "goal"),
-                 {"start and goal must have the same size", "got 2 and 3"});
+  ExpectContainsAll(LayoutError({{"start", 0, 2}, {"goal", 2, 3}}, "start", "goal"),
+                    {"start and goal must have the same size", "got 2 and 3"});
 }
 
 TEST(InputLayout, ADuplicateOrSignalNameIsRejectedByTheLatestAtTheSignature) {
   // The constructor may accept these (it checks the tiling); the signature cannot hold two
   // entries of one name, and the message names it.
-  ExpectContains(MessageOf<std::invalid_argument>([] {
-                   InputLayout layout({{"start", 0, 2}, {"goal", 2, 2}, {"o", 4, 2}, {"o", 6, 2}},
-                                      "start", "goal");
-                   layout.MakeSignature();
-                 }),
-                 {"'o'"});
-  ExpectContains(MessageOf<std::invalid_argument>([] {
-                   InputLayout layout({{"start", 0, 2}, {"goal", 2, 2}, {"p", 4, 2}}, "start",
-                                      "goal");
-                   layout.MakeSignature("p");
-                 }),
-                 {"'p'"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] {
+                      InputLayout layout(
+                          {{"start", 0, 2}, {"goal", 2, 2}, {"o", 4, 2}, {"o", 6, 2}}, "start",
+                          "goal");
+                      layout.MakeSignature();
+                    }),
+                    {"'o'"});
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([] {
+        InputLayout layout({{"start", 0, 2}, {"goal", 2, 2}, {"p", 4, 2}}, "start", "goal");
+        layout.MakeSignature("p");
+      }),
+      {"'p'"});
 }
 
 TEST(InputLayout, SignatureHasTheSignalAndOneConstantPerSlice) {

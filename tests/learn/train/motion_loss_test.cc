@@ -22,13 +22,14 @@
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
 #include "tests/learn/train/test_support.h"
+#include "tests/support/error_message.h"
 
 namespace ltldmp::learn::train {
 namespace {
 
 using demos::Task;
-using test_support::ExpectContains;
-using test_support::MessageOf;
+using ::ltldmp::test::ExpectContainsAll;
+using ::ltldmp::test::ThrowMessage;
 
 constexpr double kStep = 1e-6;           // central differences
 constexpr double kRelativeTolerance = 1e-5;  // of the largest gradient entry
@@ -259,7 +260,7 @@ TEST_F(MotionLossFixture, WithoutASpecificationOnlyImitationCounts) {
   EXPECT_EQ(d_weights, Eigen::MatrixXd::Zero(dmp.basis(), 2));
   EXPECT_EQ(d_inputs, Eigen::VectorXd::Zero(10));
 
-  EXPECT_NE(MessageOf<std::logic_error>([&] {
+  EXPECT_NE(ThrowMessage<std::logic_error>([&] {
               loss.Check(scenario.inputs, loss.Rollout(scenario.inputs, scenario.weights));
             }).find("no specification"),
             std::string::npos);
@@ -311,40 +312,41 @@ TEST_F(MotionLossFixture, BadSizesGiveMessages) {
   Eigen::VectorXd d_inputs;
 
   const Eigen::VectorXd short_inputs = scenario.inputs.head(9);
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   loss.Evaluate(short_inputs, scenario.weights, nullptr, 1, 1, &d_weights,
-                                 &d_inputs);
-                 }),
-                 {"MotionLoss", "expected 10 inputs, got 9"});
-  ExpectContains(MessageOf<std::invalid_argument>([&] { loss.Rollout(short_inputs, scenario.weights); }),
-                 {"expected 10 inputs, got 9"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      loss.Evaluate(short_inputs, scenario.weights, nullptr, 1, 1, &d_weights,
+                                    &d_inputs);
+                    }),
+                    {"MotionLoss", "expected 10 inputs, got 9"});
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([&] { loss.Rollout(short_inputs, scenario.weights); }),
+      {"expected 10 inputs, got 9"});
 
   const Eigen::MatrixXd short_demonstration = scenario.demonstration.topRows(99);
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   loss.Evaluate(scenario.inputs, scenario.weights, &short_demonstration, 1, 1,
-                                 &d_weights, &d_inputs);
-                 }),
-                 {"demonstration is 99 x 2", "rollout 100 x 2"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      loss.Evaluate(scenario.inputs, scenario.weights, &short_demonstration, 1, 1,
+                                    &d_weights, &d_inputs);
+                    }),
+                    {"demonstration is 99 x 2", "rollout 100 x 2"});
   const Eigen::MatrixXd wide_demonstration = Eigen::MatrixXd::Zero(100, 3);
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   loss.Evaluate(scenario.inputs, scenario.weights, &wide_demonstration, 1, 1,
-                                 nullptr, nullptr);
-                 }),
-                 {"demonstration is 100 x 3"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      loss.Evaluate(scenario.inputs, scenario.weights, &wide_demonstration, 1, 1,
+                                    nullptr, nullptr);
+                    }),
+                    {"demonstration is 100 x 3"});
 
   const Eigen::MatrixXd few_weights = scenario.weights.topRows(29);
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   loss.Evaluate(scenario.inputs, few_weights, nullptr, 1, 1, &d_weights,
-                                 &d_inputs);
-                 }),
-                 {"expected weights 30 x D", "got weights 29 x 2"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      loss.Evaluate(scenario.inputs, few_weights, nullptr, 1, 1, &d_weights,
+                                    &d_inputs);
+                    }),
+                    {"expected weights 30 x D", "got weights 29 x 2"});
 
   ltl::LossOptions bad = SmoothOptions();
   bad.gamma = -1;
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   MotionLoss unused(dmp, layout_, nullptr, bad, ImitationLoss::kSquared);
-                 }),
-                 {"LossOptions.gamma", "got -1"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      MotionLoss unused(dmp, layout_, nullptr, bad, ImitationLoss::kSquared);
+                    }),
+                    {"LossOptions.gamma", "got -1"});
 
   // A specification compiled against another signature does not fit the bound trace.
   ltl::Signature other;
@@ -353,20 +355,20 @@ TEST_F(MotionLossFixture, BadSizesGiveMessages) {
   MotionLoss mismatched(dmp, layout_,
                         ltl::CompiledFormula::Compile(test_support::Spec(Task::kAvoid), other),
                         SmoothOptions(), ImitationLoss::kSquared);
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   mismatched.Evaluate(scenario.inputs, scenario.weights, nullptr, 1, 1,
-                                       &d_weights, &d_inputs);
-                 }),
-                 {"trace"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      mismatched.Evaluate(scenario.inputs, scenario.weights, nullptr, 1, 1,
+                                          &d_weights, &d_inputs);
+                    }),
+                    {"trace"});
 
   // A non-finite object is named by the evaluator's check.
   Eigen::VectorXd nan_inputs = scenario.inputs;
   nan_inputs(7) = std::nan("");
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   loss.Evaluate(nan_inputs, scenario.weights, nullptr, 1, 1, &d_weights,
-                                 &d_inputs);
-                 }),
-                 {"o2"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      loss.Evaluate(nan_inputs, scenario.weights, nullptr, 1, 1, &d_weights,
+                                    &d_inputs);
+                    }),
+                    {"o2"});
 }
 
 }  // namespace

@@ -21,13 +21,14 @@
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
 #include "tests/learn/train/test_support.h"
+#include "tests/support/error_message.h"
 
 namespace ltldmp::learn::train {
 namespace {
 
 using demos::Task;
-using test_support::ExpectContains;
-using test_support::MessageOf;
+using ::ltldmp::test::ExpectContainsAll;
+using ::ltldmp::test::ThrowMessage;
 
 struct Problem {
   Eigen::VectorXd inputs;
@@ -62,7 +63,7 @@ Measured Measure(const dmp::Dmp& dmp, const InputLayout& layout, const std::stri
 }
 
 std::string ValidateError(const RefineOptions& options) {
-  return MessageOf<std::invalid_argument>([&] { options.Validate(); });
+  return ThrowMessage<std::invalid_argument>([&] { options.Validate(); });
 }
 
 TEST(RefineOptions, DefaultsAreValid) { EXPECT_NO_THROW(RefineOptions{}.Validate()); }
@@ -71,30 +72,30 @@ TEST(RefineOptions, ValidateNamesTheBadField) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   RefineOptions options;
   options.eta = -1;
-  ExpectContains(ValidateError(options), {"RefineOptions.eta", ">= 0"});
+  ExpectContainsAll(ValidateError(options), {"RefineOptions.eta", ">= 0"});
   options.eta = nan;
-  ExpectContains(ValidateError(options), {"RefineOptions.eta"});
+  ExpectContainsAll(ValidateError(options), {"RefineOptions.eta"});
   options = {};
   options.max_iterations = 0;
-  ExpectContains(ValidateError(options), {"RefineOptions.max_iterations", ">= 1"});
+  ExpectContainsAll(ValidateError(options), {"RefineOptions.max_iterations", ">= 1"});
   options = {};
   options.function_tolerance = 0;
-  ExpectContains(ValidateError(options), {"RefineOptions.function_tolerance", "> 0"});
+  ExpectContainsAll(ValidateError(options), {"RefineOptions.function_tolerance", "> 0"});
   options = {};
   options.rounds = 0;
-  ExpectContains(ValidateError(options), {"RefineOptions.rounds", ">= 1"});
+  ExpectContainsAll(ValidateError(options), {"RefineOptions.rounds", ">= 1"});
   options = {};
   options.eta_growth = 0.5;
-  ExpectContains(ValidateError(options), {"RefineOptions.eta_growth", ">= 1"});
+  ExpectContainsAll(ValidateError(options), {"RefineOptions.eta_growth", ">= 1"});
   options = {};
   options.margin = -1e-3;
-  ExpectContains(ValidateError(options), {"RefineOptions.margin", ">= 0"});
+  ExpectContainsAll(ValidateError(options), {"RefineOptions.margin", ">= 0"});
   options = {};
   options.exact_tolerance = nan;
-  ExpectContains(ValidateError(options), {"RefineOptions.exact_tolerance"});
+  ExpectContainsAll(ValidateError(options), {"RefineOptions.exact_tolerance"});
   options = {};
   options.ltl.zeta = 0;
-  ExpectContains(ValidateError(options), {"LossOptions.zeta"});
+  ExpectContainsAll(ValidateError(options), {"LossOptions.zeta"});
 }
 
 class RefineTest : public ::testing::Test {
@@ -280,31 +281,31 @@ TEST_F(RefineTest, BadSizesGiveMessagesAndLeaveTheWeightsAlone) {
   Eigen::MatrixXd weights = problem.weights;
   auto error = [&](const Eigen::VectorXd& inputs, const Eigen::MatrixXd& demonstration,
                    Eigen::MatrixXd* w) {
-    return MessageOf<std::invalid_argument>(
+    return ThrowMessage<std::invalid_argument>(
         [&] { Refine(dmp_, layout_, spec, inputs, demonstration, options, w); });
   };
-  ExpectContains(error(problem.inputs, problem.demonstration, nullptr), {"null weights"});
+  ExpectContainsAll(error(problem.inputs, problem.demonstration, nullptr), {"null weights"});
 
   Eigen::MatrixXd few = problem.weights.topRows(29);
-  ExpectContains(error(problem.inputs, problem.demonstration, &few),
-                 {"expected weights 30 x 2", "got 29 x 2"});
+  ExpectContainsAll(error(problem.inputs, problem.demonstration, &few),
+                    {"expected weights 30 x 2", "got 29 x 2"});
   EXPECT_EQ(few, problem.weights.topRows(29));
   Eigen::MatrixXd wide = Eigen::MatrixXd::Zero(30, 3);
-  ExpectContains(error(problem.inputs, problem.demonstration, &wide), {"got 30 x 3"});
+  ExpectContainsAll(error(problem.inputs, problem.demonstration, &wide), {"got 30 x 3"});
 
-  ExpectContains(error(problem.inputs.head(8), problem.demonstration, &weights),
-                 {"expected 10 inputs, got 8"});
-  ExpectContains(error(problem.inputs, problem.demonstration.topRows(60), &weights),
-                 {"expected a demonstration of 100 x 2"});
+  ExpectContainsAll(error(problem.inputs.head(8), problem.demonstration, &weights),
+                    {"expected 10 inputs, got 8"});
+  ExpectContainsAll(error(problem.inputs, problem.demonstration.topRows(60), &weights),
+                    {"expected a demonstration of 100 x 2"});
   EXPECT_EQ(weights, problem.weights);
 
   RefineOptions bad = options;
   bad.rounds = 0;
-  ExpectContains(MessageOf<std::invalid_argument>([&] {
-                   Refine(dmp_, layout_, spec, problem.inputs, problem.demonstration, bad,
-                          &weights);
-                 }),
-                 {"RefineOptions.rounds"});
+  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+                      Refine(dmp_, layout_, spec, problem.inputs, problem.demonstration, bad,
+                             &weights);
+                    }),
+                    {"RefineOptions.rounds"});
   EXPECT_THROW(Refine(dmp_, layout_, "G(norm(p - o7) >= 0.1)", problem.inputs,
                       problem.demonstration, options, &weights),
                std::invalid_argument);

@@ -1,11 +1,9 @@
 #pragma once
-// Shared helpers of the learn/train tests: exception messages, the 2-D scene layout and
-// examples from the 2-D task generators.
+// Shared helpers of the learn/train tests: the 2-D scene layout and examples from the 2-D
+// task generators (exception messages: tests/support/error_message.h).
 
 #include <gtest/gtest.h>
 
-#include <functional>
-#include <initializer_list>
 #include <random>
 #include <string>
 #include <vector>
@@ -16,28 +14,6 @@
 #include "learn/train/trainer.h"
 
 namespace ltldmp::learn::train::test_support {
-
-// The message of the E that `f` throws ("" and a test failure if it throws nothing or
-// something else).
-template <typename E>
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const E& error) {
-    return error.what();
-  } catch (const std::exception& error) {
-    ADD_FAILURE() << "expected another exception type, got: " << error.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected an exception";
-  return "";
-}
-
-inline void ExpectContains(const std::string& text, std::initializer_list<const char*> parts) {
-  for (const char* part : parts) {
-    EXPECT_NE(text.find(part), std::string::npos) << "'" << part << "' not in: " << text;
-  }
-}
 
 // The 2-D scene layout: start, goal, o1, o2, o3, two values each (the same as
 // experiments/two_d's TwoDLayout(), which a learn-only build does not have).

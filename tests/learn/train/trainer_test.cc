@@ -19,13 +19,14 @@
 #include "learn/dmp/dmp.h"
 #include "learn/train/model.h"
 #include "tests/learn/train/test_support.h"
+#include "tests/support/error_message.h"
 
 namespace ltldmp::learn::train {
 namespace {
 
 using demos::Task;
-using test_support::ExpectContains;
-using test_support::MessageOf;
+using ::ltldmp::test::ExpectContainsAll;
+using ::ltldmp::test::ThrowMessage;
 
 const std::vector<int> kHidden = {16, 16};
 
@@ -73,7 +74,7 @@ void ExpectSameMetrics(const SetMetrics& a, const SetMetrics& b) {
 
 // The message of the invalid_argument that Validate throws for `options`.
 std::string ValidateError(const TrainOptions& options) {
-  return MessageOf<std::invalid_argument>([&] { options.Validate(); });
+  return ThrowMessage<std::invalid_argument>([&] { options.Validate(); });
 }
 
 TEST(TrainOptions, DefaultsAreValid) { EXPECT_NO_THROW(TrainOptions{}.Validate()); }
@@ -81,32 +82,32 @@ TEST(TrainOptions, DefaultsAreValid) { EXPECT_NO_THROW(TrainOptions{}.Validate()
 TEST(TrainOptions, ValidateNamesTheBadField) {
   TrainOptions options;
   options.epochs = 0;
-  ExpectContains(ValidateError(options), {"TrainOptions.epochs", "expected >= 1", "got 0"});
+  ExpectContainsAll(ValidateError(options), {"TrainOptions.epochs", "expected >= 1", "got 0"});
   options = {};
   options.batch_size = -3;
-  ExpectContains(ValidateError(options), {"TrainOptions.batch_size", "got -3"});
+  ExpectContainsAll(ValidateError(options), {"TrainOptions.batch_size", "got -3"});
   options = {};
   options.learning_rate = 0;
-  ExpectContains(ValidateError(options), {"TrainOptions.learning_rate", "> 0", "got 0"});
+  ExpectContainsAll(ValidateError(options), {"TrainOptions.learning_rate", "> 0", "got 0"});
   options.learning_rate = std::numeric_limits<double>::quiet_NaN();
-  ExpectContains(ValidateError(options), {"TrainOptions.learning_rate", "got nan"});
+  ExpectContainsAll(ValidateError(options), {"TrainOptions.learning_rate", "got nan"});
   options = {};
   options.eta = -0.5;
-  ExpectContains(ValidateError(options), {"TrainOptions.eta", ">= 0", "got -0.5"});
+  ExpectContainsAll(ValidateError(options), {"TrainOptions.eta", ">= 0", "got -0.5"});
   options.eta = std::numeric_limits<double>::infinity();
-  ExpectContains(ValidateError(options), {"TrainOptions.eta", "got inf"});
+  ExpectContainsAll(ValidateError(options), {"TrainOptions.eta", "got inf"});
   options = {};
   options.epsilon = -0.01;
-  ExpectContains(ValidateError(options), {"TrainOptions.epsilon", "got -0.01"});
+  ExpectContainsAll(ValidateError(options), {"TrainOptions.epsilon", "got -0.01"});
   options = {};
   options.iterations = 0;
-  ExpectContains(ValidateError(options), {"TrainOptions.iterations", "got 0"});
+  ExpectContainsAll(ValidateError(options), {"TrainOptions.iterations", "got 0"});
   options = {};
   options.log_every = 0;
-  ExpectContains(ValidateError(options), {"TrainOptions.log_every", "got 0"});
+  ExpectContainsAll(ValidateError(options), {"TrainOptions.log_every", "got 0"});
   options = {};
   options.ltl.gamma = -1;
-  ExpectContains(ValidateError(options), {"gamma", "got -1"});
+  ExpectContainsAll(ValidateError(options), {"gamma", "got -1"});
   // Zero eta and zero epsilon are allowed (no constraint, no perturbation).
   options = {};
   options.eta = 0;
@@ -119,9 +120,9 @@ TEST_F(TrainerTest, TrainRejectsBadOptionsBeforeTraining) {
   const Eigen::VectorXd before = model.network().parameters();
   TrainOptions options = SmallOptions(TrainMode::kTrain);
   options.batch_size = 0;
-  ExpectContains(MessageOf<std::invalid_argument>(
-                     [&] { Train(&model, avoid_, train_, test_, options); }),
-                 {"TrainOptions.batch_size"});
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([&] { Train(&model, avoid_, train_, test_, options); }),
+      {"TrainOptions.batch_size"});
   EXPECT_EQ(model.network().parameters(), before);
 }
 
@@ -130,33 +131,34 @@ TEST_F(TrainerTest, BadArgumentsAndExamplesThrowWithMessages) {
   const Eigen::VectorXd before = model.network().parameters();
   const TrainOptions options = SmallOptions(TrainMode::kTrain);
   auto train_error = [&](const std::vector<Example>& train, const std::vector<Example>& test) {
-    return MessageOf<std::invalid_argument>([&] { Train(&model, avoid_, train, test, options); });
+    return ThrowMessage<std::invalid_argument>(
+        [&] { Train(&model, avoid_, train, test, options); });
   };
 
-  ExpectContains(MessageOf<std::invalid_argument>(
-                     [&] { Train(nullptr, avoid_, train_, test_, options); }),
-                 {"null model"});
-  ExpectContains(train_error({}, test_), {"no training examples"});
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([&] { Train(nullptr, avoid_, train_, test_, options); }),
+      {"null model"});
+  ExpectContainsAll(train_error({}, test_), {"no training examples"});
 
   std::vector<Example> bad = train_;
   bad[2].inputs = bad[2].inputs.head(9).eval();
-  ExpectContains(train_error(bad, test_), {"training example 2", "expected 10 inputs, got 9"});
+  ExpectContainsAll(train_error(bad, test_), {"training example 2", "expected 10 inputs, got 9"});
 
   bad = test_;
   bad[1].demonstration = bad[1].demonstration.topRows(50).eval();
-  ExpectContains(train_error(train_, bad),
-                 {"test example 1", "expected a demonstration of 100 x 2", "got 50 x 2"});
+  ExpectContainsAll(train_error(train_, bad),
+                    {"test example 1", "expected a demonstration of 100 x 2", "got 50 x 2"});
 
   bad = train_;
   bad[0].demonstration = Eigen::MatrixXd::Zero(100, 3);
-  ExpectContains(train_error(bad, test_), {"training example 0", "got 100 x 3"});
+  ExpectContainsAll(train_error(bad, test_), {"training example 0", "got 100 x 3"});
 
   bad = train_;
   bad[3].inputs(7) = std::numeric_limits<double>::quiet_NaN();
-  ExpectContains(train_error(bad, test_), {"training example 3", "non-finite"});
+  ExpectContainsAll(train_error(bad, test_), {"training example 3", "non-finite"});
   bad = train_;
   bad[4].demonstration(10, 1) = std::numeric_limits<double>::infinity();
-  ExpectContains(train_error(bad, test_), {"training example 4", "non-finite"});
+  ExpectContainsAll(train_error(bad, test_), {"training example 4", "non-finite"});
 
   // A specification that does not compile against the layout.
   EXPECT_THROW(Train(&model, "G(norm(p - o9) >= 0.1)", train_, test_, options),
@@ -165,8 +167,9 @@ TEST_F(TrainerTest, BadArgumentsAndExamplesThrowWithMessages) {
 
   bad = test_;
   bad[0].inputs = Eigen::VectorXd::Zero(11);
-  ExpectContains(MessageOf<std::invalid_argument>([&] { Evaluate(model, avoid_, bad, options); }),
-                 {"evaluation example 0", "expected 10 inputs, got 11"});
+  ExpectContainsAll(
+      ThrowMessage<std::invalid_argument>([&] { Evaluate(model, avoid_, bad, options); }),
+      {"evaluation example 0", "expected 10 inputs, got 11"});
 }
 
 TEST_F(TrainerTest, EvaluateMeasuresTheModelsRollouts) {
@@ -407,7 +410,7 @@ TEST_F(TrainerTest, NumericalTroubleEndsTrainingWithAFailure) {
     options.log_every = 1;
     TrainResult result;
     EXPECT_NO_THROW(result = Train(&model, avoid_, train_, test_, options));
-    ExpectContains(result.failure, {"non-finite", "epoch"});
+    ExpectContainsAll(result.failure, {"non-finite", "epoch"});
   }
 }
 

@@ -7,10 +7,12 @@
 #include <limits>
 
 #include "sim/tasks/demonstrator.h"
+#include "tests/support/episode_equality.h"
 
 namespace ltldmp::sim {
 namespace {
 
+using ::ltldmp::test::EpisodesBitEqual;
 using ::testing::HasSubstr;
 
 // Samples a piecewise-linear path through (time fraction, pose) knots.
@@ -82,12 +84,7 @@ TEST(RunEpisode, TwoIdenticalRunsAreBitEqual) {
   const PoseTrajectory demo = ScriptedDemonstration(spec, layout, 9);
   const EpisodeResult a = RunEpisode(scene, demo);
   const EpisodeResult b = RunEpisode(scene, demo);
-  EXPECT_EQ(a.executed, b.executed);
-  EXPECT_EQ(a.tracking_error_m, b.tracking_error_m);
-  EXPECT_EQ(a.pour.balls_in_container, b.pour.balls_in_container);
-  EXPECT_EQ(a.pour.balls_spilled, b.pour.balls_spilled);
-  EXPECT_EQ(a.pour.balls_in_cup, b.pour.balls_in_cup);
-  EXPECT_EQ(a.sim_seconds, b.sim_seconds);
+  EXPECT_TRUE(EpisodesBitEqual(a, b));
 }
 
 TEST(RunEpisode, RecordsEverySampleAndTracksTheCupClosely) {
@@ -168,11 +165,7 @@ TEST(RunEpisodePr2, TwoIdenticalRunsAreBitEqual) {
   const PoseTrajectory demo = ScriptedDemonstration(spec, layout, 9);
   const EpisodeResult a = RunEpisode(scene, demo);
   const EpisodeResult b = RunEpisode(scene, demo);
-  EXPECT_EQ(a.executed, b.executed);
-  EXPECT_EQ(a.tracking_error_m, b.tracking_error_m);
-  EXPECT_EQ(a.pour.balls_in_container, b.pour.balls_in_container);
-  EXPECT_EQ(a.pour.balls_spilled, b.pour.balls_spilled);
-  EXPECT_EQ(a.sim_seconds, b.sim_seconds);
+  EXPECT_TRUE(EpisodesBitEqual(a, b));
 }
 
 TEST(RunEpisodePr2, ReachDemonstrationReachesTheRedCubeThroughTheBowl) {
@@ -208,12 +201,7 @@ TEST(RunEpisode, StepObserverSeesEveryStepAndChangesNothing) {
   const double dt = spec.timestep_s;
   EXPECT_EQ(calls, 1 + std::lround(demo.duration_s / dt) + std::lround(options.hold_after_s / dt));
   EXPECT_TRUE(increasing);
-  EXPECT_EQ(plain.executed, observed.executed);
-  EXPECT_EQ(plain.tracking_error_m, observed.tracking_error_m);
-  EXPECT_EQ(plain.pour.balls_in_container, observed.pour.balls_in_container);
-  EXPECT_EQ(plain.pour.balls_spilled, observed.pour.balls_spilled);
-  EXPECT_EQ(plain.pour.balls_in_cup, observed.pour.balls_in_cup);
-  EXPECT_EQ(plain.sim_seconds, observed.sim_seconds);
+  EXPECT_TRUE(EpisodesBitEqual(plain, observed));
 }
 
 TEST(RunEpisodePr2, StepObserverSeesEveryStepIncludingTheExecutorsAndChangesNothing) {
@@ -241,12 +229,7 @@ TEST(RunEpisodePr2, StepObserverSeesEveryStepIncludingTheExecutorsAndChangesNoth
   EXPECT_EQ(executor_calls, executor_steps);
   EXPECT_EQ(calls, 1 + executor_steps + std::lround(options.hold_after_s / dt));
   EXPECT_NEAR(last_time - first_time, observed.sim_seconds, 1e-9);
-  EXPECT_EQ(plain.executed, observed.executed);
-  EXPECT_EQ(plain.tracking_error_m, observed.tracking_error_m);
-  EXPECT_EQ(plain.pour.balls_in_container, observed.pour.balls_in_container);
-  EXPECT_EQ(plain.pour.balls_spilled, observed.pour.balls_spilled);
-  EXPECT_EQ(plain.pour.balls_in_cup, observed.pour.balls_in_cup);
-  EXPECT_EQ(plain.sim_seconds, observed.sim_seconds);
+  EXPECT_TRUE(EpisodesBitEqual(plain, observed));
 }
 
 TEST(EpisodeOptions, NegativeHoldIsRejected) {

@@ -7,9 +7,12 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/scratch_dir.h"
+
 namespace ltldmp::sim {
 namespace {
 
+using ::ltldmp::test::ScratchDir;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
@@ -23,14 +26,6 @@ PoseTrajectory Sample() {
   return t;
 }
 
-std::filesystem::path ScratchDir(const std::string& name) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("ltldmp_trajectory_io_test_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
 TEST(TrajectoryCsv, RoundTripIsBitExact) {
   const PoseTrajectory t = Sample();
   const std::string text = FormatTrajectoryCsv(t);
@@ -39,7 +34,8 @@ TEST(TrajectoryCsv, RoundTripIsBitExact) {
   EXPECT_EQ(back.duration_s, t.duration_s);
   EXPECT_EQ(back.poses, t.poses);
 
-  const std::filesystem::path path = ScratchDir("csv") / "demo.csv";
+  const ScratchDir scratch;
+  const std::filesystem::path path = scratch.path() / "demo.csv";
   WriteTrajectoryCsv(t, path);
   EXPECT_EQ(ReadTrajectoryCsv(path).poses, t.poses);
 }
@@ -98,7 +94,8 @@ TEST(TrajectoryCsv, WritingNonFiniteValuesIsRefused) {
 }
 
 TEST(AuthorsDemo, RoundTripWritesStartStateAndRollout) {
-  const std::filesystem::path dir = ScratchDir("authors");
+  const ScratchDir scratch;
+  const std::filesystem::path dir = scratch.path();
   const PoseTrajectory t = Sample();
   WriteAuthorsDemo(t, dir, 3);
   ASSERT_TRUE(std::filesystem::exists(dir / "start-state-3.txt"));
@@ -109,7 +106,8 @@ TEST(AuthorsDemo, RoundTripWritesStartStateAndRollout) {
 }
 
 TEST(AuthorsDemo, StartStateThatDisagreesWithTheRolloutIsReported) {
-  const std::filesystem::path dir = ScratchDir("authors_bad");
+  const ScratchDir scratch;
+  const std::filesystem::path dir = scratch.path();
   WriteAuthorsDemo(Sample(), dir, 0);
   std::ofstream(dir / "start-state-0.txt") << "9 0.2 0.3 0 0 -1.5707963267948966\n";
   EXPECT_THAT([&] { ReadAuthorsDemo(dir, 0, 0.1); },
