@@ -201,10 +201,13 @@ TEST(RecordEpisode, UnknownCameraIsRejectedWithTheSceneCameras) {
 
 TEST(RecordEpisode, UnwritablePathIsRejectedWithThePath) {
   const ShortPour pour;
-  const EpisodeVideoOptions video = SmallVideo("/nonexistent_ltldmp_dir/episode.mp4");
+  // Below a regular file: no folder can be created there, not even by root.
+  const ScratchDir dir;
+  const std::string file = dir.Write("plain", "not a folder\n").string();
+  const std::string path = file + "/episode.mp4";
+  const EpisodeVideoOptions video = SmallVideo(path);
   EXPECT_THAT([&] { RecordEpisode(*pour.scene, pour.planned, {}, video); },
-              ::testing::ThrowsMessage<std::runtime_error>(
-                  HasSubstr("/nonexistent_ltldmp_dir/episode.mp4")));
+              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr(path)));
 }
 
 TEST(ResultCounts, PourCountsNameSpilledPouredAndLeft) {

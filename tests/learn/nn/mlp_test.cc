@@ -515,7 +515,7 @@ TEST(Mlp, BackwardRejectsBadArgumentsNamingExpectedAndGot) {
   // Overwrite mode resizes gradients of another shape.
   mlp.Backward(&workspace, d, &wrong);
   EXPECT_EQ(wrong.shape(), mlp.shape());
-  ExpectContainsAll(ThrowMessage<std::logic_error>([] { Workspace().outputs(); }), {"no Forward"});
+  EXPECT_DEATH(Workspace().outputs(), "internal error at .*mlp.cc:[0-9]+: check 'has_forward_'");
 }
 
 }  // namespace

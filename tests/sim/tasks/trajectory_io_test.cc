@@ -5,8 +5,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 
+#include "tests/support/random_bytes.h"
 #include "tests/support/scratch_dir.h"
 
 namespace ltldmp::sim {
@@ -44,22 +46,23 @@ TEST(TrajectoryCsv, NonNumericFieldNamesFileLineAndColumn) {
   const std::string text = "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n0.05,0,abc,0,0,0,0\n";
   EXPECT_THAT(
       [&] { ParseTrajectoryCsv(text, "demo.csv"); },
-      ThrowsMessage<TrajectoryFormatError>("demo.csv:3: column 'y': expected a number, got 'abc'"));
+      ThrowsMessage<TrajectoryFormatError>(
+          "demo.csv:3:8: column 'y': expected a number, got 'abc'"));
 }
 
 TEST(TrajectoryCsv, NanIsRejectedWithItsPlace) {
   const std::string text = "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n0.05,0,0,0,nan,0,0\n";
   EXPECT_THAT([&] { ParseTrajectoryCsv(text, "demo.csv"); },
               ThrowsMessage<TrajectoryFormatError>(
-                  "demo.csv:3: column 'roll': expected a finite number, got 'nan'"));
+                  "demo.csv:3:12: column 'roll': expected a finite number (no NaN or Inf), got "
+                  "'nan'"));
 }
 
 TEST(TrajectoryCsv, WrongColumnCountIsRejected) {
   const std::string text = "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0\n";
   EXPECT_THAT([&] { ParseTrajectoryCsv(text, "demo.csv"); },
-              ThrowsMessage<TrajectoryFormatError>(HasSubstr(
-                  "demo.csv:2: row: expected 7 comma-separated fields (t,x,y,z,roll,pitch,yaw), "
-                  "got 6 fields")));
+              ThrowsMessage<TrajectoryFormatError>(
+                  HasSubstr("demo.csv:2: expected 7 fields like the header, got 6")));
 }
 
 TEST(TrajectoryCsv, WrongHeaderAndBadTimesAreRejected) {
@@ -116,7 +119,40 @@ TEST(AuthorsDemo, StartStateThatDisagreesWithTheRolloutIsReported) {
   std::ofstream(dir / "rollout-0.txt") << "1 2 3 4 5 6\n1 2 x 4 5 6\n";
   EXPECT_THAT([&] { ReadAuthorsDemo(dir, 0, 0.1); },
               ThrowsMessage<TrajectoryFormatError>(
-                  HasSubstr("rollout-0.txt:2: column 'field 3': expected a number, got 'x'")));
+                  HasSubstr("rollout-0.txt:2:5: field 3: expected a number, got 'x'")));
+}
+
+// A binary file given as a trajectory (CSV or the authors' format) is refused with a message
+// that is safe to print.
+TEST(TrajectoryCsv, BinaryFileGivesAPrintableMessage) {
+  std::mt19937_64 random(9);
+  const ScratchDir scratch;
+  const std::filesystem::path dir = scratch.path();
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::string bytes = ::ltldmp::test::RandomBytes(random, 1 + random() % 2000);
+    std::string message;
+    try {
+      ParseTrajectoryCsv(bytes, "binary.csv");
+      ADD_FAILURE() << "parsed random bytes";
+    } catch (const TrajectoryFormatError& error) {
+      message = error.what();
+    }
+    EXPECT_EQ(message.rfind("binary.csv:", 0), 0u) << message;
+    EXPECT_FALSE(::ltldmp::test::HasControlBytes(message)) << message;
+    EXPECT_LT(message.size(), 400u) << message;
+
+    std::ofstream(dir / "rollout-0.txt", std::ios::binary) << bytes;
+    std::ofstream(dir / "start-state-0.txt", std::ios::binary) << bytes;
+    try {
+      ReadAuthorsDemo(dir, 0, 1.0);
+      ADD_FAILURE() << "read random bytes as a demonstration";
+    } catch (const TrajectoryFormatError& error) {
+      EXPECT_FALSE(::ltldmp::test::HasControlBytes(error.what())) << error.what();
+    }
+  }
+  EXPECT_THAT([] { ParseTrajectoryCsv(std::string("t,x\0y\n", 6), "a.csv"); },
+              ThrowsMessage<TrajectoryFormatError>(
+                  "a.csv:1: header: expected 't,x,y,z,roll,pitch,yaw', got 't,x\\x00y'"));
 }
 
 }  // namespace
