@@ -11,6 +11,7 @@
 
 #include "experiments/runner/demo_kind.h"
 #include "tests/experiments/runner/fake_kind.h"
+#include "tests/support/error_message.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
@@ -23,13 +24,15 @@ class ConfigTest : public ::testing::Test {
   ExperimentConfig Parse(const std::string& yaml) {
     return ParseExperimentConfig(yaml, "exp.yaml", kinds_);
   }
-  // The message and the field() of the ConfigError of parsing `yaml`, or "no error" twice.
+  // The message and the field() of the ConfigError of parsing `yaml` (a test failure if it
+  // parses).
   std::pair<std::string, std::string> Caught(const std::string& yaml) {
     try {
       Parse(yaml);
     } catch (const ConfigError& e) {
       return {e.what(), e.field()};
     }
+    ADD_FAILURE() << "parsed without error:\n" << yaml;
     return {"no error", "no error"};
   }
   std::string Error(const std::string& yaml) { return Caught(yaml).first; }
