@@ -33,7 +33,7 @@ def best_seconds(call, repeats=200, inner=10):
 
 
 def cpp_per_trajectory_us(binary):
-    name = "loss_and_gradient/avoid/T:100/batch:32"
+    name = "LossAndGradient/avoid/T:100/batch:32"
     out = subprocess.run([binary, f"--benchmark_filter=^{name}$", "--benchmark_format=json",
                           "--benchmark_repetitions=5", "--benchmark_report_aggregates_only=true"],
                          capture_output=True, text=True, check=True).stdout
@@ -71,7 +71,7 @@ def main():
             ("ltldmp (Python), one call, B = 1, T = 1 (fixed cost)", f"{overhead * 1e6:.1f} us")]
     if args.cpp:
         cpp = cpp_per_trajectory_us(args.cpp)
-        rows.append(("C++ ltl_benchmark loss_and_gradient/avoid/T:100/batch:32",
+        rows.append(("C++ ltl_benchmark LossAndGradient/avoid/T:100/batch:32",
                      f"{cpp:.2f} us per trajectory"))
         rows.append(("Python / C++ per trajectory, after the fixed cost",
                      f"{(batch - overhead) * 1e6 / B / cpp:.2f}x"))
