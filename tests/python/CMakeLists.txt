@@ -11,3 +11,10 @@ foreach(suite formula dmp torch)
   set_tests_properties(python.${suite} PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LTLDMP_BINARY=$<TARGET_FILE:ltldmp>;LTLDMP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endforeach()
+
+# The examples run as they are shown in the README.
+add_test(NAME python.examples.torch_avoid
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/torch_avoid.py)
+set_tests_properties(python.examples.torch_avoid PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
+  PASS_REGULAR_EXPRESSION "constraint loss fell from [0-9.]+ to 0 \\(zero: every path satisfies")
