@@ -22,8 +22,10 @@ namespace {
 
 namespace ltl = learn::ltl;
 
-// The Python exception class ltldmp.FormulaError, created in BindLtl.
-py::object formula_error;
+// The Python exception class ltldmp.FormulaError, created in BindLtl. A handle, not a
+// py::object: the module keeps the class alive, and a static py::object would be released by
+// a C++ destructor after the interpreter has already shut down.
+py::handle formula_error;
 
 [[noreturn]] void RaiseFormulaError(const std::string& message, int column,
                                     const std::string& reason) {
@@ -376,7 +378,7 @@ class Formula {
 }  // namespace
 
 void BindLtl(py::module_& m) {
-  formula_error = py::reinterpret_borrow<py::object>(
+  formula_error = py::handle(
       PyErr_NewExceptionWithDoc("ltldmp.FormulaError",
                                 "A formula that does not parse or does not fit its signals and "
                                 "constants. str(error) is the message with the formula and a "

@@ -188,7 +188,7 @@ def test_results_outlive_the_formula_and_the_inputs():
     p[:] = 100.0  # the result holds its own copy of the inputs
     gc.collect()
     assert np.array_equal(r.exact_loss, expected_exact)
-    assert grad.flags.owndata or grad.base is not None
+    assert grad.flags.owndata, "the gradient is numpy's own memory, not a view of C++ memory"
     grad += 0  # writable, and no view into freed C++ memory
     assert np.array_equal(r.loss, expected.loss)
 
