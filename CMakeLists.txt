@@ -10,7 +10,10 @@ set(LTLDMP_SANITIZE "" CACHE STRING
 option(LTLDMP_BUILD_TESTS "Build the GoogleTest suite." ON)
 option(LTLDMP_BUILD_BENCHMARKS "Build the Google Benchmark binaries." ON)
 option(LTLDMP_BUILD_FUZZERS "Build libFuzzer targets (needs clang)." OFF)
-option(LTLDMP_NATIVE "Compile our targets for this machine's CPU (-march=native): 2-3x faster training." ON)
+set(LTLDMP_ARCH "" CACHE STRING
+    "CPU baseline of our targets: x86-64-v3 (the default on x86-64: AVX2 and FMA, any Intel \
+Haswell / AMD Zen or later), x86-64-v2, native (this machine's CPU only), or none (the \
+compiler's default).")
 option(LTLDMP_ONLY_LEARN "Build only learn/ and its tests (sanitizer and fuzz builds)." OFF)
 option(LTLDMP_BUILD_PYTHON "Build the Python package (pybind11) into <build>/python/." ON)
 
@@ -84,6 +87,49 @@ if(LTLDMP_BUILD_BENCHMARKS)
 endif()
 
 # ---------------------------------------------------------------------------
+# CPU baseline. A binary must run, and give the same numbers, on every node of a cluster, so
+# the default is a stated instruction set rather than this machine's (-march=native can use
+# instructions an older node lacks, and results change with FMA and vector width). x86-64-v3
+# (AVX2 + FMA) costs little against native here (README, "Build flags"); v2 has no FMA.
+# ---------------------------------------------------------------------------
+if(DEFINED LTLDMP_NATIVE)
+  message(WARNING "LTLDMP_NATIVE is gone: use -DLTLDMP_ARCH=native (or x86-64-v3, the default)")
+  if(LTLDMP_NATIVE AND LTLDMP_ARCH STREQUAL "")
+    set(LTLDMP_ARCH native CACHE STRING "" FORCE)
+  endif()
+endif()
+if(LTLDMP_ARCH STREQUAL "")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+    set(LTLDMP_ARCH x86-64-v3 CACHE STRING "" FORCE)
+  else()
+    set(LTLDMP_ARCH none CACHE STRING "" FORCE)
+  endif()
+endif()
+if(LTLDMP_ARCH STREQUAL "native")
+  # AVX-512 is left out: GCC 12's AVX-512 intrinsics trip -Wuninitialized inside Eigen (a
+  # compiler bug), and AVX2 with FMA already carries most of the gain.
+  set(LTLDMP_ARCH_FLAGS -march=native -mno-avx512f)
+elseif(LTLDMP_ARCH MATCHES "^x86-64(-v[23])?$")
+  set(LTLDMP_ARCH_FLAGS -march=${LTLDMP_ARCH})
+elseif(LTLDMP_ARCH STREQUAL "none")
+  set(LTLDMP_ARCH_FLAGS "")
+else()
+  message(FATAL_ERROR "LTLDMP_ARCH='${LTLDMP_ARCH}': expected x86-64-v3, x86-64-v2, native or none")
+endif()
+# What every run record names as its build: compiler, build type and the flags that decide
+# floating-point results (base/build_info.h).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" ltldmp_build_type)
+string(JOIN " " LTLDMP_BUILD_FLAGS ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}
+       ${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ltldmp_build_type}}
+       ${LTLDMP_ARCH_FLAGS})
+if(LTLDMP_SANITIZE)
+  string(REPLACE ";" "," ltldmp_sanitizers "${LTLDMP_SANITIZE}")
+  string(APPEND LTLDMP_BUILD_FLAGS " -fsanitize=${ltldmp_sanitizers}")
+endif()
+string(REGEX REPLACE "  +" " " LTLDMP_BUILD_FLAGS "${LTLDMP_BUILD_FLAGS}")
+string(STRIP "${LTLDMP_BUILD_FLAGS}" LTLDMP_BUILD_FLAGS)
+
+# ---------------------------------------------------------------------------
 # Warnings and sanitizers, applied to our own targets only.
 # ---------------------------------------------------------------------------
 function(ltldmp_target_defaults target)
@@ -92,12 +138,10 @@ function(ltldmp_target_defaults target)
   if(LTLDMP_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
-  if(LTLDMP_NATIVE)
+  if(LTLDMP_ARCH_FLAGS)
     # PUBLIC: Eigen's vectorisation and alignment must agree in every translation unit that
-    # shares Eigen objects, so users of a target compile with the same flag. AVX-512 is left
-    # out: GCC 12's AVX-512 intrinsics trip -Wuninitialized inside Eigen (a compiler bug),
-    # and AVX2 with FMA already carries most of the gain.
-    target_compile_options(${target} PUBLIC -march=native -mno-avx512f)
+    # shares Eigen objects, so users of a target compile with the same flags.
+    target_compile_options(${target} PUBLIC ${LTLDMP_ARCH_FLAGS})
   endif()
   if(LTLDMP_SANITIZE)
     string(REPLACE ";" "," sanitizers "${LTLDMP_SANITIZE}")

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 
+#include "base/build_info.h"
 #include "experiments/check_command.h"
 #include "experiments/figures/figures_command.h"
 #include "experiments/robot/robot_kind.h"
@@ -35,6 +36,13 @@ const std::vector<runner::ExperimentKind>& ExperimentKinds() {
   return kinds;
 }
 
+// `ltldmp --version`: what a run record's provenance columns say, for this binary.
+std::string VersionText() {
+  const base::BuildInfo& build = base::ThisBuild();
+  return "ltldmp " + build.version + "\ncommit " + build.commit + "\nbuild " + build.flags +
+         "\ncpu " + base::CpuModel();
+}
+
 }  // namespace
 
 std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
@@ -47,6 +55,8 @@ std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
   // RunCommandLine reports a missing subcommand itself.
   app->require_subcommand(0, 1);
   app->footer("Run 'ltldmp SUBCOMMAND --help' for the options of a subcommand.");
+  app->set_version_flag("--version", VersionText(),
+                        "Print the version, the source commit, the build flags and the CPU model");
   // One registration call per subcommand.
   AddCheckCommand(*app, runner);
   AddSimCommands(*app, runner);
@@ -65,6 +75,8 @@ int RunCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
     } catch (const CLI::CallForHelp& e) {
       return app->exit(e, out, err);
     } catch (const CLI::CallForAllHelp& e) {
+      return app->exit(e, out, err);
+    } catch (const CLI::CallForVersion& e) {
       return app->exit(e, out, err);
     } catch (const CLI::ParseError& e) {
       err << "error: " << UsageMessage(*app, e) << "\nRun 'ltldmp --help' for the usage.\n";

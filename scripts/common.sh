@@ -12,8 +12,9 @@ LTLDMP_PACKAGES=(
   python3-dev pybind11-dev python3-numpy
 )
 # Only the test script needs these: libFuzzer comes with clang's runtime; pytest and PyTorch
-# run the Python package's tests (the package itself needs neither).
-LTLDMP_TEST_PACKAGES=(clang-14 libclang-rt-14-dev python3-pytest python3-torch)
+# run the Python package's tests (the package itself needs neither); qemu-user starts the
+# binary on an emulated older CPU (the CPU baseline test).
+LTLDMP_TEST_PACKAGES=(clang-14 libclang-rt-14-dev python3-pytest python3-torch qemu-user)
 
 ltldmp_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 

@@ -46,7 +46,8 @@ void RunContext::ReportProgress(double fraction, const std::string& text) const 
 
 bool IsReservedColumn(const std::string& name) {
   return name == kRunColumn || name == kSecondsColumn || name == kStatusColumn ||
-         name == kFailureColumn;
+         name == kFailureColumn || name == kCommitColumn || name == kBuildColumn ||
+         name == kCpuColumn;
 }
 
 void ValidateKind(const ExperimentKind& kind) {
@@ -78,7 +79,7 @@ void ValidateKind(const ExperimentKind& kind) {
     if (metric.empty() || IsReservedColumn(metric) || names.count(metric) > 0 ||
         !metrics.insert(metric).second) {
       Bad(kind, "metric '" + metric + "': expected a unique name that is not a setting or " +
-                    "one of run, seconds, status, failure");
+                    "one of run, seconds, status, failure, commit, build, cpu");
     }
   }
 }

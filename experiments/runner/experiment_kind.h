@@ -20,7 +20,7 @@ namespace ltldmp::experiments::runner {
 struct RunOutput {
   // Ordered columns for results.csv: (metric name, formatted value). Names are
   // [A-Za-z0-9_.-]+, unique, and differ from the setting names and from the columns the
-  // runner adds (run, seconds, status, failure).
+  // runner adds (run, seconds, status, failure, commit, build, cpu).
   std::vector<std::pair<std::string, std::string>> metrics;
   // Per-epoch log written to DIR/logs/<run>.csv: a header and rows of the same width. Both
   // empty: no log file.
@@ -84,6 +84,11 @@ inline constexpr const char* kRunColumn = "run";
 inline constexpr const char* kSecondsColumn = "seconds";
 inline constexpr const char* kStatusColumn = "status";
 inline constexpr const char* kFailureColumn = "failure";
+// Provenance, after the failure: what built the binary that ran the run and on which CPU
+// (base/build_info.h), so that a table can say when its runs do not share one build.
+inline constexpr const char* kCommitColumn = "commit";
+inline constexpr const char* kBuildColumn = "build";
+inline constexpr const char* kCpuColumn = "cpu";
 bool IsReservedColumn(const std::string& name);
 
 // Checks a kind's own declaration (names, defaults parse and are among the choices, `run` is

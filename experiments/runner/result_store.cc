@@ -5,8 +5,10 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "base/atomic_file.h"
+#include "base/build_info.h"
 #include "base/csv.h"
 #include "experiments/runner/config_error.h"
 
@@ -92,8 +94,11 @@ RunRecord MakeRunRecord(const RunSpec& run, const RunOutput& output, double seco
   record.status = record.failure.empty() ? RunStatus::kOk : RunStatus::kFailed;
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.3f", seconds);
-  record.columns.insert(record.columns.end(), {kSecondsColumn, kStatusColumn, kFailureColumn});
-  record.values.insert(record.values.end(), {buffer, RunStatusName(record.status), record.failure});
+  record.columns.insert(record.columns.end(), {kSecondsColumn, kStatusColumn, kFailureColumn,
+                                               kCommitColumn, kBuildColumn, kCpuColumn});
+  record.values.insert(record.values.end(),
+                       {buffer, RunStatusName(record.status), record.failure,
+                        base::ThisBuild().commit, base::ThisBuild().flags, base::CpuModel()});
   return record;
 }
 
@@ -214,27 +219,31 @@ MergedResults ResultStore::Merge(const std::vector<RunSpec>& runs) const {
   // Columns: run and the settings in the kind's order, then metrics in order of first
   // appearance in grid order (so the result does not depend on which runs ran where), then
   // the runner's own trailing columns.
-  std::set<std::string> fixed = {kRunColumn, kSecondsColumn, kStatusColumn, kFailureColumn};
-  merged.columns.push_back(kRunColumn);
-  if (!runs.empty()) {
-    for (const Settings::Entry& entry : runs.front().settings.entries()) {
-      merged.columns.push_back(entry.name);
-      fixed.insert(entry.name);
+  const std::vector<std::string> trailing = {kSecondsColumn, kStatusColumn, kFailureColumn,
+                                             kCommitColumn,  kBuildColumn,  kCpuColumn};
+  std::unordered_map<std::string, int> index;  // column -> position; linear lookups made the
+                                               // merge quadratic in the number of columns
+  auto add_column = [&merged, &index](const std::string& column) {
+    if (index.emplace(column, static_cast<int>(merged.columns.size())).second) {
+      merged.columns.push_back(column);
     }
+  };
+  add_column(kRunColumn);
+  if (!runs.empty()) {
+    for (const Settings::Entry& entry : runs.front().settings.entries()) add_column(entry.name);
   }
-  std::set<std::string> metrics;
+  std::set<std::string> fixed(trailing.begin(), trailing.end());
   for (const RunRecord& record : records) {
     for (const std::string& column : record.columns) {
-      if (fixed.count(column) == 0 && metrics.insert(column).second)
-        merged.columns.push_back(column);
+      if (fixed.count(column) == 0) add_column(column);
     }
   }
-  merged.columns.insert(merged.columns.end(), {kSecondsColumn, kStatusColumn, kFailureColumn});
-  for (const RunRecord& record : records) {
+  for (const std::string& column : trailing) add_column(column);
+  merged.rows.reserve(records.size());
+  for (RunRecord& record : records) {
     std::vector<std::string> row(merged.columns.size());
     for (size_t i = 0; i < record.columns.size(); ++i) {
-      const int column = merged.ColumnIndex(record.columns[i]);
-      if (column >= 0) row[column] = record.values[i];
+      row[index.at(record.columns[i])] = std::move(record.values[i]);
     }
     merged.rows.push_back(std::move(row));
   }

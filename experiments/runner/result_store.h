@@ -26,7 +26,8 @@ enum class RunStatus { kOk, kFailed };
 // "ok" or "failed", as written in the status column.
 const char* RunStatusName(RunStatus status);
 
-// One run's row: columns run, <every setting>, <metrics>, seconds, status, failure.
+// One run's row: columns run, <every setting>, <metrics>, seconds, status, failure, commit,
+// build, cpu.
 struct RunRecord {
   std::vector<std::string> columns;
   std::vector<std::string> values;  // parallel to `columns`
@@ -42,7 +43,7 @@ RunRecord MakeRunRecord(const RunSpec& run, const RunOutput& output, double seco
 // Every run's row in grid order, over the union of columns.
 struct MergedResults {
   std::vector<std::string> columns;  // run, settings (kind order), metrics (first appearance),
-                                     // seconds, status, failure
+                                     // seconds, status, failure, commit, build, cpu
   std::vector<std::vector<std::string>> rows;  // parallel to `runs`; "" where a run lacks a column
   std::vector<const RunSpec*> runs;            // the runs that have a result, grid order
   std::vector<RunStatus> statuses;             // parallel to `runs`

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include "base/parse_number.h"
@@ -83,6 +84,44 @@ std::string Statistic(const MergedResults& results, const Group& group, int colu
   return cell;
 }
 
+// Which builds and CPUs the runs came from: one line when they share one, otherwise a warning
+// listing each combination with its number of runs (numbers of different builds or CPUs need
+// not agree bit for bit, so a mixed sweep is not one reproducible experiment).
+std::string ProvenanceNote(const MergedResults& results) {
+  const int commit = results.ColumnIndex(kCommitColumn);
+  const int build = results.ColumnIndex(kBuildColumn);
+  const int cpu = results.ColumnIndex(kCpuColumn);
+  std::map<std::vector<std::string>, int> runs_of;
+  std::vector<std::vector<std::string>> order;  // first appearance in grid order
+  int unrecorded = 0;
+  for (const std::vector<std::string>& row : results.rows) {
+    auto value = [&row](int column) { return column >= 0 ? row[column] : std::string(); };
+    std::vector<std::string> key = {value(commit), value(build), value(cpu)};
+    if (key[0].empty() && key[1].empty() && key[2].empty()) {
+      ++unrecorded;
+      continue;
+    }
+    if (runs_of[key]++ == 0) order.push_back(key);
+  }
+  auto describe = [](const std::vector<std::string>& key) {
+    return "commit " + key[0] + ", build `" + key[1] + "`, CPU " + key[2];
+  };
+  std::string note;
+  if (order.size() == 1 && unrecorded == 0) {
+    note = "\nAll runs: " + describe(order.front()) + ".\n";
+  } else if (!order.empty()) {
+    note = "\n**Mixed builds:** these runs come from " + std::to_string(order.size()) +
+           " combinations of commit, build and CPU" +
+           (unrecorded > 0 ? " (and " + std::to_string(unrecorded) + " runs recorded none)" : "") +
+           "; numbers from different builds or CPUs need not agree bit for bit.\n\n";
+    for (const std::vector<std::string>& key : order) {
+      const int n = runs_of[key];
+      note += "- " + std::to_string(n) + (n == 1 ? " run: " : " runs: ") + describe(key) + "\n";
+    }
+  }
+  return note;
+}
+
 }  // namespace
 
 std::string FormatTable(const ExperimentConfig& config, const MergedResults& results) {
@@ -126,21 +165,23 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
   std::vector<int> group_columns;
   for (const std::string& name : table.group_by) group_columns.push_back(results.ColumnIndex(name));
   std::vector<Group> groups;
+  std::map<std::vector<std::string>, size_t> group_of_key;  // a linear search per row made
+                                                            // large sweeps quadratic
+  auto group_for = [&groups, &group_of_key](const std::vector<std::string>& key) -> Group& {
+    const auto [it, added] = group_of_key.emplace(key, groups.size());
+    if (added) groups.push_back(Group{key, {}, 0, 0, nullptr});
+    return groups[it->second];
+  };
   for (size_t r = 0; r < results.rows.size(); ++r) {
     std::vector<std::string> key;
     for (const int column : group_columns)
       key.push_back(column >= 0 ? results.rows[r][column] : "");
-    size_t g = 0;
-    while (g < groups.size() && groups[g].key != key) ++g;
-    if (g == groups.size()) groups.push_back(Group{key, {}, 0, 0, nullptr});
-    groups[g].rows.push_back(r);
-    (results.statuses[r] == RunStatus::kOk ? groups[g].ok : groups[g].failed) += 1;
+    Group& group = group_for(key);
+    group.rows.push_back(r);
+    (results.statuses[r] == RunStatus::kOk ? group.ok : group.failed) += 1;
   }
   for (const ReferenceRow& reference : table.reference) {
-    size_t g = 0;
-    while (g < groups.size() && groups[g].key != reference.group_values) ++g;
-    if (g == groups.size()) groups.push_back(Group{reference.group_values, {}, 0, 0, nullptr});
-    groups[g].reference = &reference;
+    group_for(reference.group_values).reference = &reference;
   }
   std::vector<bool> has_reference(columns.size(), false);
   for (size_t c = 0; c < columns.size(); ++c) {
@@ -197,6 +238,7 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
                                : ", " + std::to_string(results.missing.size()) + " not run yet") +
       "). Cells: mean ± sample standard deviation over the group's n successful runs "
       "(with (n=k) when only k of them have the value).\n";
+  text += ProvenanceNote(results);
   return text;
 }
 

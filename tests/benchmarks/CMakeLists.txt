@@ -7,3 +7,7 @@ ltldmp_target_defaults(ltl_benchmark)
 add_executable(sim_benchmark sim_benchmark.cc)
 target_link_libraries(sim_benchmark PRIVATE ltldmp::sim benchmark::benchmark)
 ltldmp_target_defaults(sim_benchmark)
+
+add_executable(merge_benchmark merge_benchmark.cc)
+target_link_libraries(merge_benchmark PRIVATE ltldmp::runner benchmark::benchmark)
+ltldmp_target_defaults(merge_benchmark)

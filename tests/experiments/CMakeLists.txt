@@ -68,3 +68,34 @@ add_test(NAME experiments.smoke.pour_generalized
     --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/pour_generalized)
 set_tests_properties(experiments.smoke.pour_generalized PROPERTIES
   PASS_REGULAR_EXPRESSION "mode=adversarial,seed=2")
+
+# The default (portable) build reproduces the numbers it recorded in reference/ for fixed seeds;
+# other builds skip (their numbers may differ legitimately).
+# The script needs only Python's standard library.
+if(Python3_EXECUTABLE)
+  set(LTLDMP_PYTHON3 ${Python3_EXECUTABLE})
+else()
+  find_program(LTLDMP_PYTHON3 NAMES python3 REQUIRED)
+endif()
+add_test(NAME experiments.reference_numbers
+  COMMAND ${LTLDMP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reference/reference_numbers.py
+    $<TARGET_FILE:ltldmp> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reference
+    ${LTLDMP_ARCH} "${LTLDMP_BUILD_FLAGS}")
+set_tests_properties(experiments.reference_numbers PROPERTIES SKIP_RETURN_CODE 77)
+
+# The default build's baseline guard: started on an older CPU (qemu's Westmere: SSE4.2, no AVX)
+# it names what the CPU lacks and exits 1 instead of dying on an illegal instruction; on
+# qemu's Haswell (AVX2 + FMA, the baseline itself) it runs.
+if(LTLDMP_ARCH STREQUAL "x86-64-v3")
+  find_program(LTLDMP_QEMU_X86_64 qemu-x86_64)
+  if(LTLDMP_QEMU_X86_64)
+    add_test(NAME experiments.cpu_baseline.older_cpu_is_refused
+      COMMAND sh -c "out=$(\"$0\" -cpu Westmere \"$1\" --version 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q 'error: this ltldmp was built for a CPU with avx, avx2, fma, bmi, bmi2 (build'"
+        ${LTLDMP_QEMU_X86_64} $<TARGET_FILE:ltldmp>)
+    add_test(NAME experiments.cpu_baseline.baseline_cpu_runs
+      COMMAND sh -c "\"$0\" -cpu Haswell \"$1\" --version 2>/dev/null | grep -q '^commit '"
+        ${LTLDMP_QEMU_X86_64} $<TARGET_FILE:ltldmp>)
+  else()
+    message(STATUS "qemu-x86_64 not found (Debian: qemu-user): the CPU baseline guard is not tested")
+  endif()
+endif()

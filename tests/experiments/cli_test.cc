@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "base/build_info.h"
 #include "tests/experiments/run_cli.h"
 
 namespace ltldmp::experiments {
@@ -26,6 +27,16 @@ TEST(RunCommandLine, HelpListsTheSubcommands) {
                                   HasSubstr("Evaluate a temporal-logic formula"),
                                   HasSubstr("Run 'ltldmp SUBCOMMAND --help'")));
   }
+}
+
+TEST(RunCommandLine, VersionNamesTheCommitTheBuildAndTheCpu) {
+  const CliResult result = RunCli({"--version"});
+  EXPECT_EQ(result.exit_code, kExitSuccess);
+  EXPECT_EQ(result.err, "");
+  const base::BuildInfo& build = base::ThisBuild();
+  EXPECT_EQ(result.out, "ltldmp " + build.version + "\ncommit " + build.commit + "\nbuild " +
+                            build.flags + "\ncpu " + base::CpuModel() + "\n");
+  EXPECT_THAT(build.version, ::testing::MatchesRegex("[0-9]+\\.[0-9]+\\.[0-9]+"));
 }
 
 TEST(RunCommandLine, NoSubcommandIsAUsageError) {

@@ -3,11 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "base/build_info.h"
 #include "experiments/runner/config.h"
 #include "tests/experiments/runner/fake_kind.h"
 #include "tests/support/csv_fields.h"
@@ -39,17 +41,35 @@ class ResultStoreTest : public ::testing::Test {
   ResultStore store_;
 };
 
-TEST_F(ResultStoreTest, RecordHasRunSettingsMetricsSecondsStatusFailure) {
+TEST_F(ResultStoreTest, RecordHasRunSettingsMetricsSecondsStatusFailureAndProvenance) {
   const RunRecord record =
       MakeRunRecord(runs_[1], Output({{"loss", "0.25"}, {"acc", "1"}}), 1.23456);
   EXPECT_EQ(record.columns,
             (std::vector<std::string>{"run", "task", "mode", "seed", "epochs", "lr", "verbose",
                                       "throw_seed", "fail_seed", "sleep_ms", "loss", "acc",
-                                      "seconds", "status", "failure"}));
-  EXPECT_EQ(record.values,
-            (std::vector<std::string>{"seed=2", "avoid", "train", "2", "3", "0.5", "false", "-1",
-                                      "-1", "0", "0.25", "1", "1.235", "ok", ""}));
+                                      "seconds", "status", "failure", "commit", "build", "cpu"}));
+  EXPECT_EQ(record.values, (std::vector<std::string>{"seed=2", "avoid", "train", "2", "3", "0.5",
+                                                     "false", "-1", "-1", "0", "0.25", "1", "1.235",
+                                                     "ok", "", base::ThisBuild().commit,
+                                                     base::ThisBuild().flags, base::CpuModel()}));
   EXPECT_EQ(record.status, RunStatus::kOk);
+}
+
+TEST_F(ResultStoreTest, ProvenanceSurvivesTheMergeAndOldRecordsWithoutItStillRead) {
+  store_.Write(runs_[0], MakeRunRecord(runs_[0], Output({{"loss", "1"}}), 0), Output({}));
+  // A record written before provenance was recorded.
+  scratch_.Write("out/runs/seed=2.csv",
+                 "run,task,mode,seed,epochs,lr,verbose,throw_seed,fail_seed,sleep_ms,loss,seconds,"
+                 "status,failure\nseed=2,avoid,train,2,3,0.5,false,-1,-1,0,2,0.5,ok,\n");
+  const MergedResults merged = store_.Merge(runs_);
+  ASSERT_EQ(merged.rows.size(), 2u);
+  const std::vector<std::string> tail(merged.columns.end() - 6, merged.columns.end());
+  EXPECT_EQ(tail,
+            (std::vector<std::string>{"seconds", "status", "failure", "commit", "build", "cpu"}));
+  EXPECT_EQ(merged.rows[0][merged.ColumnIndex("build")], base::ThisBuild().flags);
+  EXPECT_EQ(merged.rows[0][merged.ColumnIndex("cpu")], base::CpuModel());
+  EXPECT_EQ(merged.rows[1][merged.ColumnIndex("commit")], "");
+  EXPECT_EQ(merged.rows[1][merged.ColumnIndex("loss")], "2");
 }
 
 TEST_F(ResultStoreTest, FailureAndInvalidOutputAreRecordedNotDropped) {
@@ -57,8 +77,13 @@ TEST_F(ResultStoreTest, FailureAndInvalidOutputAreRecordedNotDropped) {
   diverged.failure = "loss is nan at epoch 3";
   const RunRecord failed = MakeRunRecord(runs_[0], diverged, 0);
   EXPECT_EQ(failed.status, RunStatus::kFailed);
-  EXPECT_EQ(failed.values[failed.values.size() - 2], "failed");
-  EXPECT_EQ(failed.values.back(), "loss is nan at epoch 3");
+  auto value_of = [&failed](const std::string& column) {
+    const auto it = std::find(failed.columns.begin(), failed.columns.end(), column);
+    return it == failed.columns.end() ? std::string("(no column)")
+                                      : failed.values[it - failed.columns.begin()];
+  };
+  EXPECT_EQ(value_of("status"), "failed");
+  EXPECT_EQ(value_of("failure"), "loss is nan at epoch 3");
   EXPECT_EQ(failed.columns[10], "loss") << "partial metrics are kept";
 
   const RunRecord clash = MakeRunRecord(runs_[0], Output({{"seed", "1"}}), 0);
@@ -147,7 +172,8 @@ TEST_F(ResultStoreTest, MergeKeepsGridOrderAndTheUnionOfColumns) {
   EXPECT_EQ(merged.missing[0]->id, "seed=2");
   EXPECT_EQ(merged.stray_files, std::vector<std::string>{"old_run.csv"});
   const std::vector<std::string> tail(merged.columns.begin() + 10, merged.columns.end());
-  EXPECT_EQ(tail, (std::vector<std::string>{"a", "b", "c", "seconds", "status", "failure"}));
+  EXPECT_EQ(tail, (std::vector<std::string>{"a", "b", "c", "seconds", "status", "failure", "commit",
+                                            "build", "cpu"}));
   EXPECT_EQ(merged.rows[0][merged.ColumnIndex("c")], "");
   EXPECT_EQ(merged.rows[1][merged.ColumnIndex("a")], "");
   EXPECT_EQ(merged.rows[1][merged.ColumnIndex("c")], "x");

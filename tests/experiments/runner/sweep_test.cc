@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "base/build_info.h"
 #include "experiments/runner/config.h"
 #include "tests/experiments/runner/fake_kind.h"
 #include "tests/support/csv_fields.h"
@@ -122,11 +123,14 @@ TEST_F(SweepTest, RunsEveryRunAndFillsTheResultsFolder) {
   EXPECT_EQ(rows[0],
             (std::vector<std::string>{"run", "task", "mode", "seed", "epochs", "lr", "verbose",
                                       "throw_seed", "fail_seed", "sleep_ms", "score", "label",
-                                      "epochs_run", "status", "failure"}));
+                                      "epochs_run", "status", "failure", "commit", "build",
+                                      "cpu"}));
   EXPECT_EQ(Ids(rows), GridIds(config)) << "results.csv is in grid order";
   EXPECT_EQ(rows[3], (std::vector<std::string>{"task=avoid,mode=train,seed=3", "avoid", "train",
                                                "3", "4", "0.5", "false", "-1", "-1", "0", "5.5",
-                                               "avoid/train", "4", "ok", ""}));
+                                               "avoid/train", "4", "ok", "",
+                                               base::ThisBuild().commit, base::ThisBuild().flags,
+                                               base::CpuModel()}));
 
   // The table is printed and written; score = seed * 0.5 + 4 over seeds 1..3 = 5 ± 0.5.
   const std::string table = test::ReadFile(Dir("out") / "table.md");

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "base/build_info.h"
 #include "experiments/runner/config.h"
 #include "experiments/runner/grid.h"
 #include "experiments/runner/result_store.h"
@@ -16,6 +17,13 @@ namespace ltldmp::experiments::runner {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
+
+// The line table.md ends with when every run comes from this binary.
+std::string ProvenanceLine() {
+  return "\nAll runs: commit " + base::ThisBuild().commit + ", build `" + base::ThisBuild().flags +
+         "`, CPU " + base::CpuModel() + ".\n";
+}
 
 class TableTest : public ::testing::Test {
  protected:
@@ -61,7 +69,8 @@ TEST_F(TableTest, MeanStdNAndReferenceValuesBesideOurs) {
             "| slow | 0 | 0 | – | 0.03 |\n"
             "\nKind `fake`; 5 of 6 runs finished (4 ok, 1 failed, 1 not run yet). Cells: mean ± "
             "sample standard deviation over the group's n successful runs (with (n=k) when only "
-            "k of them have the value).\n");
+            "k of them have the value).\n" +
+                ProvenanceLine());
 }
 
 TEST_F(TableTest, DefaultsToTheGridAndTheNumericMetrics) {
@@ -94,6 +103,59 @@ TEST_F(TableTest, AColumnNoRunReturnsIsAnError) {
               "exp.yaml:9:13: table column: expected a metric the runs return (score) or "
               "'seconds', got 'scroe'; results.csv is complete, so fix the name and rerun with "
               "--merge-only");
+  }
+}
+
+TEST_F(TableTest, ListsEachBuildAndCpuWhenTheRunsMixedThem) {
+  Load("table:\n  group_by: [task]\n  columns: [score]\n");
+  for (int i = 0; i < 4; ++i) Record(i, {{"score", "1"}});
+  // Run 2 as another node would have recorded it: same columns, another CPU and build.
+  RunOutput output;
+  output.metrics = {{"score", "1"}};
+  RunRecord other = MakeRunRecord(runs_[2], output, 0.5);
+  const auto set = [&other](const std::string& column, const std::string& value) {
+    for (size_t i = 0; i < other.columns.size(); ++i) {
+      if (other.columns[i] == column) other.values[i] = value;
+    }
+  };
+  set("build", "GNU 12.2.0 Release -O3 -DNDEBUG -march=native");
+  set("cpu", "Some Older CPU");
+  store_.Write(runs_[2], other, output);
+  // Run 3 as written before provenance was recorded.
+  scratch_.Write(
+      "runs/" + runs_[3].name + ".csv",
+      "run,task,seed,score,seconds,status,failure\n\"" + runs_[3].id + "\",patrol,1,1,0.5,ok,\n");
+
+  const std::string table = FormatTable(config_, store_.Merge(runs_));
+  EXPECT_THAT(table, HasSubstr("\n**Mixed builds:** these runs come from 2 combinations of "
+                               "commit, build and CPU (and 1 runs recorded none); numbers from "
+                               "different builds or CPUs need not agree bit for bit.\n\n"));
+  EXPECT_THAT(table, HasSubstr("- 2 runs: commit " + base::ThisBuild().commit + ", build `" +
+                               base::ThisBuild().flags + "`, CPU " + base::CpuModel() + "\n"));
+  EXPECT_THAT(table, HasSubstr("- 1 run: commit " + base::ThisBuild().commit +
+                               ", build `GNU 12.2.0 Release -O3 -DNDEBUG -march=native`, CPU "
+                               "Some Older CPU\n"));
+  EXPECT_THAT(table, Not(HasSubstr("All runs:")));
+}
+
+TEST_F(TableTest, GroupsOfALargeSweepKeepGridOrder) {
+  // Many groups: the lookup of a row's group is a map, and the order must still be the grid's.
+  config_ = ParseExperimentConfig(
+      "name: t\nkind: fake\ngrid:\n  seed: {from: 0, count: 300}\n  task: [patrol, avoid]\n"
+      "table:\n  group_by: [seed]\n  columns: [score]\n",
+      "exp.yaml", kinds_);
+  runs_ = ExpandGrid(config_);
+  for (size_t i = 0; i < runs_.size(); ++i) {
+    Record(static_cast<int>(i), {{"score", std::to_string(i % 2)}});
+  }
+  const std::string table = FormatTable(config_, store_.Merge(runs_));
+  size_t previous = 0;
+  for (const int seed : {0, 1, 2, 150, 299}) {
+    const std::string row = "| " + std::to_string(seed) + " | 2 | 0 | 0.5 ± 0.7071 |\n";
+    const size_t at = table.find(row);
+    ASSERT_NE(at, std::string::npos) << row;
+    EXPECT_GT(at, previous) << row;
+    previous = at;
   }
 }
 
