@@ -8,6 +8,7 @@
 #include "experiments/robot/robot_kind.h"
 #include "experiments/runner/demo_kind.h"
 #include "experiments/runner/run_command.h"
+#include "experiments/runner/slurm_command.h"
 #include "experiments/sim_command.h"
 #include "experiments/two_d/two_d_kind.h"
 
@@ -51,6 +52,7 @@ std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
   AddCheckCommand(*app, runner);
   AddSimCommands(*app, runner);
   runner::AddRunCommand(*app, runner, &ExperimentKinds());
+  runner::AddSlurmCommand(*app, runner, &ExperimentKinds());
   figures::AddFiguresCommand(*app, runner, &ExperimentKinds());
   return app;
 }

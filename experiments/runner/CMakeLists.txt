@@ -15,7 +15,9 @@ find_package(Threads REQUIRED)
 
 add_library(ltldmp_runner STATIC
   config.cc
+  child_process.cc
   config_error.cc
+  default_jobs.cc
   demo_kind.cc
   experiment_kind.cc
   grid.cc
@@ -25,6 +27,8 @@ add_library(ltldmp_runner STATIC
   run_command.cc
   scalar_input.cc
   settings.cc
+  slurm_command.cc
+  slurm_script.cc
   sweep.cc
   table.cc
   yaml_input.cc

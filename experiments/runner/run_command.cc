@@ -1,6 +1,5 @@
 #include "experiments/runner/run_command.h"
 
-#include <sched.h>
 #include <sys/ioctl.h>
 #include <unistd.h>
 
@@ -14,28 +13,15 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 
 #include "experiments/runner/config.h"
+#include "experiments/runner/default_jobs.h"
 #include "experiments/runner/grid.h"
 #include "experiments/runner/result_store.h"
 #include "experiments/runner/sweep.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
-
-// The cores this process may run on. Under Slurm (or taskset, or a container's cpuset) that is
-// the allocation, while hardware_concurrency() counts every core of the node, and oversubscribing
-// a shared node slows everyone down.
-int DefaultJobs() {
-  cpu_set_t allowed;
-  CPU_ZERO(&allowed);
-  if (sched_getaffinity(0, sizeof(allowed), &allowed) == 0 && CPU_COUNT(&allowed) > 0) {
-    return CPU_COUNT(&allowed);
-  }
-  const unsigned cores = std::thread::hardware_concurrency();  // 0 when unknown
-  return cores == 0 ? 1 : static_cast<int>(cores);
-}
 
 int TerminalWidth() {
   winsize size{};
@@ -209,7 +195,7 @@ std::string DescribeKinds(const std::vector<ExperimentKind>& kinds) {
 
 void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<ExperimentKind>* kinds) {
   auto args = std::make_shared<RunArgs>();
-  args->jobs = DefaultJobs();
+  args->jobs = DefaultJobs([](const char* name) { return std::getenv(name); }, UsableCores());
   CLI::App* run = app.add_subcommand(
       "run",
       "Run an experiment file, a sweep over settings and seeds, into a results folder: one CSV "
@@ -224,9 +210,9 @@ void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<Exper
       ->type_name("DIR")
       ->default_str("results/<name>");
   run->add_option("--jobs,-j", args->jobs,
-                  "Runs in parallel, each on one thread; default: the cores this process may use "
-                  "(under Slurm, "
-                  "its allocation).")
+                  "Runs in parallel, each on one thread; default: the cores this process may use; "
+                  "inside a Slurm job its allocation (SLURM_CPUS_PER_TASK, else "
+                  "SLURM_JOB_CPUS_PER_NODE).")
       ->type_name("N")
       ->default_str(std::to_string(args->jobs))
       ->check(
