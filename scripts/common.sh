@@ -14,6 +14,9 @@ LTLDMP_PACKAGES=(
 # Only the test script needs these: libFuzzer comes with clang's runtime; pytest and PyTorch
 # run the Python package's tests (the package itself needs neither).
 LTLDMP_TEST_PACKAGES=(clang-14 libclang-rt-14-dev python3-pytest python3-torch)
+# The cluster test (tests/cluster/) starts a single-node Slurm: its controller, node daemon,
+# client commands (sbatch, squeue, ...) and the munge authentication daemon.
+LTLDMP_CLUSTER_PACKAGES=(slurmctld slurmd slurm-client munge)
 
 ltldmp_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 

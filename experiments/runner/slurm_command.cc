@@ -31,9 +31,9 @@ std::string OwnProgram() {
 
 // The sweep's follow-up command lines name the same binary, file and options.
 std::string SlurmCommandLine(const SlurmArgs& args, const SlurmJobOptions& options) {
-  std::string line = ShellQuote(options.binary) + " slurm " +
-                     ShellQuote(options.experiment_file) + " --out " +
-                     ShellQuote(options.out_dir) + " --shards " + std::to_string(options.shards);
+  std::string line = ShellQuote(options.binary) + " slurm " + ShellQuote(options.experiment_file) +
+                     " --out " + ShellQuote(options.out_dir) + " --shards " +
+                     std::to_string(options.shards);
   if (args.parallel > 0) line += " --parallel " + std::to_string(args.parallel);
   if (!args.partition.empty()) line += " --partition " + ShellQuote(args.partition);
   if (!args.time.empty()) line += " --time " + ShellQuote(args.time);
@@ -103,14 +103,16 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
   SlurmJobOptions options;
   try {
     if (args.shards < 1 || args.shards > static_cast<int>(runs.size())) {
-      throw std::invalid_argument(
-          "--shards: expected 1 to " + std::to_string(runs.size()) + ", the runs of " +
-          config.name + " (a shard without runs would do nothing), got " +
-          std::to_string(args.shards));
+      throw std::invalid_argument("--shards: expected 1 to " + std::to_string(runs.size()) +
+                                  ", the runs of " + config.name +
+                                  " (a shard without runs would do nothing), got " +
+                                  std::to_string(args.shards));
     }
     if (args.binary.empty() || !fs::path(args.binary).is_absolute()) {
-      throw std::invalid_argument("the ltldmp program's own path: expected an absolute path, "
-                                  "got '" + args.binary + "'");
+      throw std::invalid_argument(
+          "the ltldmp program's own path: expected an absolute path, "
+          "got '" +
+          args.binary + "'");
     }
     options.binary = args.binary;
     options.experiment_file = fs::absolute(args.experiment_file).lexically_normal().string();
@@ -168,16 +170,21 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
       << " runs of " << config.name;
   if (options.parallel > 0) out << ", at most " << options.parallel << " at a time";
   out << ") and " << merge_script << "\n";
+  const int to_run = total - done - (args.retry_failed ? 0 : failed);
   if (done + failed > 0) {
     out << "resuming: " << done + failed << " of " << total << " runs have a record in "
         << options.out_dir;
     if (failed > 0) {
       out << " (" << failed << " failed"
-          << (args.retry_failed ? ", rerun because of --retry-failed" : "; --retry-failed reruns them")
+          << (args.retry_failed ? ", rerun because of --retry-failed"
+                                : "; --retry-failed reruns them")
           << ")";
     }
-    out << "; the tasks run only the other " << total - done - (args.retry_failed ? 0 : failed)
-        << "\n";
+    if (to_run > 0) {
+      out << "; the tasks run only the other " << to_run << "\n";
+    } else {
+      out << "; the tasks find nothing to run, the merge rebuilds results.csv and table.md\n";
+    }
   }
   const std::vector<std::string> array_args = {"--parsable", array_script};
   if (args.dry_run) {
@@ -194,9 +201,8 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
     return kExitInputError;
   }
   const std::string& array_id = *array.job_id;
-  const Submission merge =
-      Submit(sbatch, {"--parsable", "--dependency=afterok:" + array_id, "--kill-on-invalid-dep=yes",
-                      merge_script});
+  const Submission merge = Submit(sbatch, {"--parsable", "--dependency=afterok:" + array_id,
+                                           "--kill-on-invalid-dep=yes", merge_script});
   if (!merge.job_id) {
     err << "error: the array is submitted as job " << array_id
         << " but submitting the merge failed: " << merge.error
@@ -207,15 +213,16 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
   }
   const std::string& merge_id = *merge.job_id;
   const std::string logs = SlurmLogFolder(options);
-  out << "array job " << array_id << ": shards 1-" << options.shards << ", logs "
-      << logs << "/array-" << array_id << "_<shard>.out\n"
+  out << "array job " << array_id << ": shards 1-" << options.shards << ", logs " << logs
+      << "/array-" << array_id << "_<shard>.out\n"
       << "merge job " << merge_id << ": runs when every shard succeeded (cancelled when one "
       << "fails or is cancelled), log " << logs << "/merge-" << merge_id << ".out\n"
       << "watch:    squeue -j " << array_id << "," << merge_id << "\n"
       << "          sacct -X -j " << array_id << "," << merge_id
       << " -o JobID,JobName,State,ExitCode,Elapsed   (where accounting is enabled)\n"
-      << "          " << ShellQuote(options.binary) << " run " << ShellQuote(options.experiment_file)
-      << " --out " << ShellQuote(options.out_dir) << " --list   (each run: done, failed, pending)\n"
+      << "          " << ShellQuote(options.binary) << " run "
+      << ShellQuote(options.experiment_file) << " --out " << ShellQuote(options.out_dir)
+      << " --list   (each run: done, failed, pending)\n"
       << "results:  " << options.out_dir << "/results.csv and table.md, written by the merge\n"
       << "resume:   " << SlurmCommandLine(args, options) << "\n"
       << "          (after the jobs ended, when a shard failed or was cancelled: reruns only the "
@@ -250,8 +257,9 @@ void AddSlurmCommand(CLI::App& app, CommandRunner* runner,
       ->type_name("DIR")
       ->default_str("results/<name>");
   slurm
-      ->add_option("--shards", args->shards,
-                   "Array tasks, each running every N-th run of the grid (at most the grid's runs).")
+      ->add_option(
+          "--shards", args->shards,
+          "Array tasks, each running every N-th run of the grid (at most the grid's runs).")
       ->required()
       ->type_name("N")
       ->check(positive, "");

@@ -104,12 +104,13 @@ std::string ArrayScript(const SlurmJobOptions& options) {
   if (options.parallel > 0) array += "%" + std::to_string(options.parallel);
   std::string script =
       "#!/bin/bash\n"
-      "# Written by `ltldmp slurm`: task K of this job array runs shard K of the sweep (`ltldmp run\n"
+      "# Written by `ltldmp slurm`: task K of this job array runs shard K of the sweep (`ltldmp "
+      "run\n"
       "# --shard auto` reads K and N from Slurm's variables). The runs already recorded in the\n"
       "# results folder are skipped, so submitting the same script again only runs the others.\n"
       "#SBATCH --job-name=ltldmp-" +
-      options.name + "\n#SBATCH --array=" + array + "\n#SBATCH --output=" +
-      SbatchWord(SlurmLogFolder(options) + "/array-%A_%a.out") + "\n";
+      options.name + "\n#SBATCH --array=" + array +
+      "\n#SBATCH --output=" + SbatchWord(SlurmLogFolder(options) + "/array-%A_%a.out") + "\n";
   if (options.cpus_per_task > 0) {
     script += "#SBATCH --cpus-per-task=" + std::to_string(options.cpus_per_task) + "\n";
   }
@@ -129,9 +130,9 @@ std::string MergeScript(const SlurmJobOptions& options) {
          "# table.md. Submitted with --dependency=afterok:<array job> --kill-on-invalid-dep=yes,\n"
          "# so it runs only when every shard succeeded and is cancelled when one did not.\n"
          "#SBATCH --job-name=ltldmp-" +
-         options.name + "-merge\n#SBATCH --output=" +
-         SbatchWord(SlurmLogFolder(options) + "/merge-%j.out") + "\n" + CommonOptions(options) +
-         "exec " + RunCommand(options) + " --merge-only\n";
+         options.name +
+         "-merge\n#SBATCH --output=" + SbatchWord(SlurmLogFolder(options) + "/merge-%j.out") +
+         "\n" + CommonOptions(options) + "exec " + RunCommand(options) + " --merge-only\n";
 }
 
 }  // namespace ltldmp::experiments::runner

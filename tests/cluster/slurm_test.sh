@@ -8,7 +8,7 @@
 #   2. cancels one shard of a second sweep mid-run (scancel), checks that the merge was
 #      cancelled with it, submits the same command again and checks that the table is then
 #      complete, has no duplicate run, and that the runs recorded before were not rerun;
-#   3. runs the robot kind (a two-mode quick_pour) through the same path and compares it with
+#   3. runs the robot kind (quick_pour without its video) through the same path and compares it with
 #      a local run.
 # Prints the cluster's start time and each sweep's time from submission to the merge's end.
 # On any exit it cancels its jobs, stops the daemons it started (by PID), prints their logs if
@@ -247,19 +247,29 @@ EOF
 echo "== 1. quick_one_shot: 4 shards, at most 2 at a time"
 file=$root/experiments/paper/quick_one_shot.yaml
 sweep_start=$EPOCHREALTIME
-submit "$file" --out "$work/one_shot" --shards 4 --parallel 2
+# A folder name with a space and a quote: the scripts' #SBATCH lines and commands must hold it.
+one_shot=$work/"one shot's results"
+submit "$file" --out "$one_shot" --shards 4 --parallel 2
 throttle=$(scontrol -o show job "$array_id" | grep -o 'ArrayTaskThrottle=[0-9]*' | sort -u)
 [[ $throttle == ArrayTaskThrottle=2 ]] || fail "array $array_id: expected ArrayTaskThrottle=2, got '$throttle'"
 wait_job "$merge_id" 180
 sweep_seconds=$(elapsed "$sweep_start")
 expect_state "$array_id" COMPLETED
 expect_state "$merge_id" COMPLETED
-echo "  4-shard sweep, submission to merged table: $sweep_seconds s"
+echo "  4-shard sweep, submission to merged table: $sweep_seconds s; per job (slurmctld's times, 1 s resolution):"
+for job in "$array_id" "$merge_id"; do scontrol -o show job "$job"; done | python3 -c '
+import sys
+jobs = [dict(w.split("=", 1) for w in line.split() if "=" in w) for line in sys.stdin]
+for f in sorted(jobs, key=lambda f: int(f.get("ArrayTaskId", 1 << 30))):
+    what = "shard " + f["ArrayTaskId"] if "ArrayTaskId" in f else "merge  "
+    times = [f.get(key, "?")[11:] for key in ("SubmitTime", "StartTime", "EndTime")]
+    print("    %s: submitted %s, ran %s to %s" % (what, *times))
+'
 local_start=$EPOCHREALTIME
 "$ltldmp" run "$file" --out "$work/one_shot_local" --jobs 2 >/dev/null 2>"$work/local1.out"
 echo "  the same sweep run locally on 2 threads: $(elapsed "$local_start") s"
-same_results "$work/one_shot/results.csv" "$work/one_shot_local/results.csv" || fail "the cluster's results.csv differs from the local run's"
-logs=$work/one_shot/slurm/logs
+same_results "$one_shot/results.csv" "$work/one_shot_local/results.csv" || fail "the cluster's results.csv differs from the local run's"
+logs=$one_shot/slurm/logs
 for shard in 1 2 3 4; do
   log=$logs/array-${array_id}_$shard.out
   grep -q "shard $shard/4 has 6; 0 done before, 6 to run on 1 thread" "$log" ||

@@ -1,7 +1,9 @@
 # Tests of experiments/runner/ (the `ltldmp run` experiment runner), one file per source file,
 # with a fake experiment kind (fake_kind.h) standing in for real ones.
 add_executable(ltldmp_runner_test
+  child_process_test.cc
   config_test.cc
+  default_jobs_test.cc
   demo_kind_test.cc
   experiment_kind_test.cc
   fake_kind.cc
@@ -11,6 +13,8 @@ add_executable(ltldmp_runner_test
   result_store_test.cc
   run_command_test.cc
   settings_test.cc
+  slurm_command_test.cc
+  slurm_script_test.cc
   sweep_test.cc
   table_test.cc
   yaml_input_test.cc
