@@ -17,7 +17,7 @@ using ::testing::HasSubstr;
 SlurmJobOptions Options() {
   SlurmJobOptions options;
   options.binary = "/opt/ltldmp/bin/ltldmp";
-  options.experiment_file = "/home/me/sweeps/table 3.yaml";
+  options.experiment_file = "/data/me/sweeps/table 3.yaml";
   options.out_dir = "/shared/results/table3";
   options.name = "table3_robot";
   options.shards = 16;
@@ -38,7 +38,7 @@ TEST(SlurmScriptTest, ArrayScriptRunsOneShardPerTask) {
             "#SBATCH --output=/shared/results/table3/slurm/logs/array-%A_%a.out\n"
             "echo \"ltldmp slurm: array task $SLURM_ARRAY_TASK_ID of $SLURM_ARRAY_TASK_COUNT "
             "(job ${SLURM_ARRAY_JOB_ID}_$SLURM_ARRAY_TASK_ID) on $(hostname)\"\n"
-            "exec /opt/ltldmp/bin/ltldmp run '/home/me/sweeps/table 3.yaml' --out "
+            "exec /opt/ltldmp/bin/ltldmp run '/data/me/sweeps/table 3.yaml' --out "
             "/shared/results/table3 --shard auto\n");
 }
 
@@ -62,7 +62,7 @@ TEST(SlurmScriptTest, ArrayScriptWithEveryOption) {
                         "#SBATCH --account=robots\n"
                         "#SBATCH \"--comment=table 3\"\n"
                         "echo "));
-  EXPECT_THAT(script, HasSubstr("\nexec /opt/ltldmp/bin/ltldmp run '/home/me/sweeps/table 3.yaml' "
+  EXPECT_THAT(script, HasSubstr("\nexec /opt/ltldmp/bin/ltldmp run '/data/me/sweeps/table 3.yaml' "
                                 "--out '/shared/my results' --shard auto --retry-failed\n"));
 }
 
@@ -85,7 +85,7 @@ TEST(SlurmScriptTest, MergeScriptMergesWithTheSameOptionsButOneCpu) {
             "#SBATCH --partition=cpu\n"
             "#SBATCH --time=30\n"
             "#SBATCH --mem=16G\n"
-            "exec /opt/ltldmp/bin/ltldmp run '/home/me/sweeps/table 3.yaml' --out "
+            "exec /opt/ltldmp/bin/ltldmp run '/data/me/sweeps/table 3.yaml' --out "
             "/shared/results/table3 --merge-only\n");
 }
 
