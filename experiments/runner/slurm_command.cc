@@ -110,9 +110,7 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
     }
     if (args.binary.empty() || !fs::path(args.binary).is_absolute()) {
       throw std::invalid_argument(
-          "the ltldmp program's own path: expected an absolute path, "
-          "got '" +
-          args.binary + "'");
+          "the ltldmp program's own path: expected an absolute path, got '" + args.binary + "'");
     }
     options.binary = args.binary;
     options.experiment_file = fs::absolute(args.experiment_file).lexically_normal().string();

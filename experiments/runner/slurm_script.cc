@@ -87,8 +87,9 @@ void CheckSlurmJobOptions(const SlurmJobOptions& options) {
     const bool one_line = arg.find_first_of("\r\n") == std::string::npos;
     const bool quotable = !HasWhiteSpace(arg) || arg.find_first_of("\"\\") == std::string::npos;
     Expect(is_option && one_line && quotable, "--sbatch-arg",
-           "one sbatch option on one line, e.g. --sbatch-arg=--mem=4G or --sbatch-arg=-A "
-           "(and its value in the next --sbatch-arg); with spaces, no '\"' or '\\'",
+           "one sbatch option on one line, in its long form with '=' when it has a value "
+           "(e.g. --sbatch-arg=--mem=4G --sbatch-arg=--account=proj); with spaces, no '\"' or "
+           "'\\'",
            "'" + arg + "'");
   }
 }

@@ -249,7 +249,10 @@ file=$root/experiments/paper/quick_one_shot.yaml
 sweep_start=$EPOCHREALTIME
 # A folder name with a space and a quote: the scripts' #SBATCH lines and commands must hold it.
 one_shot=$work/"one shot's results"
-submit "$file" --out "$one_shot" --shards 4 --parallel 2
+# The comment (an --sbatch-arg with a space) must reach Slurm as one value.
+submit "$file" --out "$one_shot" --shards 4 --parallel 2 "--sbatch-arg=--comment=cluster test"
+comment=$(scontrol -o show job "$merge_id" | grep -o 'Comment=.* [A-Z][A-Za-z]*=' || true)
+[[ $comment == "Comment=cluster test "* ]] || fail "job $merge_id: expected Comment=cluster test, got '$comment'"
 throttle=$(scontrol -o show job "$array_id" | grep -o 'ArrayTaskThrottle=[0-9]*' | sort -u)
 [[ $throttle == ArrayTaskThrottle=2 ]] || fail "array $array_id: expected ArrayTaskThrottle=2, got '$throttle'"
 wait_job "$merge_id" 180

@@ -47,6 +47,13 @@ set_tests_properties(experiments.ltldmp_avoid_example_json PROPERTIES
   PASS_REGULAR_EXPRESSION "^{\"loss\":[-0-9.e+]+,\"exact_loss\":[-0-9.e+]+,\"satisfied\":false}\n$")
 add_subdirectory(robot)
 
+# The scripts `ltldmp slurm` writes, run by bash as array tasks (Slurm's variables set by hand)
+# and as the merge: they must reproduce a local run (tests/cluster/ runs them under Slurm).
+add_test(NAME experiments.slurm_scripts_as_array_tasks
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_scripts_test.sh $<TARGET_FILE:ltldmp>
+    ${PROJECT_SOURCE_DIR}/experiments/runner/examples/demo.yaml
+    ${CMAKE_CURRENT_BINARY_DIR}/slurm_scripts)
+
 # Smoke runs of every experiment file (CI): one shard of each sweep through the real binary, so
 # a file that no longer loads or whose first runs fail is caught; the full sweeps are for the
 # README and benchmarks. pour_generalized (50 training scenes, 20 executed pours per run) is

@@ -139,8 +139,10 @@ TEST(SlurmScriptTest, RefusesWhatTheScriptsCannotHold) {
     SlurmJobOptions options = Options();
     options.sbatch_args = {"--mem=1G", arg};
     EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { CheckSlurmJobOptions(options); }),
-                HasSubstr("--sbatch-arg: expected one sbatch option on one line, e.g. "
-                          "--sbatch-arg=--mem=4G"))
+                HasSubstr("--sbatch-arg: expected one sbatch option on one line, in its long "
+                          "form with '=' when it has a value (e.g. --sbatch-arg=--mem=4G "
+                          "--sbatch-arg=--account=proj); with spaces, no '\"' or '\\', got '" +
+                          std::string(arg) + "'"))
         << arg;
   }
 }
