@@ -8,8 +8,8 @@
 #   2. cancels one shard of a second sweep mid-run (scancel), checks that the merge was
 #      cancelled with it, submits the same command again and checks that the table is then
 #      complete, has no duplicate run, and that the runs recorded before were not rerun;
-#   3. runs the robot kind (quick_pour without its video) through the same path and compares it with
-#      a local run.
+#   3. runs the robot kind (quick_pour without its video) through the same path and compares
+#      it with a local run.
 # Prints the cluster's start time and each sweep's time from submission to the merge's end.
 # On any exit it cancels its jobs, stops the daemons it started (by PID), prints their logs if
 # something failed, and removes the folder; a watchdog ends it after LTLDMP_CLUSTER_TIMEOUT

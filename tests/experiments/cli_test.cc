@@ -24,6 +24,7 @@ TEST(RunCommandLine, HelpListsTheSubcommands) {
     EXPECT_EQ(result.err, "");
     EXPECT_THAT(result.out, AllOf(HasSubstr("ltldmp"), HasSubstr("check"),
                                   HasSubstr("Evaluate a temporal-logic formula"),
+                                  HasSubstr("slurm"), HasSubstr("on a Slurm cluster"),
                                   HasSubstr("Run 'ltldmp SUBCOMMAND --help'")));
   }
 }
@@ -33,7 +34,8 @@ TEST(RunCommandLine, NoSubcommandIsAUsageError) {
   EXPECT_EQ(result.exit_code, kExitUsageError);
   EXPECT_EQ(result.out, "");
   EXPECT_EQ(result.err,
-            "error: expected a subcommand (check, sim, demo, run, figures), got none\nRun 'ltldmp --help' for the usage.\n");
+            "error: expected a subcommand (check, sim, demo, run, slurm, figures), got none\nRun "
+            "'ltldmp --help' for the usage.\n");
 }
 
 TEST(RunCommandLine, UnknownSubcommandIsAUsageError) {
