@@ -15,6 +15,9 @@ LTLDMP_PACKAGES=(
 # run the Python package's tests (the package itself needs neither); qemu-user starts the
 # binary on an emulated older CPU (the CPU baseline test).
 LTLDMP_TEST_PACKAGES=(clang-14 libclang-rt-14-dev python3-pytest python3-torch qemu-user)
+# The cluster test (tests/cluster/) starts a single-node Slurm: its controller, node daemon,
+# client commands (sbatch, squeue, ...) and the munge authentication daemon.
+LTLDMP_CLUSTER_PACKAGES=(slurmctld slurmd slurm-client munge)
 
 ltldmp_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 
