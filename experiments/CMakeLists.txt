@@ -22,6 +22,10 @@ target_include_directories(ltldmp_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ltldmp_experiments PUBLIC ltldmp::base ltldmp::learn ltldmp::runner CLI11::CLI11
                                           PRIVATE ltldmp::figures yaml-cpp)
 ltldmp_target_defaults(ltldmp_experiments)
+# Also linked into the Python extension module: position-independent, and without semantic
+# interposition so the inlining (and every floating-point result) is that of the non-PIC build.
+set_target_properties(ltldmp_experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(ltldmp_experiments PRIVATE -fno-semantic-interposition)
 add_subdirectory(robot)
 
 add_executable(ltldmp main.cc)

@@ -28,14 +28,13 @@ std::string UsageMessage(const CLI::App& app, const CLI::ParseError& error) {
          list + " (and " + message + ")";
 }
 
-// Every experiment kind `ltldmp run` knows, in the order --help lists them.
+}  // namespace
+
 const std::vector<runner::ExperimentKind>& ExperimentKinds() {
   static const std::vector<runner::ExperimentKind> kinds = {TwoDKind(), robot::RobotKind(),
                                                             runner::DemoKind()};
   return kinds;
 }
-
-}  // namespace
 
 std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
   auto app = std::make_unique<CLI::App>(

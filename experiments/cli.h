@@ -10,12 +10,17 @@
 #include <vector>
 
 #include "experiments/command.h"
+#include "experiments/runner/experiment_kind.h"
 
 namespace CLI {
 class App;
 }  // namespace CLI
 
 namespace ltldmp::experiments {
+
+// Every experiment kind `ltldmp run` knows, in the order --help lists them (also what the
+// Python package's ltldmp.run runs).
+const std::vector<runner::ExperimentKind>& ExperimentKinds();
 
 // The application with all subcommands registered. When parsing selects a subcommand, it
 // stores its work in `*runner` (which must outlive the app's parsing).

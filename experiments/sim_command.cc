@@ -181,41 +181,53 @@ std::string FormatEpisodeJson(const sim::SceneSpec& spec, const sim::SceneLayout
   return json.str();
 }
 
-int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
+SimEpisode RunSimEpisode(const SimArgs& args, const sim::PoseTrajectory* trajectory) {
   sim::EpisodeOptions options;
   options.hold_after_s = args.hold_s;
   options.execution.control.mode = args.controller;
+  options.Validate();
+  SimEpisode episode;
+  episode.spec = robot::LoadSceneConfig(args.scene_path);
+  // Read before the scene is built (which takes a while), so a typo fails fast.
+  episode.trajectory =
+      trajectory != nullptr ? *trajectory : sim::ReadTrajectoryCsv(args.trajectory_path);
+  sim::ValidateTrajectory(episode.trajectory);
+  episode.layout = sim::SampleLayout(episode.spec, args.seed);
+  const sim::Scene scene(episode.spec, episode.layout, args.carrier);
+  if (args.video_path.empty()) {
+    episode.result = sim::RunEpisode(scene, episode.trajectory, options);
+  } else {
+    render::EpisodeVideoOptions video;
+    video.path = args.video_path;
+    video.camera = args.camera;
+    video.caption = sim::TaskName(episode.spec.task) + " | seed " + std::to_string(args.seed) +
+                    " | " + std::filesystem::path(args.trajectory_path).filename().string();
+    video.end_hold_s = 1.0;
+    const std::vector<render::Region> regions =
+        episode.spec.task == sim::Task::kPour
+            ? render::PourRegions(scene, robot::kPourOverContainerRadiusM)
+            : render::ReachRegions(scene, robot::kReachBowlClearanceM);
+    episode.result = render::RecordEpisode(scene, episode.trajectory, options, video, regions);
+  }
+  return episode;
+}
+
+int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
+  sim::EpisodeOptions options;
+  options.hold_after_s = args.hold_s;
   try {
     options.Validate();
   } catch (const std::exception& e) {
     return Fail(err, WithOption("--hold", e.what()), kExitUsageError);
   }
   try {
-    const sim::SceneSpec spec = robot::LoadSceneConfig(args.scene_path);
-    // Read before the scene is built (which takes a while), so a typo fails fast.
-    const sim::PoseTrajectory trajectory = sim::ReadTrajectoryCsv(args.trajectory_path);
-    const sim::SceneLayout layout = sim::SampleLayout(spec, args.seed);
-    const sim::Scene scene(spec, layout, args.carrier);
-    sim::EpisodeResult result;
-    if (args.video_path.empty()) {
-      result = sim::RunEpisode(scene, trajectory, options);
-    } else {
-      render::EpisodeVideoOptions video;
-      video.path = args.video_path;
-      video.camera = args.camera;
-      video.caption = sim::TaskName(spec.task) + " | seed " + std::to_string(args.seed) + " | " +
-                      std::filesystem::path(args.trajectory_path).filename().string();
-      video.end_hold_s = 1.0;
-      const std::vector<render::Region> regions =
-          spec.task == sim::Task::kPour
-              ? render::PourRegions(scene, robot::kPourOverContainerRadiusM)
-              : render::ReachRegions(scene, robot::kReachBowlClearanceM);
-      result = render::RecordEpisode(scene, trajectory, options, video, regions);
-    }
+    const SimEpisode episode = RunSimEpisode(args);
     if (args.json) {
-      out << FormatEpisodeJson(spec, layout, args.carrier, trajectory, result) << "\n";
+      out << FormatEpisodeJson(episode.spec, episode.layout, args.carrier, episode.trajectory,
+                               episode.result)
+          << "\n";
     } else {
-      PrintText(args, spec, layout, trajectory, result, out);
+      PrintText(args, episode.spec, episode.layout, episode.trajectory, episode.result, out);
     }
     return kExitSuccess;
   } catch (const std::exception& e) {
@@ -224,16 +236,21 @@ int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
   }
 }
 
+sim::PoseTrajectory DemonstrationOf(const DemoArgs& args) {
+  const sim::SceneSpec spec = robot::LoadSceneConfig(args.scene_path);
+  const sim::SceneLayout layout = sim::SampleLayout(spec, args.seed);
+  sim::DemonstratorOptions options;
+  options.pour_style = args.style;
+  return sim::ScriptedDemonstration(spec, layout, args.seed, options);
+}
+
 int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
   if (args.index < 0) {
     return Fail(err, "--index: expected >= 0, got " + std::to_string(args.index), kExitUsageError);
   }
   try {
     const sim::SceneSpec spec = robot::LoadSceneConfig(args.scene_path);
-    const sim::SceneLayout layout = sim::SampleLayout(spec, args.seed);
-    sim::DemonstratorOptions options;
-    options.pour_style = args.style;
-    const sim::PoseTrajectory demo = sim::ScriptedDemonstration(spec, layout, args.seed, options);
+    const sim::PoseTrajectory demo = DemonstrationOf(args);
     sim::WriteTrajectoryCsv(demo, args.out_path);
     out << "wrote " << args.out_path << ": " << sim::TaskName(spec.task) << " demonstration, seed "
         << args.seed;

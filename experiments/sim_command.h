@@ -41,6 +41,22 @@ struct SimArgs {
   std::string camera = "overview";    // the video's camera
 };
 
+// What `ltldmp sim` ran: the scene file's spec, the seed's layout, the trajectory and the result.
+struct SimEpisode {
+  sim::SceneSpec spec;
+  sim::SceneLayout layout;
+  sim::PoseTrajectory trajectory;
+  sim::EpisodeResult result;
+};
+
+// The episode of `ltldmp sim` (and its video when args.video_path is set), shared by RunSim and
+// the Python package. `trajectory`, if given, is run instead of the file args.trajectory_path
+// (whose file name then only appears in the video's caption). Throws for bad input:
+// std::invalid_argument for bad options, runner::ConfigError for the scene file,
+// sim::TrajectoryFormatError for the trajectory file, sim::MujocoError for a scene that cannot
+// be built or settled, std::runtime_error if the video cannot be written.
+SimEpisode RunSimEpisode(const SimArgs& args, const sim::PoseTrajectory* trajectory = nullptr);
+
 // Runs the episode. Returns kExitSuccess when the episode ran, also when MuJoCo stopped it
 // early (then "completed" is false and the stop reason is printed: a result, not a crash);
 // kExitUsageError for a bad --hold; kExitInputError for an unreadable or malformed scene file
@@ -72,6 +88,10 @@ struct DemoArgs {
                             // rollout-<index>.txt here (created if missing)
   int index = 0;            // >= 0
 };
+
+// The scripted demonstration `ltldmp demo` writes (scene file, seed and style of `args`).
+// Throws runner::ConfigError for a bad scene file.
+sim::PoseTrajectory DemonstrationOf(const DemoArgs& args);
 
 // Writes the demonstration. Returns kExitSuccess after writing, kExitUsageError for a negative
 // --index, kExitInputError for a bad scene file or a file that cannot be written. Prints one

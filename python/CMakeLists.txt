@@ -1,4 +1,5 @@
-# The Python package `ltldmp`: a pybind11 extension (_ltldmp) over learn/, plus the pure-Python
+# The Python package `ltldmp`: a pybind11 extension (_ltldmp) over learn/, sim/, render/ and
+# experiments/ (the `ltldmp sim` episode and the `ltldmp run` runner), plus the pure-Python
 # files of python/ltldmp/, assembled in <build>/python/ltldmp/ so that
 #   PYTHONPATH=build/python python3 -c "import ltldmp"
 # works after a build; `cmake --install` puts the package into the system's site-packages.
@@ -9,8 +10,10 @@ pybind11_add_module(_ltldmp MODULE NO_EXTRAS
   dmp_bindings.cc
   ltl_bindings.cc
   module.cc
+  run_bindings.cc
+  sim_bindings.cc
 )
-target_link_libraries(_ltldmp PRIVATE ltldmp::learn)
+target_link_libraries(_ltldmp PRIVATE ltldmp::learn ltldmp::experiments ltldmp::sim ltldmp::render)
 ltldmp_target_defaults(_ltldmp)
 set(LTLDMP_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/ltldmp")
 set_target_properties(_ltldmp PROPERTIES
@@ -18,7 +21,7 @@ set_target_properties(_ltldmp PROPERTIES
   # Static libraries linked into a shared module must be position-independent.
   POSITION_INDEPENDENT_CODE ON)
 
-set(ltldmp_python_files __init__.py dmp.py torch.py)
+set(ltldmp_python_files __init__.py dmp.py experiments.py sim.py torch.py)
 set(ltldmp_python_outputs)
 foreach(file IN LISTS ltldmp_python_files)
   add_custom_command(

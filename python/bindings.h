@@ -7,5 +7,7 @@ namespace ltldmp::python {
 
 void BindLtl(pybind11::module_& m);  // Formula, Evaluation, FormulaError
 void BindDmp(pybind11::module_& m);  // the dmp submodule
+void BindSim(pybind11::module_& m);  // the sim submodule: episodes, demonstrations, _Episode
+void BindRun(pybind11::module_& m);  // _run_experiment (`ltldmp run`)
 
 }  // namespace ltldmp::python

@@ -7,8 +7,13 @@
 #include "python/bindings.h"
 
 PYBIND11_MODULE(_ltldmp, m) {
-  m.doc() = "ltldmp's C++ core: temporal-logic losses and DMPs (see help(ltldmp)).";
+  m.doc() =
+      "ltldmp's C++ core: temporal-logic losses, DMPs, the simulator and the experiment runner "
+      "(see help(ltldmp)).";
   ltldmp::python::BindLtl(m);
   pybind11::module_ dmp = m.def_submodule("dmp", "Dynamic Movement Primitives.");
   ltldmp::python::BindDmp(dmp);
+  pybind11::module_ sim = m.def_submodule("sim", "The MuJoCo pour and reach scenes.");
+  ltldmp::python::BindSim(sim);
+  ltldmp::python::BindRun(m);
 }

@@ -149,6 +149,8 @@ Renderer::~Renderer() = default;
 double Renderer::znear_m() const { return model_.vis.map.znear * model_.stat.extent; }
 double Renderer::zfar_m() const { return model_.vis.map.zfar * model_.stat.extent; }
 
+void Renderer::MakeCurrent() { impl_->gl.MakeCurrent(); }
+
 Frame Renderer::Render(const mjData& data, const std::string& camera,
                        const Decorations& decorations) {
   mjvCamera cam;

@@ -113,6 +113,10 @@ class Renderer {
   /// RenderOptions::max_decoration_geoms geoms or have values out of range.
   Frame Render(const mjData& data, const std::string& camera, const Decorations& decorations = {});
 
+  /// Makes this renderer's GL context current on the calling thread: needed before Render()
+  /// when another Renderer was constructed, used or destroyed on the thread since.
+  void MakeCurrent();
+
   /// Clipping distances (metres) of the depth buffer: vis.map.znear/zfar * stat.extent.
   double znear_m() const;
   double zfar_m() const;

@@ -11,6 +11,10 @@ target_compile_definitions(ltldmp_sim PUBLIC
   LTLDMP_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
   LTLDMP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 ltldmp_target_defaults(ltldmp_sim)
+# Also linked into the Python extension module: position-independent, and without semantic
+# interposition so the inlining (and every floating-point result) is that of the non-PIC build.
+set_target_properties(ltldmp_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(ltldmp_sim PRIVATE -fno-semantic-interposition)
 
 add_subdirectory(robot)
 add_subdirectory(tasks)

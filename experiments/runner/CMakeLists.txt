@@ -39,3 +39,7 @@ target_include_directories(ltldmp_runner PUBLIC ${LTLDMP_RUNNER_ROOT})
 # PUBLIC: ConfigError is a base::InputError.
 target_link_libraries(ltldmp_runner PUBLIC ltldmp::base CLI11::CLI11 Threads::Threads yaml-cpp)
 ltldmp_target_defaults(ltldmp_runner)
+# Also linked into the Python extension module: position-independent, and without semantic
+# interposition so the inlining (and every floating-point result) is that of the non-PIC build.
+set_target_properties(ltldmp_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(ltldmp_runner PRIVATE -fno-semantic-interposition)

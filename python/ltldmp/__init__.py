@@ -1,4 +1,5 @@
-"""ltldmp from Python: the temporal-logic loss and DMPs of the C++ library.
+"""ltldmp from Python: the temporal-logic loss, DMPs, the simulator and the experiment runner of
+the C++ library.
 
     import numpy as np, ltldmp
     f = ltldmp.Formula("G(norm(p - o2)^2 >= 0.1)", signals={"p": 2}, constants={"o2": 2})
@@ -11,15 +12,19 @@ Contents:
     FormulaError   a bad formula (a ValueError with .column and a caret message)
     dmp.Dmp        DMP rollouts (batched), their gradients, fits to demonstrations
     torch          ltl_loss: the loss as a torch.autograd.Function (needs PyTorch)
+    sim            the MuJoCo pour and reach scenes: run_episode, render_episode,
+                   demonstration, and the environments PourEnv / ReachEnv
+    run            run(experiment_yaml, out=..., jobs=...): `ltldmp run`, returns results.csv rows
 
 Every function runs the same C++ code as the `ltldmp` command line. Arrays are float64 numpy
 arrays; shapes and values are checked and bad ones raise ValueError.
 """
 
 from ._ltldmp import Evaluation, Formula, FormulaError
-from . import dmp
+from . import dmp, sim
+from .experiments import run
 
-__all__ = ["Evaluation", "Formula", "FormulaError", "dmp", "torch"]
+__all__ = ["Evaluation", "Formula", "FormulaError", "dmp", "run", "sim", "torch"]
 
 
 def __getattr__(name):

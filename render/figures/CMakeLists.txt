@@ -20,6 +20,10 @@ add_library(ltldmp::figures ALIAS ltldmp_figures)
 target_include_directories(ltldmp_figures PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ltldmp_figures PUBLIC PkgConfig::Cairo Eigen3::Eigen PRIVATE ltldmp::base)
 ltldmp_target_defaults(ltldmp_figures)
+# Also linked into the Python extension module: position-independent, and without semantic
+# interposition so the inlining (and every floating-point result) is that of the non-PIC build.
+set_target_properties(ltldmp_figures PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(ltldmp_figures PRIVATE -fno-semantic-interposition)
 
 # Renders every figure with made-up data into examples/ (run by hand, not by the tests).
 add_executable(ltldmp_figures_examples examples/make_examples.cc)

@@ -6,4 +6,5 @@ target_sources(ltldmp_sim PRIVATE
   scene.cc
   scene_mjcf.cc
   scene_spec.cc
+  stepped_episode.cc
   trajectory_io.cc)

@@ -20,16 +20,7 @@ double Seconds(Clock::time_point since) {
 }
 
 // Tool pose in the torso frame from the l_tool site.
-XyzRpy ToolPose(const Scene& scene, const mjData& data) {
-  const int site = scene.tool_site();
-  const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(data.site_xpos + 3 * site);
-  const Eigen::Matrix3d r =
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data.site_xmat + 9 * site);
-  XyzRpy pose;
-  pose.head<3>() = p - scene.layout().world_from_torso;
-  pose.tail<3>() = RpyFromRotation(r);
-  return pose;
-}
+XyzRpy ToolPose(const Scene& scene, const mjData& data) { return scene.ToolPoseInTorso(data); }
 
 }  // namespace
 

@@ -100,6 +100,16 @@ void Scene::MoveArmsToStart(mjData* data) const {
   }
 }
 
+XyzRpy Scene::ToolPoseInTorso(const mjData& data) const {
+  const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(data.site_xpos + 3 * tool_site_);
+  const Eigen::Matrix3d r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+      data.site_xmat + 9 * tool_site_);
+  XyzRpy pose;
+  pose.head<3>() = p - layout_.world_from_torso;
+  pose.tail<3>() = RpyFromRotation(r);
+  return pose;
+}
+
 void Scene::Step(mjData* data) const {
   if (carrier_ == Carrier::kFloatingHands) {
     mj_step(model_.get(), data);

@@ -67,6 +67,9 @@ class Scene {
   /// World pose of a torso-frame tool pose (the torso is not rotated): position and
   /// quaternion (w, x, y, z).
   void ToolPoseInWorld(const XyzRpy& pose_torso, double position[3], double quat[4]) const;
+  /// The tool pose (the l_tool site) in the torso frame from `data`'s site kinematics: the
+  /// site position minus layout().world_from_torso and the roll-pitch-yaw of its rotation.
+  XyzRpy ToolPoseInTorso(const mjData& data) const;
 
   /// A fresh state: hands / arm at the layout's start pose and, in the pour scene, the balls
   /// dropped into the cup and settled for spec.pour.settle_s with the cup still. Deterministic.

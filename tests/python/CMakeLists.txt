@@ -4,7 +4,7 @@ execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest"
 if(ltldmp_no_pytest)
   message(FATAL_ERROR "the Python tests need pytest; on Debian 12: apt-get install python3-pytest")
 endif()
-foreach(suite formula dmp torch)
+foreach(suite formula dmp torch sim env run)
   add_test(NAME python.${suite}
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_${suite}.py)
@@ -18,3 +18,16 @@ add_test(NAME python.examples.torch_avoid
 set_tests_properties(python.examples.torch_avoid PROPERTIES
   ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
   PASS_REGULAR_EXPRESSION "constraint loss fell from [0-9.]+ to 0 \\(zero: every path satisfies")
+add_test(NAME python.examples.pour_env
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/pour_env.py)
+set_tests_properties(python.examples.pour_env PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
+  PASS_REGULAR_EXPRESSION "balls spilled: [0-9]+ of [0-9]+")
+
+# `cmake --install` into a staging folder, then ltldmp imported from there.
+add_test(NAME python.install
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR}
+          -DROOT=${CMAKE_CURRENT_BINARY_DIR}/install_root -DSITE=${LTLDMP_PYTHON_INSTALL_DIR}
+          -DPYTHON=${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(python.install PROPERTIES
+  PASS_REGULAR_EXPRESSION "installed ltldmp imported from .*install_root")

@@ -1,0 +1,392 @@
+// ltldmp._ltldmp.sim: whole episodes as `ltldmp sim` runs them (experiments/sim_command.h), the
+// scripted demonstrations of `ltldmp demo`, trajectory files, and the step-wise Episode that
+// ltldmp.sim.PourEnv / ReachEnv (python/ltldmp/sim.py) are built on (sim/tasks/
+// stepped_episode.h). Long calls release the GIL.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "base/input_error.h"
+#include "experiments/robot/scene_config.h"
+#include "experiments/sim_command.h"
+#include "python/arrays.h"
+#include "python/bindings.h"
+#include "render/renderer.h"
+#include "sim/mujoco_model.h"
+#include "sim/tasks/demonstrator.h"
+#include "sim/tasks/scene.h"
+#include "sim/tasks/stepped_episode.h"
+#include "sim/tasks/trajectory_io.h"
+
+namespace ltldmp::python {
+namespace {
+
+// Runs `work` without the GIL and turns the C++ library's exceptions into Python's: bad input
+// (wrong values, unreadable or malformed files) is ValueError, simulation trouble RuntimeError.
+template <typename Work>
+auto Translated(Work&& work) -> decltype(work()) {
+  try {
+    py::gil_scoped_release release;
+    return work();
+  } catch (const base::InputError& e) {
+    throw py::value_error(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  } catch (const sim::MujocoError& e) {
+    throw std::runtime_error(std::string("MuJoCo: ") + e.what());
+  }
+}
+
+sim::Carrier ParseCarrier(const std::string& name) {
+  if (name == "pr2") return sim::Carrier::kPr2;
+  if (name == "floating_hands") return sim::Carrier::kFloatingHands;
+  throw py::value_error(
+      "carrier: expected 'pr2' (the left arm through IK and its joint trajectory controller) or "
+      "'floating_hands' (a mocap hand that follows the trajectory exactly), got '" +
+      name + "'");
+}
+
+sim::ArmControl ParseController(const std::string& name) {
+  if (name == "joint_trajectory") return sim::ArmControl::kJointTrajectory;
+  if (name == "position_servo") return sim::ArmControl::kPositionServo;
+  throw py::value_error("controller: expected 'joint_trajectory' or 'position_servo', got '" +
+                        name + "'");
+}
+
+sim::PourStyle ParseStyle(const std::string& name) {
+  if (name == "tip_early") return sim::PourStyle::kTipEarly;
+  if (name == "careful") return sim::PourStyle::kCareful;
+  throw py::value_error("style: expected 'tip_early' or 'careful', got '" + name + "'");
+}
+
+std::uint64_t ParseSeed(long long seed) {
+  if (seed < 0)
+    throw py::value_error("seed: expected an integer >= 0, got " + std::to_string(seed));
+  return static_cast<std::uint64_t>(seed);
+}
+
+// A (T, 6) float64 array of tool poses as a trajectory over `duration_s`.
+sim::PoseTrajectory TrajectoryFrom(const py::handle& poses_in, double duration_s) {
+  const py::array_t<double> poses = AsFloat64(poses_in, "trajectory");
+  if (poses.ndim() != 2 || poses.shape(1) != 6 || poses.shape(0) < 2) {
+    throw py::value_error(
+        "trajectory: expected shape (T, 6) with T >= 2 (x, y, z, roll, pitch, yaw per sample, "
+        "torso frame), got " +
+        ShapeText(poses));
+  }
+  CheckFinite(poses, "trajectory");
+  if (!(std::isfinite(duration_s) && duration_s > 0)) {
+    throw py::value_error("duration_s: expected a time > 0 s, got " + std::to_string(duration_s));
+  }
+  sim::PoseTrajectory trajectory;
+  trajectory.duration_s = duration_s;
+  trajectory.poses = MatrixAt(poses, 0);
+  return trajectory;
+}
+
+py::array_t<double> ArrayOf(const Eigen::MatrixXd& matrix) {
+  py::array_t<double> out = NewArray({matrix.rows(), matrix.cols()});
+  StoreMatrix(matrix, 0, &out);
+  return out;
+}
+
+py::array_t<double> ArrayOf(const Eigen::VectorXd& vector) {
+  py::array_t<double> out = NewArray({vector.size()});
+  StoreVector(vector, 0, &out);
+  return out;
+}
+
+// run_episode / render_episode: the `ltldmp sim` episode, returned as its JSON text plus the
+// executed path and tracking errors (the JSON has only their maximum).
+py::tuple RunEpisode(const std::string& scene_path, const py::object& poses,
+                     const std::string& csv_path, double duration_s, long long seed,
+                     const std::string& carrier, const std::string& controller, double hold_s,
+                     const std::string& video, const std::string& camera) {
+  experiments::SimArgs args;
+  args.scene_path = scene_path;
+  args.seed = ParseSeed(seed);
+  args.carrier = ParseCarrier(carrier);
+  args.controller = ParseController(controller);
+  args.hold_s = hold_s;
+  args.video_path = video;
+  args.camera = camera;
+  std::optional<sim::PoseTrajectory> given;
+  if (csv_path.empty()) {
+    given = TrajectoryFrom(poses, duration_s);
+    args.trajectory_path = "trajectory";  // names it in the video's caption
+  } else {
+    args.trajectory_path = csv_path;
+  }
+  const experiments::SimEpisode episode =
+      Translated([&] { return experiments::RunSimEpisode(args, given ? &*given : nullptr); });
+  const std::string json = experiments::FormatEpisodeJson(
+      episode.spec, episode.layout, args.carrier, episode.trajectory, episode.result);
+  Eigen::VectorXd errors(static_cast<Eigen::Index>(episode.result.tracking_error_m.size()));
+  for (Eigen::Index i = 0; i < errors.size(); ++i) {
+    errors(i) = episode.result.tracking_error_m[static_cast<size_t>(i)];
+  }
+  return py::make_tuple(json, ArrayOf(episode.result.executed), ArrayOf(errors));
+}
+
+py::tuple Demonstration(const std::string& scene_path, long long seed, const std::string& style) {
+  experiments::DemoArgs args;
+  args.scene_path = scene_path;
+  args.seed = ParseSeed(seed);
+  args.style = ParseStyle(style);
+  const sim::PoseTrajectory demo = Translated([&] { return experiments::DemonstrationOf(args); });
+  return py::make_tuple(ArrayOf(demo.poses), demo.duration_s);
+}
+
+py::dict SceneSummary(const std::string& scene_path) {
+  const sim::SceneSpec spec =
+      Translated([&] { return experiments::robot::LoadSceneConfig(scene_path); });
+  py::dict summary;
+  summary["task"] = sim::TaskName(spec.task);
+  summary["episode_duration_s"] = spec.episode_duration_s;
+  summary["episode_samples"] = spec.episode_samples;
+  summary["timestep_s"] = spec.timestep_s;
+  if (spec.task == sim::Task::kPour) summary["ball_count"] = spec.pour.ball_count;
+  return summary;
+}
+
+void WriteCsv(const std::string& path, const py::object& poses, double duration_s) {
+  const sim::PoseTrajectory trajectory = TrajectoryFrom(poses, duration_s);
+  Translated([&] { sim::WriteTrajectoryCsv(trajectory, path); });
+}
+
+py::tuple ReadCsv(const std::string& path) {
+  const sim::PoseTrajectory trajectory = Translated([&] { return sim::ReadTrajectoryCsv(path); });
+  return py::make_tuple(ArrayOf(trajectory.poses), trajectory.duration_s);
+}
+
+py::dict PourDict(const sim::PourMetrics& pour) {
+  py::dict d;
+  d["balls_total"] = pour.balls_total;
+  d["balls_in_container"] = pour.balls_in_container;
+  d["balls_spilled"] = pour.balls_spilled;
+  d["balls_in_cup"] = pour.balls_in_cup;
+  return d;
+}
+
+py::dict ReachDict(const sim::ReachMetrics& reach) {
+  py::dict d;
+  d["final_target_distance_m"] = reach.final_target_distance_m;
+  d["reached_target"] = reach.reached_target;
+  d["min_bowl_distance_m"] = reach.min_bowl_distance_m;
+  d["bowl_clearance_m"] = reach.bowl_clearance_m;
+  d["min_green_distance_m"] = reach.min_green_distance_m;
+  d["visited_green"] = reach.visited_green;
+  return d;
+}
+
+// The step-wise episode behind PourEnv / ReachEnv: owns the scene of the current seed (rebuilt
+// when reset() is given another seed), its SteppedEpisode and, once render() was called, a
+// Renderer of that scene.
+class PyEpisode {
+ public:
+  PyEpisode(const std::string& scene_path, long long seed, const std::string& carrier,
+            double control_period_s, double settle_s)
+      : carrier_(ParseCarrier(carrier)), seed_(ParseSeed(seed)) {
+    options_.control_period_s = control_period_s;
+    options_.settle_s = settle_s;
+    Translated([&] {
+      options_.Validate();
+      spec_ = experiments::robot::LoadSceneConfig(scene_path);
+      Build();
+    });
+  }
+
+  void Reset(const std::optional<long long>& seed) {
+    const std::uint64_t next = seed ? ParseSeed(*seed) : seed_;
+    Translated([&] {
+      if (next != seed_) {
+        seed_ = next;
+        Build();
+      }
+      episode_->Reset();
+    });
+  }
+
+  py::dict Step(const py::handle& target_in) {
+    const py::array_t<double> target = AsFloat64(target_in, "action");
+    if (target.ndim() != 1 || target.shape(0) != 6) {
+      throw py::value_error(
+          "action: expected a tool pose of shape (6,) (x, y, z in m, roll, pitch, yaw in rad, "
+          "torso frame), got " +
+          ShapeText(target));
+    }
+    CheckFinite(target, "action");
+    const sim::XyzRpy pose = VectorAt(target, 0);
+    const sim::StepOutcome outcome = Translated([&] {
+      try {
+        return episode_->Step(pose);
+      } catch (const std::logic_error& e) {
+        if (dynamic_cast<const std::invalid_argument*>(&e) != nullptr) throw;
+        throw std::runtime_error(e.what());
+      }
+    });
+    py::dict d;
+    d["ok"] = outcome.ok;
+    d["stop_reason"] =
+        outcome.ok ? py::object(py::none()) : py::object(py::str(outcome.stop_reason));
+    d["tool"] = ArrayOf(Eigen::VectorXd(outcome.tool));
+    d["tracking_error_m"] = outcome.tracking_error_m;
+    d["saturated_steps"] = outcome.saturated_steps;
+    py::list issues;
+    for (const sim::EpisodeIssue& issue : outcome.issues) {
+      issues.append(py::make_tuple(issue.sample, issue.what));
+    }
+    d["issues"] = issues;
+    return d;
+  }
+
+  py::array_t<double> ToolPose() const {
+    return ArrayOf(Eigen::VectorXd(Checked([&] { return episode_->ToolPose(); })));
+  }
+  double Time() const {
+    return Checked([&] { return episode_->time_s(); });
+  }
+  int Steps() const { return episode_->steps(); }
+  bool Stopped() const { return episode_->stopped(); }
+  double ControlPeriod() const { return episode_->control_period_s(); }
+  long PhysicsSteps() const { return episode_->physics_steps_per_step(); }
+  std::string Task() const { return sim::TaskName(spec_.task); }
+  std::string Carrier() const { return carrier_ == sim::Carrier::kPr2 ? "pr2" : "floating_hands"; }
+  std::uint64_t Seed() const { return seed_; }
+  int EpisodeSamples() const { return spec_.episode_samples; }
+  double EpisodeDuration() const { return spec_.episode_duration_s; }
+
+  py::dict Metrics() const {
+    return Checked([&] {
+      return spec_.task == sim::Task::kPour ? PourDict(episode_->Pour())
+                                            : ReachDict(episode_->Reach());
+    });
+  }
+
+  py::dict Layout() const {
+    const sim::SceneLayout& layout = scene_->layout();
+    py::dict d;
+    d["seed"] = layout.seed;
+    d["start"] = ArrayOf(Eigen::VectorXd(layout.left_start));
+    if (spec_.task == sim::Task::kPour) {
+      d["container"] = ArrayOf(Eigen::VectorXd(layout.container));
+      d["right_hold"] = ArrayOf(Eigen::VectorXd(layout.right_hold));
+      d["ball_count"] = spec_.pour.ball_count;
+      d["container_inner_size"] = ArrayOf(Eigen::VectorXd(spec_.pour.container_inner_size));
+      d["pour_roll_rad"] = spec_.pour.pour_roll_rad;
+    } else {
+      d["red_cube"] = ArrayOf(Eigen::VectorXd(layout.red_cube));
+      d["bowl"] = ArrayOf(Eigen::VectorXd(layout.bowl));
+      d["green_cube"] = ArrayOf(Eigen::VectorXd(layout.green_cube));
+      d["bowl_radius_m"] = spec_.reach.bowl_radius_m;
+      d["reach_tolerance_m"] = spec_.reach.reach_tolerance_m;
+    }
+    return d;
+  }
+
+  py::array_t<std::uint8_t> Render(const std::string& camera, int width, int height) {
+    const render::Frame frame = Translated([&] {
+      const mjData& data = episode_->data();
+      if (!renderer_ || renderer_->options().width != width ||
+          renderer_->options().height != height) {
+        renderer_.reset();  // its context goes before the next one is made
+        render::RenderOptions options;
+        options.width = width;
+        options.height = height;
+        options.depth = false;
+        renderer_ = std::make_unique<render::Renderer>(scene_->model(), options);
+      }
+      renderer_->MakeCurrent();  // another environment's renderer may have been used since
+      try {
+        return renderer_->Render(data, camera);
+      } catch (const std::logic_error& e) {
+        throw std::invalid_argument(e.what());
+      }
+    });
+    py::array_t<std::uint8_t> image({static_cast<py::ssize_t>(frame.height),
+                                     static_cast<py::ssize_t>(frame.width),
+                                     static_cast<py::ssize_t>(3)});
+    std::copy(frame.rgb.begin(), frame.rgb.end(), image.mutable_data());
+    return image;
+  }
+
+ private:
+  // A fresh scene for seed_ (and no renderer of the old one).
+  void Build() {
+    renderer_.reset();
+    episode_.reset();
+    scene_ = std::make_unique<sim::Scene>(spec_, sim::SampleLayout(spec_, seed_), carrier_);
+    episode_ = std::make_unique<sim::SteppedEpisode>(*scene_, options_);
+  }
+
+  // Reading the state before reset() is a usage error, reported as RuntimeError.
+  template <typename Read>
+  static auto Checked(Read&& read) -> decltype(read()) {
+    try {
+      return read();
+    } catch (const std::logic_error& e) {
+      throw std::runtime_error(std::string(e.what()) + " (call reset() first)");
+    }
+  }
+
+  sim::Carrier carrier_;
+  std::uint64_t seed_;
+  sim::SteppedEpisodeOptions options_;
+  sim::SceneSpec spec_;
+  std::unique_ptr<sim::Scene> scene_;
+  std::unique_ptr<sim::SteppedEpisode> episode_;
+  std::unique_ptr<render::Renderer> renderer_;
+};
+
+}  // namespace
+
+void BindSim(py::module_& m) {
+  m.attr("SCENES_DIR") = LTLDMP_SCENES_DIR;
+  m.def("_run_episode", &RunEpisode, py::arg("scene"), py::arg("poses"), py::arg("csv_path"),
+        py::arg("duration_s"), py::arg("seed"), py::arg("carrier"), py::arg("controller"),
+        py::arg("hold_s"), py::arg("video"), py::arg("camera"),
+        "The episode of `ltldmp sim`: (JSON text, executed (T, 6), tracking errors (T,)). Use "
+        "ltldmp.sim.run_episode.");
+  m.def("_demonstration", &Demonstration, py::arg("scene"), py::arg("seed"), py::arg("style"),
+        "The scripted demonstration of `ltldmp demo`: (poses (T, 6), duration_s).");
+  m.def("_scene_summary", &SceneSummary, py::arg("scene"),
+        "task, episode_duration_s, episode_samples, timestep_s (and ball_count) of a scene file.");
+  m.def("_write_trajectory_csv", &WriteCsv, py::arg("path"), py::arg("poses"),
+        py::arg("duration_s"));
+  m.def("_read_trajectory_csv", &ReadCsv, py::arg("path"));
+
+  py::class_<PyEpisode>(m, "_Episode",
+                        "The step-wise episode (sim/tasks/stepped_episode.h) behind PourEnv and "
+                        "ReachEnv.")
+      .def(py::init<const std::string&, long long, const std::string&, double, double>(),
+           py::arg("scene"), py::arg("seed"), py::arg("carrier"), py::arg("control_period_s"),
+           py::arg("settle_s"))
+      .def("reset", &PyEpisode::Reset, py::arg("seed") = py::none())
+      .def("step", &PyEpisode::Step, py::arg("target"))
+      .def("tool_pose", &PyEpisode::ToolPose)
+      .def("metrics", &PyEpisode::Metrics)
+      .def("layout", &PyEpisode::Layout)
+      .def("render", &PyEpisode::Render, py::arg("camera"), py::arg("width"), py::arg("height"))
+      .def_property_readonly("time_s", &PyEpisode::Time)
+      .def_property_readonly("steps", &PyEpisode::Steps)
+      .def_property_readonly("stopped", &PyEpisode::Stopped)
+      .def_property_readonly("control_period_s", &PyEpisode::ControlPeriod)
+      .def_property_readonly("physics_steps_per_step", &PyEpisode::PhysicsSteps)
+      .def_property_readonly("task", &PyEpisode::Task)
+      .def_property_readonly("carrier", &PyEpisode::Carrier)
+      .def_property_readonly("seed", &PyEpisode::Seed)
+      .def_property_readonly("episode_samples", &PyEpisode::EpisodeSamples)
+      .def_property_readonly("episode_duration_s", &PyEpisode::EpisodeDuration);
+}
+
+}  // namespace ltldmp::python

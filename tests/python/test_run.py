@@ -1,0 +1,64 @@
+"""ltldmp.run against `ltldmp run` of the same experiment file."""
+
+import subprocess
+
+import pytest
+
+import ltldmp
+
+# A smaller cut of experiments/paper/quick_one_shot.yaml (same kind and settings, fewer runs and
+# epochs), so the comparison takes seconds.
+SMALL_ONE_SHOT = """\
+name: small_one_shot
+kind: two_d
+settings:
+  train_count: 1
+  test_count: 0
+  epochs: 30
+  eta: 1
+  gamma: 0.005
+  spec_variant: paper
+  log_every: 10
+grid:
+  task: [avoid, slow]
+  mode: [unconstrained, train]
+  seed: {from: 0, count: 1}
+table:
+  group_by: [task, mode]
+  columns: [train_imitation, train_constraint_soft, train_constraint_exact, train_satisfied]
+"""
+
+
+def test_run_returns_the_rows_of_the_cli_run(ltldmp_binary, tmp_path, capfd):
+    experiment = tmp_path / "small.yaml"
+    experiment.write_text(SMALL_ONE_SHOT)
+    subprocess.run([ltldmp_binary, "run", str(experiment), "--out", str(tmp_path / "cli"),
+                    "--jobs", "2"], check=True, capture_output=True)
+    cli = ltldmp.experiments.read_results(tmp_path / "cli" / "results.csv")
+    rows = ltldmp.run(experiment, out=tmp_path / "py", jobs=2)
+    progress = capfd.readouterr().err  # one line per run, on the process's stderr
+    assert "task=avoid,mode=train,seed=0" in progress and "task=slow" in progress
+    assert len(rows) == len(cli) == 4
+    assert [row["run"] for row in rows] == [row["run"] for row in cli]
+    for ours, theirs in zip(rows, cli):
+        assert set(ours) == set(theirs)
+        for column in ours:
+            if "seconds" not in column and column != "realtime_factor":  # wall time
+                assert ours[column] == theirs[column], (ours["run"], column)
+    assert all(row["status"] == "ok" for row in rows)
+    assert isinstance(rows[0]["train_constraint_soft"], float)
+    # A second call finds every run done and returns the same rows.
+    assert ltldmp.run(experiment, out=tmp_path / "py") == rows
+
+
+def test_bad_experiments_are_value_errors(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(SMALL_ONE_SHOT.replace("epochs: 30", "epoch: 30"))
+    with pytest.raises(ValueError, match=r"bad.yaml:\d+:\d+: .*epoch"):
+        ltldmp.run(bad, out=tmp_path / "out")
+    with pytest.raises(ValueError, match="--jobs: expected an integer >= 1, got 0"):
+        ltldmp.run(bad, out=tmp_path / "out", jobs=0)
+    with pytest.raises(ValueError, match="--shard: expected K/N"):
+        ltldmp.run(bad, out=tmp_path / "out", shard="3/2")
+    with pytest.raises(ValueError, match="nothing.yaml"):
+        ltldmp.run(tmp_path / "nothing.yaml", out=tmp_path / "out")
