@@ -255,6 +255,13 @@ class PourEnv(_SceneEnv):
         obs, info = env.reset(seed=3)
         obs, reward, terminated, truncated, info = env.step(tool_pose_target)
 
+    Parameters: scene (a pour scene YAML), seed (the layout: container and start pose
+    jitter), carrier ("pr2" or "floating_hands"), max_steps (truncation), control_period_s
+    (None: the scene's sample period), settle_s (PR-2: time the start pose is held after each
+    reset, as run_episode's executor), render_size ((H, W), at most (480, 640)), camera.
+    A reset settles the balls in the cup first (about 0.5 s of wall time); a step of the pour
+    costs about 30 ms (1.5x faster than real time on this 2-core machine).
+
     Action: the tool pose target (6,) float64, x y z (m) roll pitch yaw (rad) of the left tool
     (the cup's holder) in the torso frame. Each step lasts one control period, by default the
     scene's sample period (episode_duration_s / (episode_samples - 1) = 0.05 s, 20 Hz, 25
@@ -318,8 +325,9 @@ class ReachEnv(_SceneEnv):
         obs, info = env.reset(seed=3)
         obs, reward, terminated, truncated, info = env.step(tool_pose_target)
 
-    Action and control period as PourEnv: a tool pose target (6,) in the torso frame, reached
-    over one control period (0.05 s by default).
+    Parameters, action and control period as PourEnv: a tool pose target (6,) in the torso
+    frame, reached over one control period (0.05 s by default). A reset takes milliseconds, a
+    step about 1 ms with the PR-2 and 0.1 ms with floating hands.
 
     Observation (18,) float64:
         [0:6]    tool pose now (x y z, roll pitch yaw wrapped to (-pi, pi]), torso frame

@@ -5,6 +5,7 @@ add_executable(ltldmp_sim_tasks_test
   metrics_test.cc
   scene_spec_test.cc
   scene_test.cc
+  stepped_episode_test.cc
   trajectory_io_test.cc)
 target_link_libraries(ltldmp_sim_tasks_test PRIVATE ltldmp::sim GTest::gmock GTest::gtest_main)
 ltldmp_target_defaults(ltldmp_sim_tasks_test)

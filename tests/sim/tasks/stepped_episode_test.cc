@@ -1,0 +1,136 @@
+#include "sim/tasks/stepped_episode.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "sim/tasks/demonstrator.h"
+#include "sim/tasks/episode.h"
+
+namespace ltldmp::sim {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Every qpos and qvel of the state, to compare runs bit for bit.
+std::vector<double> State(const mjModel& m, const mjData& d) {
+  std::vector<double> state(d.qpos, d.qpos + m.nq);
+  state.insert(state.end(), d.qvel, d.qvel + m.nv);
+  return state;
+}
+
+std::vector<double> SteppedRun(const Scene& scene, const PoseTrajectory& plan, int steps,
+                               SteppedEpisode& episode) {
+  episode.Reset();
+  for (int k = 1; k <= steps; ++k) {
+    const StepOutcome outcome = episode.Step(plan.poses.row(k).transpose());
+    EXPECT_TRUE(outcome.ok) << outcome.stop_reason;
+  }
+  return State(scene.model(), episode.data());
+}
+
+TEST(SteppedEpisode, SameTargetsGiveBitIdenticalStatesAlsoAfterReset) {
+  SceneSpec spec;
+  spec.pour.ball_count = 20;
+  const SceneLayout layout = SampleLayout(spec, 4);
+  for (const Carrier carrier : {Carrier::kPr2, Carrier::kFloatingHands}) {
+    const Scene scene(spec, layout, carrier);
+    const PoseTrajectory demo = ScriptedDemonstration(spec, layout, 4);
+    SteppedEpisode a(scene);
+    SteppedEpisode b(scene);
+    const std::vector<double> first = SteppedRun(scene, demo, 10, a);
+    EXPECT_EQ(first, SteppedRun(scene, demo, 10, a));  // after Reset
+    EXPECT_EQ(first, SteppedRun(scene, demo, 10, b));  // another episode of the scene
+    EXPECT_EQ(a.steps(), 10);
+    EXPECT_NEAR(a.time_s(), 10 * 0.05, 1e-12);
+  }
+}
+
+TEST(SteppedEpisode, HoldingTheStartPoseKeepsTheBallsInTheCup) {
+  SceneSpec spec;
+  spec.pour.ball_count = 30;
+  const SceneLayout layout = SampleLayout(spec, 2);
+  for (const Carrier carrier : {Carrier::kPr2, Carrier::kFloatingHands}) {
+    const Scene scene(spec, layout, carrier);
+    SteppedEpisode episode(scene);
+    episode.Reset();
+    EXPECT_EQ(episode.Pour().balls_in_cup, 30);
+    for (int k = 0; k < 10; ++k) {
+      const StepOutcome outcome = episode.Step(layout.left_start);
+      ASSERT_TRUE(outcome.ok) << outcome.stop_reason;
+      EXPECT_LT(outcome.tracking_error_m, 0.002);
+    }
+    EXPECT_EQ(episode.Pour().balls_in_cup, 30);
+    EXPECT_LT((episode.ToolPose().head<3>() - layout.left_start.head<3>()).norm(), 0.002);
+  }
+}
+
+TEST(SteppedEpisode, SteppingTheDemonstrationFollowsRunEpisodeClosely) {
+  // Not bit-equal (RunEpisode's spline looks ahead over the whole plan), but the tool path
+  // and the reach metrics agree to millimetres.
+  SceneSpec spec;
+  spec.task = Task::kReach;
+  const SceneLayout layout = SampleLayout(spec, 3);
+  const Scene scene(spec, layout, Carrier::kPr2);
+  const PoseTrajectory demo = ScriptedDemonstration(spec, layout, 3);
+  const EpisodeResult planned = RunEpisode(scene, demo);
+  SteppedEpisode episode(scene);
+  episode.Reset();
+  for (Eigen::Index k = 1; k < demo.poses.rows(); ++k) {
+    const StepOutcome outcome = episode.Step(demo.poses.row(k).transpose());
+    ASSERT_TRUE(outcome.ok) << outcome.stop_reason;
+    EXPECT_LT((outcome.tool.head<3>() - planned.executed.row(k).head<3>().transpose()).norm(),
+              0.01)
+        << "step " << k;
+  }
+  const ReachMetrics reach = episode.Reach();
+  EXPECT_NEAR(reach.final_target_distance_m, planned.reach.final_target_distance_m, 0.003);
+  EXPECT_NEAR(reach.min_bowl_distance_m, planned.reach.min_bowl_distance_m, 0.003);
+  EXPECT_EQ(reach.reached_target, planned.reach.reached_target);
+}
+
+TEST(SteppedEpisode, ControlPeriodIsRoundedToPhysicsSteps) {
+  SceneSpec spec;
+  spec.task = Task::kReach;
+  const Scene scene(spec, SampleLayout(spec, 0));
+  EXPECT_EQ(SteppedEpisode(scene).physics_steps_per_step(), 25);  // 5 s / 99 samples, 2 ms
+  SteppedEpisodeOptions options;
+  options.control_period_s = 0.011;
+  const SteppedEpisode episode(scene, options);
+  EXPECT_EQ(episode.physics_steps_per_step(), 6);
+  EXPECT_NEAR(episode.control_period_s(), 0.012, 1e-15);
+}
+
+TEST(SteppedEpisode, BadUseIsReportedWithItsReason) {
+  SceneSpec spec;
+  spec.task = Task::kReach;
+  const SceneLayout layout = SampleLayout(spec, 0);
+  const Scene scene(spec, layout);
+  SteppedEpisodeOptions options;
+  options.control_period_s = -1;
+  try {
+    SteppedEpisode bad(scene, options);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("SteppedEpisodeOptions.control_period_s: expected >= 0 s"));
+  }
+  SteppedEpisode episode(scene);
+  try {
+    episode.Step(layout.left_start);
+    FAIL() << "no exception";
+  } catch (const std::logic_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("call Reset() first"));
+  }
+  episode.Reset();
+  XyzRpy nan = layout.left_start;
+  nan(2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(episode.Step(nan), std::invalid_argument);
+  EXPECT_THROW(episode.Pour(), std::logic_error);  // a reach scene
+}
+
+}  // namespace
+}  // namespace ltldmp::sim
