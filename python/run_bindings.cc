@@ -1,6 +1,6 @@
-// ltldmp._ltldmp.run_experiment: `ltldmp run` from Python, with the command line's runner and
-// experiment kinds (experiments/runner/run_command.h, experiments/cli.h). Progress goes to the
-// process's stderr as on the command line; python/ltldmp/__init__.py reads results.csv.
+// ltldmp._ltldmp._run_experiment: `ltldmp run` from Python, with the command line's runner and
+// experiment kinds (experiments/runner/run_command.h, experiments/cli.h). Progress goes to
+// sys.stderr, one line per run; python/ltldmp/experiments.py reads results.csv.
 
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -22,11 +22,11 @@ namespace {
 
 namespace py = pybind11;
 
-// Writes through to another stream buffer and keeps a copy, so the error lines of a failed run
-// can go into the Python exception while the progress still reaches stderr.
-class TeeBuffer : public std::streambuf {
+// The runner's progress and error stream: complete lines go to Python's sys.stderr (so a
+// notebook shows them; the GIL is taken per line, from whichever runner thread wrote it), and a
+// copy is kept so the error lines of a failed run can go into the Python exception.
+class PythonStderrBuffer : public std::streambuf {
  public:
-  explicit TeeBuffer(std::streambuf* through) : through_(through) {}
   std::string text() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return copy_;
@@ -41,14 +41,40 @@ class TeeBuffer : public std::streambuf {
   std::streamsize xsputn(const char* s, std::streamsize n) override {
     std::lock_guard<std::mutex> lock(mutex_);
     copy_.append(s, static_cast<size_t>(n));
-    return through_->sputn(s, n);
+    pending_.append(s, static_cast<size_t>(n));
+    const size_t end = pending_.rfind('\n');
+    if (end != std::string::npos) {
+      Write(pending_.substr(0, end + 1));
+      pending_.erase(0, end + 1);
+    }
+    return n;
   }
-  int sync() override { return through_->pubsync(); }
+  int sync() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!pending_.empty()) Write(pending_);
+    pending_.clear();
+    return 0;
+  }
 
  private:
-  std::streambuf* through_;
+  static void Write(const std::string& text) {
+    py::gil_scoped_acquire gil;
+    try {
+      const py::object stderr_stream = py::module_::import("sys").attr("stderr");
+      if (stderr_stream.is_none()) {
+        std::cerr << text << std::flush;
+        return;
+      }
+      stderr_stream.attr("write")(text);
+      stderr_stream.attr("flush")();
+    } catch (const py::error_already_set&) {
+      std::cerr << text << std::flush;  // a closed or broken sys.stderr
+    }
+  }
+
   mutable std::mutex mutex_;
   std::string copy_;
+  std::string pending_;
 };
 
 // The lines of `text` that start with "error: ", without that prefix.
@@ -73,8 +99,8 @@ py::tuple RunExperiment(const std::string& file, const std::string& out, int job
   args.retry_failed = retry_failed;
   const std::vector<experiments::runner::ExperimentKind>& kinds = experiments::ExperimentKinds();
   std::ostringstream table;
-  TeeBuffer tee(std::cerr.rdbuf());
-  std::ostream err(&tee);
+  PythonStderrBuffer stderr_buffer;
+  std::ostream err(&stderr_buffer);
   int code = 0;
   std::string folder = out;
   {
@@ -92,7 +118,7 @@ py::tuple RunExperiment(const std::string& file, const std::string& out, int job
     }
   }
   if (code == experiments::kExitUsageError || code == experiments::kExitInputError) {
-    throw py::value_error(ErrorLines(tee.text()));
+    throw py::value_error(ErrorLines(stderr_buffer.text()));
   }
   return py::make_tuple(code, folder, table.str());
 }

@@ -41,8 +41,8 @@ def run(experiment, out=None, jobs=1, shard=None, retry_failed=False):
     shard         "K/N" to run only every N-th run starting at K (the CLI's --shard), or None
     retry_failed  rerun runs recorded as failed
 
-    Runs already in the folder are kept (resumable, as the CLI). Progress goes to stderr, one
-    line per run. A bad file or argument raises ValueError with the CLI's message; failed runs
+    Runs already in the folder are kept (resumable, as the CLI). Progress goes to sys.stderr,
+    one line per run (as `ltldmp run` prints it when stderr is not a terminal). A bad file or argument raises ValueError with the CLI's message; failed runs
     give a RuntimeWarning and their rows (status "failed", failure says why).
     """
     path = pathlib.Path(os.fspath(experiment))

@@ -29,14 +29,14 @@ table:
 """
 
 
-def test_run_returns_the_rows_of_the_cli_run(ltldmp_binary, tmp_path, capfd):
+def test_run_returns_the_rows_of_the_cli_run(ltldmp_binary, tmp_path, capsys):
     experiment = tmp_path / "small.yaml"
     experiment.write_text(SMALL_ONE_SHOT)
     subprocess.run([ltldmp_binary, "run", str(experiment), "--out", str(tmp_path / "cli"),
                     "--jobs", "2"], check=True, capture_output=True)
     cli = ltldmp.experiments.read_results(tmp_path / "cli" / "results.csv")
     rows = ltldmp.run(experiment, out=tmp_path / "py", jobs=2)
-    progress = capfd.readouterr().err  # one line per run, on the process's stderr
+    progress = capsys.readouterr().err  # one line per run, through sys.stderr
     assert "task=avoid,mode=train,seed=0" in progress and "task=slow" in progress
     assert len(rows) == len(cli) == 4
     assert [row["run"] for row in rows] == [row["run"] for row in cli]
