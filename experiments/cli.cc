@@ -30,13 +30,6 @@ std::string UsageMessage(const CLI::App& app, const CLI::ParseError& error) {
          list + " (and " + message + ")";
 }
 
-// Every experiment kind `ltldmp run` knows, in the order --help lists them.
-const std::vector<runner::ExperimentKind>& ExperimentKinds() {
-  static const std::vector<runner::ExperimentKind> kinds = {TwoDKind(), robot::RobotKind(),
-                                                            runner::DemoKind()};
-  return kinds;
-}
-
 // `ltldmp --version`: what a run record's provenance columns say, for this binary.
 std::string VersionText() {
   const base::BuildInfo& build = base::ThisBuild();
@@ -45,6 +38,12 @@ std::string VersionText() {
 }
 
 }  // namespace
+
+const std::vector<runner::ExperimentKind>& ExperimentKinds() {
+  static const std::vector<runner::ExperimentKind> kinds = {TwoDKind(), robot::RobotKind(),
+                                                            runner::DemoKind()};
+  return kinds;
+}
 
 std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
   auto app = std::make_unique<CLI::App>(
