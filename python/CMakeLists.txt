@@ -34,8 +34,9 @@ foreach(file IN LISTS ltldmp_python_files)
 endforeach()
 add_custom_target(ltldmp_python ALL DEPENDS ${ltldmp_python_outputs} _ltldmp)
 
-# Into the interpreter's site-packages (Debian: /usr/local/lib/python3/dist-packages under the
-# default prefix /usr/local).
+# Into the interpreter's site-packages: LTLDMP_PYTHON_INSTALL_DIR, by default Python3_SITEARCH
+# (Debian 12: /usr/lib/python3/dist-packages), an absolute path, so --prefix does not move it
+# (DESTDIR does; tests/python/install_test.cmake installs that way).
 install(TARGETS _ltldmp LIBRARY DESTINATION "${LTLDMP_PYTHON_INSTALL_DIR}/ltldmp")
 install(DIRECTORY ltldmp/ DESTINATION "${LTLDMP_PYTHON_INSTALL_DIR}/ltldmp"
         FILES_MATCHING PATTERN "*.py")
