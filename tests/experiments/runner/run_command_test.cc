@@ -17,6 +17,7 @@
 
 #include "experiments/runner/demo_kind.h"
 #include "tests/experiments/runner/fake_kind.h"
+#include "tests/experiments/runner/registered_command.h"
 #include "tests/support/csv_fields.h"
 
 namespace ltldmp::experiments::runner {
@@ -27,11 +28,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using CliResult = test::CommandResult;
 
 constexpr char kSweep[] = R"(name: cli_sweep
 kind: fake
@@ -50,30 +47,9 @@ class RunCommandTest : public ::testing::Test {
   // The real command line of `ltldmp run`, registered on an app the way experiments/cli.cc
   // registers its subcommands, and handled the way RunCommandLine handles them.
   CliResult Cli(std::vector<std::string> args) {
-    args.insert(args.begin(), "run");
-    CommandRunner runner;
-    CLI::App app("ltldmp", "ltldmp");
-    app.require_subcommand(0, 1);
-    AddRunCommand(app, &runner, &kinds_);
-    std::ostringstream out, err;
-    CliResult result;
-    try {
-      std::vector<std::string> reversed(args.rbegin(), args.rend());
-      app.parse(reversed);
-    } catch (const CLI::CallForHelp& e) {
-      result.exit_code = app.exit(e, out, err);
-      result.out = out.str();
-      return result;
-    } catch (const CLI::ParseError& e) {
-      result.exit_code = kExitUsageError;
-      result.err = std::string("error: ") + e.what();
-      return result;
-    }
-    if (!runner) throw std::logic_error("the run subcommand did not set the runner");
-    result.exit_code = runner(out, err);
-    result.out = out.str();
-    result.err = err.str();
-    return result;
+    return test::RunRegisteredCommand(
+        "run", std::move(args),
+        [this](CLI::App& app, CommandRunner* runner) { AddRunCommand(app, runner, &kinds_); });
   }
 
   std::string Yaml(const std::string& text = kSweep) {

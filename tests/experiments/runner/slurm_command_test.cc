@@ -11,11 +11,13 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "experiments/runner/run_command.h"
 #include "experiments/runner/slurm_script.h"
 #include "tests/experiments/runner/fake_kind.h"
+#include "tests/experiments/runner/registered_command.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
@@ -26,11 +28,7 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = test::CommandResult;
 
 constexpr char kSweep[] = R"(name: slurm_sweep
 kind: fake
@@ -102,30 +100,9 @@ class SlurmCommandTest : public ::testing::Test {
 
   // The registered command line, parsed and run the way RunCommandLine does it.
   Result Cli(std::vector<std::string> args) {
-    args.insert(args.begin(), "slurm");
-    CommandRunner runner;
-    CLI::App app("ltldmp", "ltldmp");
-    app.require_subcommand(0, 1);
-    AddSlurmCommand(app, &runner, &kinds_);
-    std::ostringstream out, err;
-    Result result;
-    try {
-      std::vector<std::string> reversed(args.rbegin(), args.rend());
-      app.parse(reversed);
-    } catch (const CLI::CallForHelp& e) {
-      result.exit_code = app.exit(e, out, err);
-      result.out = out.str();
-      return result;
-    } catch (const CLI::ParseError& e) {
-      result.exit_code = kExitUsageError;
-      result.err = std::string("error: ") + e.what();
-      return result;
-    }
-    if (!runner) throw std::logic_error("the slurm subcommand did not set the runner");
-    result.exit_code = runner(out, err);
-    result.out = out.str();
-    result.err = err.str();
-    return result;
+    return test::RunRegisteredCommand(
+        "slurm", std::move(args),
+        [this](CLI::App& app, CommandRunner* runner) { AddSlurmCommand(app, runner, &kinds_); });
   }
 
   std::string ArrayScriptPath() const { return out_dir_ + "/slurm/array.sbatch"; }
