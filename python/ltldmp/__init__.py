@@ -15,16 +15,17 @@ Contents:
     sim            the MuJoCo pour and reach scenes: run_episode, render_episode,
                    demonstration, and the environments PourEnv / ReachEnv
     run            run(experiment_yaml, out=..., jobs=...): `ltldmp run`, returns results.csv rows
+    build_info     build_info(): version, commit, build flags and CPU, as `ltldmp --version`
 
 Every function runs the same C++ code as the `ltldmp` command line. Arrays are float64 numpy
 arrays; shapes and values are checked and bad ones raise ValueError.
 """
 
-from ._ltldmp import Evaluation, Formula, FormulaError
+from ._ltldmp import Evaluation, Formula, FormulaError, build_info
 from . import dmp, sim
 from .experiments import run
 
-__all__ = ["Evaluation", "Formula", "FormulaError", "dmp", "run", "sim", "torch"]
+__all__ = ["Evaluation", "Formula", "FormulaError", "build_info", "dmp", "run", "sim", "torch"]
 
 
 def __getattr__(name):

@@ -62,3 +62,17 @@ def test_bad_experiments_are_value_errors(tmp_path):
         ltldmp.run(bad, out=tmp_path / "out", shard="3/2")
     with pytest.raises(ValueError, match="nothing.yaml"):
         ltldmp.run(tmp_path / "nothing.yaml", out=tmp_path / "out")
+
+
+def test_build_info_is_what_the_cli_and_the_run_records_say(ltldmp_binary, tmp_path):
+    info = ltldmp.build_info()
+    version = subprocess.run([ltldmp_binary, "--version"], check=True, capture_output=True,
+                             text=True).stdout.splitlines()
+    assert version == ["ltldmp " + info["version"], "commit " + info["commit"],
+                       "build " + info["build"], "cpu " + info["cpu"]]
+    experiment = tmp_path / "small.yaml"
+    experiment.write_text(SMALL_ONE_SHOT.replace("task: [avoid, slow]", "task: [avoid]")
+                          .replace("mode: [unconstrained, train]", "mode: [unconstrained]"))
+    (row,) = ltldmp.run(experiment, out=tmp_path / "py")
+    assert (row["commit"], row["build"], row["cpu"]) == (info["commit"], info["build"],
+                                                         info["cpu"])
