@@ -3,7 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <regex>
 #include <string>
 
 namespace ltldmp::base {
@@ -12,10 +11,26 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
+// 12 lowercase hex digits, then nothing, "+dirty" or "+unknown"; or "unknown". (Checked by hand:
+// std::regex trips GCC 12's -Wmaybe-uninitialized in the sanitizer build.)
+bool IsCommitStamp(const std::string& commit) {
+  if (commit == "unknown") return true;
+  if (commit.size() < 12) return false;
+  for (size_t i = 0; i < 12; ++i) {
+    const char c = commit[i];
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  }
+  const std::string rest = commit.substr(12);
+  return rest.empty() || rest == "+dirty" || rest == "+unknown";
+}
+
 TEST(BuildInfoTest, CommitIsTwelveHexDigitsMaybeDirtyOrUnknown) {
-  const std::string& commit = ThisBuild().commit;
-  EXPECT_TRUE(std::regex_match(commit, std::regex("([0-9a-f]{12}(\\+dirty|\\+unknown)?|unknown)")))
-      << commit;
+  EXPECT_TRUE(IsCommitStamp(ThisBuild().commit)) << ThisBuild().commit;
+  // The check itself can fail.
+  EXPECT_FALSE(IsCommitStamp("4bb385df483"));
+  EXPECT_FALSE(IsCommitStamp("4bb385df4834+clean"));
+  EXPECT_FALSE(IsCommitStamp("4BB385DF4834"));
+  EXPECT_TRUE(IsCommitStamp("4bb385df4834+dirty"));
 }
 
 TEST(BuildInfoTest, FlagsNameTheCompilerBuildTypeAndArchitecture) {
