@@ -8,7 +8,7 @@ add_executable(base_test
   parse_number_test.cc
   quote_test.cc
 )
-target_link_libraries(base_test PRIVATE ltldmp::base GTest::gtest_main)
+target_link_libraries(base_test PRIVATE ltldmp::base GTest::gmock GTest::gtest_main)
 ltldmp_target_defaults(base_test)
 # What build_info_test expects the recorded flags to say.
 string(JOIN " " ltldmp_test_arch_flags ${LTLDMP_ARCH_FLAGS})
