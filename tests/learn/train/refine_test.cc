@@ -2,13 +2,14 @@
 // of a generated demonstration (which violates its task's specification) ends with a motion
 // that satisfies it (avoid, steady, slow) or meets it to a small exact loss (patrol), at a
 // bounded cost in imitation; the Ceres Jets through the templated rollout and LTL loss
-// (kAutodiff) and the analytic adjoint (kAdjoint) lead the solver to the same weights; bad
+// (kAutodiff) and the analytic adjoint (kAdjoint) lead the solver to comparable repairs; bad
 // sizes give messages and leave the weights alone.
 
 #include "learn/train/refine.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -175,9 +176,11 @@ TEST_F(RefineTest, RepairsTheDemonstrationsOfAvoidSteadyAndSlow) {
       EXPECT_GE(report.imitation_after, report.imitation_before);
       EXPECT_LE(report.imitation_after, bound.imitation_after);
     }
-    // Hundreds of iterations apart, the two runs end near each other (measured: 6% for avoid,
-    // below 1% for the others), not at the same point.
-    EXPECT_NEAR(imitation[0], imitation[1], 0.2 * imitation[0]);
+    // Hundreds of iterations apart, the two runs end near each other, not at the same point:
+    // measured 6% apart for avoid and below 1% for the others in the Release build, but with
+    // x86-64-v3 at -O2 under the sanitizers steady's autodiff run ends at 0.00093 and its
+    // adjoint run at 0.00064 (rounding sends Ceres into another nearby repair). So: within 2x.
+    EXPECT_LE(std::max(imitation[0], imitation[1]), 2 * std::min(imitation[0], imitation[1]));
   }
 }
 
