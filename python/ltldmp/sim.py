@@ -314,7 +314,7 @@ class PourEnv(_SceneEnv):
         return metrics["balls_in_container"] - metrics["balls_spilled"]
 
     def _reward(self, obs, metrics, before):
-        now = metrics["balls_in_container"] - metrics["balls_spilled"]
+        now = self._reward_base(obs, metrics)
         return float(now - before), now
 
 

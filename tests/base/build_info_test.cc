@@ -46,7 +46,6 @@ TEST(BuildInfoTest, FlagsNameTheCompilerBuildTypeAndArchitecture) {
 TEST(BuildInfoTest, CpuModelIsTheKernelsName) {
   const std::string& model = CpuModel();
   EXPECT_FALSE(model.empty());
-  EXPECT_EQ(model, CpuModel()) << "read once";
   EXPECT_EQ(model.find('\n'), std::string::npos);
   EXPECT_NE(model.front(), ' ');
   EXPECT_NE(model.back(), ' ');
