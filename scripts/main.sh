@@ -15,7 +15,10 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 root=$(ltldmp_root)
 cd "$root"
 ltldmp_ensure_packages "${LTLDMP_PACKAGES[@]}"
-LTLDMP_TARGETS="ltldmp ltldmp_python" ltldmp_build build -DCMAKE_BUILD_TYPE=Release
+# Tests and benchmarks off: the main job needs none of the test packages (scripts/test.sh
+# configures the same folder with them on).
+LTLDMP_TARGETS="ltldmp ltldmp_python" ltldmp_build build -DCMAKE_BUILD_TYPE=Release \
+  -DLTLDMP_BUILD_TESTS=OFF -DLTLDMP_BUILD_BENCHMARKS=OFF
 ltldmp=build/experiments/ltldmp
 examples=experiments/examples
 # The interpreter the Python package is built for (CMakeLists.txt prefers Debian's).
