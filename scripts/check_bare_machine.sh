@@ -48,6 +48,10 @@ mounts_inside() {
 cleanup() {
   local status=$?
   trap - EXIT INT TERM
+  if [[ -n "${child:-}" ]]; then
+    kill -TERM "$child" 2>/dev/null || true
+    wait "$child" 2>/dev/null || true
+  fi
   local mount_point
   for mount_point in $(mounts_inside); do
     umount -R "$mount_point" 2>/dev/null || umount -R -l "$mount_point" 2>/dev/null || true
@@ -79,9 +83,12 @@ echo "== bare machine: root made in $((SECONDS - start)) s; cloning commit $comm
 git clone --quiet --no-hardlinks "$root" "$rootfs/root/ltldmp"
 cp /etc/resolv.conf "$rootfs/etc/resolv.conf"
 
-# Runs "$@" in the clone inside the root. unshare --pid --fork: when the command ends, or the
-# watchdog ends it, every process it started ends with it; --mount: the bind mounts below are
-# private to that namespace.
+# Runs "$@" in the clone inside the root, its output also appended to the file $log.
+# unshare --pid --fork --kill-child: when the command ends, or the watchdog or an interrupt ends
+# unshare, the namespace's first process is killed and every process it started ends with it;
+# --mount: the bind mounts below are private to that namespace. The command runs in the
+# background and the script waits for it, so that INT and TERM reach the trap at once.
+child=""
 in_root() {
   local script='
     set -e
@@ -94,25 +101,28 @@ in_root() {
       PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
       bash -c "cd /root/ltldmp && \"\$@\"" bash "$@"'
   timeout --kill-after=30 "$timeout_s" \
-    unshare --pid --fork --mount --propagation private sh -c "$script" sh "$rootfs" "$@"
+    unshare --pid --fork --kill-child --mount --propagation private \
+    sh -c "$script" sh "$rootfs" "$@" </dev/null > >(tee -a "$log") 2>&1 &
+  child=$!
+  local status=0
+  wait "$child" || status=$?
+  child=""
+  ((status != 124)) || echo "error: the watchdog ended '$*' after $timeout_s s" >&2
+  return "$status"
 }
+log="$work/run.log"
 
 if (($# > 0)); then
   echo "== bare machine: running: $*"
-  set +e
-  in_root "$@"
-  status=$?
-  set -e
+  status=0
+  in_root "$@" || status=$?
   echo "== bare machine: '$*' exited $status after $((SECONDS - start)) s"
   exit "$status"
 fi
 
 echo "== bare machine: running bash scripts/main.sh"
-log="$work/main.log"
-set +e
-in_root bash scripts/main.sh 2>&1 | tee "$log"
-status=${PIPESTATUS[0]}
-set -e
+status=0
+in_root bash scripts/main.sh || status=$?
 echo "== bare machine: main.sh exited $status after $((SECONDS - start)) s"
 ((status == 0)) || { echo "error: scripts/main.sh failed on a bare Debian 12 (exit $status)" >&2; exit 1; }
 
@@ -126,7 +136,7 @@ for file in "$pour/files/mode=demo/episode.mp4" "$pour/files/mode=constrained/ep
   [[ -s "$rootfs/root/ltldmp/$file" ]] || fail "$file is missing or empty"
 done
 for video in "$pour/files/mode=demo/episode.mp4" "$pour/files/mode=constrained/episode.mp4"; do
-  frames=$(in_root ffprobe -v error -count_frames -select_streams v:0 \
+  frames=$(log=/dev/null in_root ffprobe -v error -count_frames -select_streams v:0 \
     -show_entries stream=codec_name,nb_read_frames -of csv=p=0 "$video" 2>&1) ||
     fail "ffprobe cannot decode $video: $frames"
   [[ "$frames" =~ ^h264,[1-9][0-9]*$ ]] || fail "$video: expected an H.264 stream with frames, ffprobe says '$frames'"
@@ -134,10 +144,8 @@ for video in "$pour/files/mode=demo/episode.mp4" "$pour/files/mode=constrained/e
 done
 
 echo "== bare machine: an install that stands alone"
-set +e
-in_root bash scripts/check_install.sh build
-install_status=$?
-set -e
+install_status=0
+in_root bash scripts/check_install.sh build || install_status=$?
 ((install_status == 0)) || fail "the relocated install failed (exit $install_status)"
 
 ((failures == 0)) || { echo "error: the bare-machine check found $failures problems" >&2; exit 1; }
