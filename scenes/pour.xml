@@ -4,12 +4,13 @@
      and spliced in (the timestep comes from the scene's YAML part, njmax/nconmax/nstack
      from the ball count in scene.cc). -->
 <mujoco model="pour">
-  <!-- tolerance 1e-3 (was 1e-6): the scripted tip-early pours of seeds 0..19 kept their mean
-       spill (PR-2 19.05 -> 19.20 balls, floating hands 50.80 -> 50.15) with 7.5 instead of
+  <!-- tolerance 1e-3 rather than 1e-6: the scripted tip-early pours of seeds 0..19 keep their
+       mean spill (PR-2 19.05 -> 19.20 balls, floating hands 50.80 -> 50.15) with 7.5 instead of
        15.9 CG iterations per step (PR-2; floating hands 15.9 instead of 21.1), ~35 % less CPU
-       per episode. 1e-4 moved floating hands by -1.75 balls, 15 iterations at 1e-6 by +6.05;
-       Newton took 5x the CPU of CG (dense 614 x 614 Hessian). Measured with a RunEpisode
-       probe that reads mjData.solver_iter; the same means from the JSON of ltldmp sim. -->
+       per episode. 1e-4 moves floating hands by -1.75 balls, 15 iterations at 1e-6 by +6.05;
+       Newton takes 5x the CPU of CG (dense 614 x 614 Hessian). Measured with a RunEpisode
+       probe that reads mjData.solver_iter, with the PR-2's boundinertia at 1e-6
+       (sim/robot/pr2_mjcf.cc); the same means from the JSON of ltldmp sim. -->
   <option solver="CG" iterations="30" tolerance="1e-3" cone="pyramidal"/>
   <visual>
     <global offwidth="640" offheight="480"/>

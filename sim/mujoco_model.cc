@@ -21,7 +21,7 @@ void KeepingWarningHandler(const char* message) { last_warning = message; }
 
 // MuJoCo's big blocks (mjData's buffer: with the pour's constraint room tens of MB, zeroed by
 // mj_makeData and copied whole by mj_copyData) go on transparent huge pages: on the
-// development VM a fresh 80 MB block took 940 ms to zero with 4 KiB pages (one page fault per
+// development VM a fresh 80 MB block takes 940 ms to zero with 4 KiB pages (one page fault per
 // 4 KiB) and 24-600 ms with 2 MiB pages. Small blocks are aligned and padded to 64 bytes as
 // MuJoCo's own mju_malloc does. All come from the C heap, so free() releases any of them, also
 // blocks MuJoCo allocated (with free()-compatible memory) before these hooks were installed.

@@ -82,9 +82,9 @@ std::string DefaultSpec(RobotTask task) {
     // starts to lose balls near 30). The paper's formula has the same shape (far or below ->
     // upright). Three conjuncts make the motion one the arm can follow, found by executing it
     // (the paper leaves this open): near the container stay above its rim (a refined motion
-    // otherwise passed under it and the arm hit the container), at most 2 cm per sample
+    // otherwise passes under it and the arm hits the container), at most 2 cm per sample
     // (0.4 m/s) and a roll rate of at most 0.03 pi per sample (108 degrees/s); without them the
-    // refined pours tracked 6-11 cm off and spilled 19-83 of 100 balls.
+    // position servo tracks refined pours 6-11 cm off and they spill 19-83 of 100 balls.
     return "G((norm(p[0:2] - container[0:2]) > 0.06 | p[2] < container[2] + 0.15) -> "
            "p[3] <= 0.1) & "
            "G(norm(p[0:2] - container[0:2]) < 0.2 -> p[2] >= container[2] + 0.12) & "

@@ -23,8 +23,8 @@ settings:
   # Refinement asks every order of the spec to hold by 1 cm (0.01 pi for angles). The margin is
   # not for tracking lag (the joint trajectory controller tracks within millimetres) but for the
   # optimiser: Ceres stops where the imitation loss balances a small LTL loss, so with margin
-  # 1e-3 the refined plans kept exact losses of 0.003-0.006 (pour, 0 of 5 seeds satisfied) and
-  # 0.0004-0.005 (reach, 2 of 5); with 0.01 every plan of those seeds satisfied its spec
+  # 1e-3 the refined plans keep exact losses of 0.003-0.006 (pour, 0 of 5 seeds satisfied) and
+  # 0.0004-0.005 (reach, 2 of 5); with 0.01 every plan of those seeds satisfies its spec
   # (measured on seeds 0-4 with the PR-2).
   refine_margin: 0.01
   video_seeds: "0"   # files/<run>/episode.mp4 for every mode of seed 0

@@ -221,8 +221,8 @@ MergedResults ResultStore::Merge(const std::vector<RunSpec>& runs) const {
   // the runner's own trailing columns.
   const std::vector<std::string> trailing = {kSecondsColumn, kStatusColumn, kFailureColumn,
                                              kCommitColumn,  kBuildColumn,  kCpuColumn};
-  std::unordered_map<std::string, int> index;  // column -> position; linear lookups made the
-                                               // merge quadratic in the number of columns
+  std::unordered_map<std::string, int> index;  // column -> position; linear lookups would make
+                                               // the merge quadratic in the number of columns
   auto add_column = [&merged, &index](const std::string& column) {
     if (index.emplace(column, static_cast<int>(merged.columns.size())).second) {
       merged.columns.push_back(column);

@@ -165,8 +165,8 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
   std::vector<int> group_columns;
   for (const std::string& name : table.group_by) group_columns.push_back(results.ColumnIndex(name));
   std::vector<Group> groups;
-  std::map<std::vector<std::string>, size_t> group_of_key;  // a linear search per row made
-                                                            // large sweeps quadratic
+  std::map<std::vector<std::string>, size_t> group_of_key;  // a linear search per row would
+                                                            // make large sweeps quadratic
   auto group_for = [&groups, &group_of_key](const std::vector<std::string>& key) -> Group& {
     const auto [it, added] = group_of_key.emplace(key, groups.size());
     if (added) groups.push_back(Group{key, {}, 0, 0, nullptr});

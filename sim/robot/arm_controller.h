@@ -29,7 +29,7 @@ enum class ArmControl {
   /// The default: C2 cubic spline through the IK solutions, inverse-dynamics feed-forward,
   /// PID with ArmControllerOptions::gains.
   kJointTrajectory,
-  /// The earlier executor, kept for comparison: joint targets interpolated linearly between
+  /// A simpler executor, kept for comparison: joint targets interpolated linearly between
   /// samples, a PD servo (servo_kp, servo_kd) with the joints' own damping fed forward, no
   /// inertial feed-forward (it lags fast plans by centimetres).
   kPositionServo,
@@ -59,10 +59,10 @@ struct ArmControllerOptions {
   ArmControl mode = ArmControl::kJointTrajectory;
   /// Feedback gains of kJointTrajectory and of every hold.
   ArmGains gains = Pr2ArmGains();
-  /// Stiffness of kPositionServo, N m / rad (> 0): the old position actuators' kp.
+  /// Stiffness of kPositionServo, N m / rad (> 0), as a MuJoCo position actuator's kp.
   double servo_kp = 600.0;
-  /// Damping of kPositionServo on the velocity error, N m s / rad (>= 0): the 20 N m s / rad
-  /// the old servos added to every joint (passively, with the planned velocity fed forward).
+  /// Damping of kPositionServo on the velocity error, N m s / rad (>= 0): 20 N m s / rad on
+  /// every joint, as passive joint damping with the planned velocity fed forward.
   double servo_kd = 20.0;
   /// Throws std::invalid_argument naming the first bad field.
   void Validate() const;

@@ -14,7 +14,7 @@ namespace {
 
 Arm OtherArm(Arm arm) { return arm == Arm::kLeft ? Arm::kRight : Arm::kLeft; }
 
-// Gains of the old position servo: stiffness and the damping it added to the joints.
+// Gains of the position servo: stiffness and the damping it adds to the joints.
 ArmGains ServoGains(const ArmControllerOptions& options) {
   ArmGains gains;
   for (JointGains& g : gains) g = JointGains{options.servo_kp, options.servo_kd, 0.0, 0.0};
@@ -270,10 +270,10 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
     const Eigen::VectorXd to = result.joint_targets.row(t).transpose();
     const long substeps = sample_step[t] - sample_step[t - 1];
     const Eigen::VectorXd velocity = (to - from) / (static_cast<double>(substeps) * dt);
-    if (servo) torque = damping.cwiseProduct(velocity);  // the old servo's damping feed-forward
+    if (servo) torque = damping.cwiseProduct(velocity);  // the servo's damping feed-forward
     for (long s = 1; s <= substeps && ok; ++s, ++step_index) {
       if (servo) {
-        // As the old position actuators: the target at the end of the step.
+        // As a MuJoCo position actuator: the target at the end of the step.
         const double alpha = static_cast<double>(s) / static_cast<double>(substeps);
         q = (1.0 - alpha) * from + alpha * to;
         ok = step([&] { return controller.Apply(q, velocity, torque, data); });

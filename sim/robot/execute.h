@@ -45,7 +45,7 @@ struct ExecutionOptions {
   /// Time the first sample's joint targets are held before the trajectory starts, s (>= 0):
   /// lets the arm (and anything it holds) come to rest.
   double settle_s = 0.2;
-  /// The controller (joint trajectory by default; the old position servo for comparison).
+  /// The controller (joint trajectory by default; the position servo for comparison).
   ArmControllerOptions control;
   /// If set, called after every physics step (settling and trajectory), e.g. to grab video
   /// frames. Empty (the default): nothing is called. Results are bit-identical either way.

@@ -22,7 +22,7 @@ Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw);
 Eigen::Quaterniond QuatFromRpy(double roll, double pitch, double yaw);
 
 /// Roll, pitch, yaw of a rotation with pitch = asin(-R20) in [-pi/2, pi/2], roll and yaw from
-/// atan2: the quick inverse of RotationFromRpy that recorded tool poses have always used
+/// atan2: the quick inverse of RotationFromRpy that every recorded tool pose uses
 /// (XyzRpyNear then picks the angles). Less accurate than XyzRpyFromPose near gimbal lock,
 /// where asin loses digits and roll and yaw are not defined; replacing one by the other would
 /// change the bits of every recorded trajectory.

@@ -83,8 +83,8 @@ class Generator {
     RobotMjcf out;
     // The bounds give the URDF's massless frame links a little mass; they apply to every body
     // of the document, so boundinertia stays below what scene objects really have: a 7.5 mm,
-    // 1.8 g ball has 4.0e-8 kg m^2, and the earlier 1e-6 made the PR-2's balls 25 times harder
-    // to spin than the floating hands' (the tip-early pour then spilled 18 of 100 balls with the
+    // 1.8 g ball has 4.0e-8 kg m^2, and a bound of 1e-6 makes the PR-2's balls 25 times harder
+    // to spin than the floating hands' (the tip-early pour then spills 18 of 100 balls with the
     // arm and 50 with floating hands). URDF inertias are all >= 8.4e-6.
     out.compiler_and_options = MjcfText({MjcfElement("compiler")
                                              .Set("angle", "radian")

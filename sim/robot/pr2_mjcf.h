@@ -64,7 +64,7 @@ struct RobotMjcfOptions {
   double gripper_opening_m = 0.05;
   /// Added to the URDF damping of each arm joint, N m s / rad (>= 0). 0 by default: the joint
   /// trajectory controller damps with its own d gains, and passive damping would eat the
-  /// effort budget (20 N m s / rad, what the earlier position servos needed, costs the 10 N m
+  /// effort budget (20 N m s / rad, what the position servo damps with, costs the 10 N m
   /// wrist motors their whole limit at 0.5 rad/s).
   double arm_extra_damping = 0.0;
   /// Rotor inertia added to each arm joint (MuJoCo armature), kg m^2 (>= 0).

@@ -43,7 +43,7 @@ Scene::Scene(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier)
   // pyramid rows and the rest is small (6 weld rows, at most 14 arm joint limits), so 4 rows per
   // contact + 50 is all the rows the contacts can ever need: contacts run out first, and running
   // out of either is a MuJoCo warning that stops an episode. Tight on purpose: mjData holds
-  // njmax x njmax and njmax x nv arrays (the old 24 N + 400 rows made ~135 MB per mjData with
+  // njmax x njmax and njmax x nv arrays (24 N + 400 rows would make ~135 MB per mjData with
   // 100 balls).
   const int nconmax = pour ? 4 * p.ball_count + 100 : 100;
   model_->nconmax = nconmax;

@@ -122,7 +122,7 @@ BENCHMARK(BM_MergeResultsFolder)
     ->Complexity(benchmark::oN);
 
 // Without a table section table.md groups by every grid setting, seed included: one row per
-// run, the case a linear search for a row's group made quadratic.
+// run, the case a linear search for a row's group would make quadratic.
 void BM_MergeOneGroupPerRun(benchmark::State& state) {
   Sweep& sweep = SweepOf(static_cast<int>(state.range(0)));
   std::string yaml = sweep.yaml.substr(0, sweep.yaml.find("table:"));

@@ -57,7 +57,7 @@ TEST_F(ResultStoreTest, RecordHasRunSettingsMetricsSecondsStatusFailureAndProven
 
 TEST_F(ResultStoreTest, ProvenanceSurvivesTheMergeAndOldRecordsWithoutItStillRead) {
   store_.Write(runs_[0], MakeRunRecord(runs_[0], Output({{"loss", "1"}}), 0), Output({}));
-  // A record written before provenance was recorded.
+  // A record without the provenance columns.
   scratch_.Write("out/runs/seed=2.csv",
                  "run,task,mode,seed,epochs,lr,verbose,throw_seed,fail_seed,sleep_ms,loss,seconds,"
                  "status,failure\nseed=2,avoid,train,2,3,0.5,false,-1,-1,0,2,0.5,ok,\n");

@@ -121,7 +121,7 @@ TEST_F(TableTest, ListsEachBuildAndCpuWhenTheRunsMixedThem) {
   set("build", "GNU 12.2.0 Release -O3 -DNDEBUG -march=native");
   set("cpu", "Some Older CPU");
   store_.Write(runs_[2], other, output);
-  // Run 3 as written before provenance was recorded.
+  // Run 3 without the provenance columns.
   scratch_.Write(
       "runs/" + runs_[3].name + ".csv",
       "run,task,seed,score,seconds,status,failure\n\"" + runs_[3].id + "\",patrol,1,1,0.5,ok,\n");

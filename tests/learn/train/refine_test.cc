@@ -316,9 +316,9 @@ TEST_F(RefineTest, BadSizesGiveMessagesAndLeaveTheWeightsAlone) {
 }
 
 TEST_F(RefineTest, ReturnsTheBestRoundNotTheLast) {
-  // The adjoint with 300 iterations a round on patrol (seed 2): measured before this rule, the
-  // third round reached exact loss 9e-6 and the fourth, at eta 1000, ended worse at 1.2e-4; the
-  // refined weights are now those of the best round.
+  // The adjoint with 300 iterations a round on patrol (seed 2): the third round reaches exact
+  // loss 9e-6 and the fourth, at eta 1000, ends worse at 1.2e-4; the refined weights are those
+  // of the best round.
   RefineOptions options;
   options.gradient = RefineGradient::kAdjoint;
   Eigen::MatrixXd weights;

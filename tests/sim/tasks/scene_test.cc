@@ -54,8 +54,8 @@ TEST(Scene, PourSceneKnowsCupBallsAndContainer) {
 
 TEST(Scene, BallsHaveTheirOwnMassAndInertiaWithEitherCarrier) {
   // A solid sphere: m = 4/3 pi r^3 rho, I = 2/5 m r^2 about every axis. The PR-2's compiler
-  // bounds apply to the whole document; they once raised the balls' inertia 25-fold, so the
-  // same pour spilled 18 balls with the arm and 50 with floating hands.
+  // bounds apply to the whole document; a boundinertia of 1e-6 raises the balls' inertia
+  // 25-fold, and the same pour spills 18 balls with the arm and 50 with floating hands.
   SceneSpec spec;
   spec.pour.ball_count = 5;
   const double r = spec.pour.ball_radius_m;
@@ -135,8 +135,8 @@ TEST(Scene, SizesFollowTheBallCount) {
 
 TEST(Scene, PourDataStaysSmall) {
   // One mjData of the 100-ball pour: 82 MB with 4 N + 100 contacts and 4 rows per contact
-  // (njmax x njmax and njmax x nv arrays); the old 24 N + 400 rows made 135 MB. Fails if the
-  // sizes grow back.
+  // (njmax x njmax and njmax x nv arrays); 24 N + 400 rows would make 135 MB. Fails if the
+  // sizes grow.
   const SceneSpec spec;
   const Scene scene(spec, SampleLayout(spec, 1), Carrier::kPr2);
   MjDataPtr data = MakeData(scene.model());
