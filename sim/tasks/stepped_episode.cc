@@ -3,8 +3,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "sim/robot/execute.h"
 
@@ -116,36 +120,42 @@ ReachMetrics SteppedEpisode::Reach() const {
 }
 
 void SteppedEpisode::Reset() {
-  data_ = scene_.MakeInitialState();
-  steps_ = 0;
-  stopped_ = false;
-  path_.clear();
+  // The new state and parts are made in locals and swapped in only when all of them are ready,
+  // so a Reset that throws (the start pose out of reach, a warning while settling) leaves the
+  // episode as it was: still running, or still waiting for its first Reset.
+  MjDataPtr data = scene_.MakeInitialState();
   const mjModel& m = scene_.model();
-  mjData& d = *data_;
+  mjData& d = *data;
+  Eigen::VectorXd setpoint;
+  Eigen::VectorXd setpoint_velocity;
+  std::unique_ptr<ArmIk> ik, scratch_ik;
+  std::unique_ptr<DynamicsScratch> scratch;
+  std::unique_ptr<ArmFeedforward> feedforward;
+  std::unique_ptr<ArmController> controller, other;
   if (scene_.carrier() == Carrier::kFloatingHands) {
-    setpoint_ = scene_.layout().left_start;
-    setpoint_velocity_ = Eigen::VectorXd::Zero(6);
+    setpoint = scene_.layout().left_start;
+    setpoint_velocity = Eigen::VectorXd::Zero(6);
   } else {
     // The executor's parts, built once per state (the scratch copies the settled balls, as
     // ExecuteTrajectory's does at its start).
-    ik_ = std::make_unique<ArmIk>(m, Arm::kLeft, options_.ik);
-    scratch_ = std::make_unique<DynamicsScratch>(m);
-    scratch_->CopyPositions(d);
-    scratch_ik_ = std::make_unique<ArmIk>(scratch_->model(), Arm::kLeft, options_.ik);
-    feedforward_ = std::make_unique<ArmFeedforward>(*scratch_, Arm::kLeft);
-    controller_ = std::make_unique<ArmController>(m, Arm::kLeft, options_.gains);
-    other_ = std::make_unique<ArmController>(m, Arm::kRight);
+    ik = std::make_unique<ArmIk>(m, Arm::kLeft, options_.ik);
+    scratch = std::make_unique<DynamicsScratch>(m);
+    scratch->CopyPositions(d);
+    scratch_ik = std::make_unique<ArmIk>(scratch->model(), Arm::kLeft, options_.ik);
+    feedforward = std::make_unique<ArmFeedforward>(*scratch, Arm::kLeft);
+    controller = std::make_unique<ArmController>(m, Arm::kLeft, options_.gains);
+    other = std::make_unique<ArmController>(m, Arm::kRight);
     // MakeInitialState put the arm at the start pose by IK; hold those joints while settling,
     // as the executor holds its first sample.
-    setpoint_ = ik_->ArmQpos(d);
-    setpoint_velocity_ = Eigen::VectorXd::Zero(7);
-    controller_->SetHoldTarget(d, setpoint_);
+    setpoint = ik->ArmQpos(d);
+    setpoint_velocity = Eigen::VectorXd::Zero(7);
+    controller->SetHoldTarget(d, setpoint);
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
     const long settle_steps = std::lround(options_.settle_s / m.opt.timestep);
     for (long s = 0; s < settle_steps; ++s) {
       mj_step1(&m, &d);
-      controller_->Apply(setpoint_, zero, zero, d);
-      other_->Hold(d);
+      controller->Apply(setpoint, zero, zero, d);
+      other->Hold(d);
       mj_step2(&m, &d);
     }
     const std::string warnings = DescribeWarnings(d);
@@ -155,21 +165,43 @@ void SteppedEpisode::Reset() {
     }
   }
   mj_kinematics(&m, &d);
-  start_time_ = d.time;
-  path_.push_back(ToolPose().head<3>());
+  std::vector<Eigen::Vector3d> path{scene_.ToolPoseInTorso(d).head<3>()};
+
+  // Nothing below throws.
+  data_ = std::move(data);
+  start_time_ = data_->time;
+  steps_ = 0;
+  stopped_ = false;
+  path_.swap(path);
+  setpoint_.swap(setpoint);
+  setpoint_velocity_.swap(setpoint_velocity);
+  ik_ = std::move(ik);
+  scratch_ik_ = std::move(scratch_ik);
+  feedforward_ = std::move(feedforward);  // before the scratch it refers to is replaced
+  scratch_ = std::move(scratch);
+  controller_ = std::move(controller);
+  other_ = std::move(other);
 }
 
 StepOutcome SteppedEpisode::Step(const XyzRpy& target) {
   if (!data_) throw std::logic_error("SteppedEpisode::Step: call Reset() first");
   if (stopped_) {
     throw std::logic_error(
-        "SteppedEpisode::Step: the episode stopped (MuJoCo warned); call "
-        "Reset() to start a new one");
+        "SteppedEpisode::Step: the episode stopped (a MuJoCo warning or error, or an exception "
+        "in an earlier step); call Reset() to start a new one");
   }
   if (!target.allFinite()) {
     throw std::invalid_argument("SteppedEpisode::Step: expected a finite target pose");
   }
-  StepOutcome outcome = scene_.carrier() == Carrier::kPr2 ? StepPr2(target) : StepHands(target);
+  StepOutcome outcome;
+  try {
+    outcome = scene_.carrier() == Carrier::kPr2 ? StepPr2(target) : StepHands(target);
+  } catch (...) {
+    // The physics may have run part of the step without the setpoint, the path and the step
+    // count following it; such a state is not continued.
+    stopped_ = true;
+    throw;
+  }
   outcome.tracking_error_m = (outcome.tool.head<3>() - target.head<3>()).norm();
   if (!outcome.ok) stopped_ = true;
   ++steps_;

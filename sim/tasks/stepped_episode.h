@@ -71,12 +71,14 @@ class SteppedEpisode {
   SteppedEpisode& operator=(const SteppedEpisode&) = delete;
 
   /// A fresh initial state (Scene::MakeInitialState; PR-2: then settle_s at the start pose).
-  /// Throws MujocoError if the scene cannot be settled.
+  /// Throws MujocoError if the scene cannot be settled or (PR-2) its start pose cannot be
+  /// reached; the episode is then unchanged (the state, steps and parts of before the call).
   void Reset();
 
   /// Moves the tool towards `target` (torso frame) over one control period. Throws
   /// std::invalid_argument for a non-finite target and std::logic_error before Reset() or after
-  /// the episode stopped (ok = false).
+  /// the episode stopped (ok = false), both before anything changes. Any other exception comes
+  /// from inside the step, after part of its physics ran: the episode is then stopped.
   StepOutcome Step(const XyzRpy& target);
 
   const Scene& scene() const { return scene_; }

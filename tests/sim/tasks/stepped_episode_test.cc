@@ -83,8 +83,7 @@ TEST(SteppedEpisode, SteppingTheDemonstrationFollowsRunEpisodeClosely) {
   for (Eigen::Index k = 1; k < demo.poses.rows(); ++k) {
     const StepOutcome outcome = episode.Step(demo.poses.row(k).transpose());
     ASSERT_TRUE(outcome.ok) << outcome.stop_reason;
-    EXPECT_LT((outcome.tool.head<3>() - planned.executed.row(k).head<3>().transpose()).norm(),
-              0.01)
+    EXPECT_LT((outcome.tool.head<3>() - planned.executed.row(k).head<3>().transpose()).norm(), 0.01)
         << "step " << k;
   }
   const ReachMetrics reach = episode.Reach();
@@ -130,6 +129,31 @@ TEST(SteppedEpisode, BadUseIsReportedWithItsReason) {
   nan(2) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(episode.Step(nan), std::invalid_argument);
   EXPECT_THROW(episode.Pour(), std::logic_error);  // a reach scene
+}
+
+TEST(SteppedEpisode, ResetThatFailsLeavesTheEpisodeAsItWas) {
+  SceneSpec spec;
+  spec.task = Task::kReach;
+  SceneLayout layout = SampleLayout(spec, 0);
+  layout.left_start(0) += 1.0;  // a metre further ahead: out of the left arm's reach
+  const Scene scene(spec, layout, Carrier::kPr2);
+  SteppedEpisode episode(scene);
+  try {
+    episode.Reset();
+    FAIL() << "no exception";
+  } catch (const MujocoError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("left arm cannot reach the start pose"));
+  }
+  // Still waiting for its first Reset: nothing of the failed one was kept.
+  EXPECT_EQ(episode.steps(), 0);
+  EXPECT_FALSE(episode.stopped());
+  EXPECT_THROW(episode.data(), std::logic_error);
+  try {
+    episode.Step(layout.left_start);
+    FAIL() << "no exception";
+  } catch (const std::logic_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("call Reset() first"));
+  }
 }
 
 }  // namespace
