@@ -14,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "base/input_error.h"
@@ -192,6 +193,11 @@ py::dict ReachDict(const sim::ReachMetrics& reach) {
 // The step-wise episode behind PourEnv / ReachEnv: owns the scene of the current seed (rebuilt
 // when reset() is given another seed), its SteppedEpisode and, once render() was called, a
 // Renderer of that scene.
+//
+// Every call either completes or raises with the object as it was before it (strong guarantee),
+// so the Python object is never left half-built: scene_ and episode_ are set in the constructor
+// and only ever replaced by a scene and an episode that were fully made and reset. The one
+// exception is render(), which may drop its cached renderer (rebuilt by the next call).
 class PyEpisode {
  public:
   PyEpisode(const std::string& scene_path, long long seed, const std::string& carrier,
@@ -202,18 +208,38 @@ class PyEpisode {
     Translated([&] {
       options_.Validate();
       spec_ = experiments::robot::LoadSceneConfig(scene_path);
-      Build();
+      scene_ = MakeScene(seed_);
+      episode_ = std::make_unique<sim::SteppedEpisode>(*scene_, options_);
     });
   }
 
+  // A new seed: the scene of that seed and an episode of it are made and reset aside, and
+  // replace the current ones only if all of that succeeded. The same seed: the episode resets
+  // itself, which also leaves it unchanged if it throws (SteppedEpisode::Reset).
   void Reset(const std::optional<long long>& seed) {
     const std::uint64_t next = seed ? ParseSeed(*seed) : seed_;
     Translated([&] {
-      if (next != seed_) {
-        seed_ = next;
-        Build();
+      std::unique_ptr<sim::Scene> scene;
+      std::unique_ptr<sim::SteppedEpisode> episode;
+      try {
+        if (next == seed_) {
+          Episode().Reset();
+          return;
+        }
+        scene = MakeScene(next);
+        episode = std::make_unique<sim::SteppedEpisode>(*scene, options_);
+        episode->Reset();
+      } catch (const sim::MujocoError& e) {
+        throw sim::MujocoError("reset(seed=" + std::to_string(next) + "): " + e.what() +
+                               "; the environment is unchanged (still seed " +
+                               std::to_string(seed_) + ")");
       }
-      episode_->Reset();
+      // Nothing below throws. The renderer and the old episode refer to the old scene, so
+      // they go first.
+      renderer_.reset();
+      episode_ = std::move(episode);
+      scene_ = std::move(scene);
+      seed_ = next;
     });
   }
 
@@ -229,7 +255,7 @@ class PyEpisode {
     const sim::XyzRpy pose = VectorAt(target, 0);
     const sim::StepOutcome outcome = Translated([&] {
       try {
-        return episode_->Step(pose);
+        return Episode().Step(pose);
       } catch (const std::logic_error& e) {
         if (dynamic_cast<const std::invalid_argument*>(&e) != nullptr) throw;
         throw std::runtime_error(e.what());
@@ -251,15 +277,15 @@ class PyEpisode {
   }
 
   py::array_t<double> ToolPose() const {
-    return ArrayOf(Eigen::VectorXd(Checked([&] { return episode_->ToolPose(); })));
+    return ArrayOf(Eigen::VectorXd(Checked([&] { return Episode().ToolPose(); })));
   }
   double Time() const {
-    return Checked([&] { return episode_->time_s(); });
+    return Checked([&] { return Episode().time_s(); });
   }
-  int Steps() const { return episode_->steps(); }
-  bool Stopped() const { return episode_->stopped(); }
-  double ControlPeriod() const { return episode_->control_period_s(); }
-  long PhysicsSteps() const { return episode_->physics_steps_per_step(); }
+  int Steps() const { return Episode().steps(); }
+  bool Stopped() const { return Episode().stopped(); }
+  double ControlPeriod() const { return Episode().control_period_s(); }
+  long PhysicsSteps() const { return Episode().physics_steps_per_step(); }
   std::string Task() const { return sim::TaskName(spec_.task); }
   std::string Carrier() const { return carrier_ == sim::Carrier::kPr2 ? "pr2" : "floating_hands"; }
   std::uint64_t Seed() const { return seed_; }
@@ -268,13 +294,13 @@ class PyEpisode {
 
   py::dict Metrics() const {
     return Checked([&] {
-      return spec_.task == sim::Task::kPour ? PourDict(episode_->Pour())
-                                            : ReachDict(episode_->Reach());
+      return spec_.task == sim::Task::kPour ? PourDict(Episode().Pour())
+                                            : ReachDict(Episode().Reach());
     });
   }
 
   py::dict Layout() const {
-    const sim::SceneLayout& layout = scene_->layout();
+    const sim::SceneLayout& layout = Episode().scene().layout();
     py::dict d;
     d["seed"] = layout.seed;
     d["start"] = ArrayOf(Eigen::VectorXd(layout.left_start));
@@ -296,15 +322,17 @@ class PyEpisode {
 
   py::array_t<std::uint8_t> Render(const std::string& camera, int width, int height) {
     const render::Frame frame = Translated([&] {
-      const mjData& data = episode_->data();
+      const mjData& data = Checked([&]() -> const mjData& { return Episode().data(); });
       if (!renderer_ || renderer_->options().width != width ||
           renderer_->options().height != height) {
-        renderer_.reset();  // its context goes before the next one is made
+        // Its context goes before the next one is made; if making that one throws (a size
+        // beyond the scene's offscreen buffer), the next render() makes one again.
+        renderer_.reset();
         render::RenderOptions options;
         options.width = width;
         options.height = height;
         options.depth = false;
-        renderer_ = std::make_unique<render::Renderer>(scene_->model(), options);
+        renderer_ = std::make_unique<render::Renderer>(Episode().scene().model(), options);
       }
       renderer_->MakeCurrent();  // another environment's renderer may have been used since
       try {
@@ -321,12 +349,20 @@ class PyEpisode {
   }
 
  private:
-  // A fresh scene for seed_ (and no renderer of the old one).
-  void Build() {
-    renderer_.reset();
-    episode_.reset();
-    scene_ = std::make_unique<sim::Scene>(spec_, sim::SampleLayout(spec_, seed_), carrier_);
-    episode_ = std::make_unique<sim::SteppedEpisode>(*scene_, options_);
+  std::unique_ptr<sim::Scene> MakeScene(std::uint64_t seed) const {
+    return std::make_unique<sim::Scene>(spec_, sim::SampleLayout(spec_, seed), carrier_);
+  }
+
+  // The episode of the current scene; set by the constructor and never null afterwards (a
+  // failed reset keeps the old one). The check keeps a broken invariant a Python exception.
+  const sim::SteppedEpisode& Episode() const {
+    if (!episode_) {
+      throw std::runtime_error("ltldmp: internal error: the environment has no episode");
+    }
+    return *episode_;
+  }
+  sim::SteppedEpisode& Episode() {
+    return const_cast<sim::SteppedEpisode&>(std::as_const(*this).Episode());
   }
 
   // Reading the state before reset() is a usage error, reported as RuntimeError.

@@ -199,7 +199,11 @@ class _SceneEnv:
     # --- the Gymnasium-style calls ----------------------------------------------------------
     def reset(self, seed=None, options=None):
         """Starts an episode: returns (obs, info). seed: a new layout seed (the scene is
-        rebuilt, deterministically); None keeps the current one. options is ignored."""
+        rebuilt, deterministically); None keeps the current one. options is ignored.
+
+        A reset that fails (RuntimeError, e.g. the PR-2 cannot reach that seed's start pose)
+        changes nothing: the environment keeps its seed, layout and episode, which step() goes
+        on with, and the message says which seed it kept."""
         self._episode.reset(None if seed is None else int(seed))
         self._layout = self._episode.layout()
         self._previous_tool = self._episode.tool_pose()
