@@ -65,6 +65,66 @@ PourMetrics MeasurePour(const Scene& scene, const mjData& data) {
   return metrics;
 }
 
+BallState ClassifyBallState(const PourSpec& spec, const Eigen::Vector3d& ball_world,
+                            const Eigen::Vector3d& ball_velocity, const Eigen::Vector3d& cup_origin,
+                            const Eigen::Matrix3d& cup_rotation,
+                            const Eigen::Vector3d& container_origin,
+                            const Eigen::Matrix3d& container_rotation) {
+  switch (ClassifyBall(spec, ball_world, cup_origin, cup_rotation, container_origin,
+                       container_rotation)) {
+    case BallPlace::kCup:
+      return BallState::kCup;
+    case BallPlace::kContainer:
+      return BallState::kContainer;
+    case BallPlace::kSpilled:
+      break;
+  }
+  if (ball_velocity.norm() < kBallRestSpeedMps) return BallState::kSpilled;
+  const Eigen::Vector3d in_box = container_rotation.transpose() * (ball_world - container_origin);
+  if (in_box.z() >= spec.container_inner_size.z()) return BallState::kInFlight;
+  const Eigen::Vector3d in_cup = cup_rotation.transpose() * (ball_world - cup_origin);
+  const double diameter = 2 * spec.ball_radius_m;
+  const bool at_lip = std::hypot(in_cup.x(), in_cup.y()) <= spec.cup_inner_radius_m + diameter &&
+                      in_cup.z() >= -diameter && in_cup.z() <= spec.cup_height_m + diameter;
+  return at_lip ? BallState::kInFlight : BallState::kSpilled;
+}
+
+LivePourMetrics MeasureLivePour(const Scene& scene, const mjData& data) {
+  if (scene.spec().task != Task::kPour) {
+    throw std::invalid_argument("MeasureLivePour: expected a pour scene, got a " +
+                                TaskName(scene.spec().task) + " scene");
+  }
+  const mjModel& m = scene.model();
+  Eigen::Vector3d cup_origin;
+  Eigen::Matrix3d cup_rotation;
+  scene.CupFrame(data, cup_origin, cup_rotation);
+  const Eigen::Vector3d container_origin = BodyPosition(data, scene.container_body());
+  const Eigen::Matrix3d container_rotation = BodyRotation(data, scene.container_body());
+  LivePourMetrics metrics;
+  for (int body : scene.ball_bodies()) {
+    ++metrics.balls_total;
+    // A ball's free joint: its first three dofs are the centre's linear velocity (world frame).
+    const int dof = m.jnt_dofadr[m.body_jntadr[body]];
+    const Eigen::Vector3d velocity = Eigen::Map<const Eigen::Vector3d>(data.qvel + dof);
+    switch (ClassifyBallState(scene.spec().pour, BodyPosition(data, body), velocity, cup_origin,
+                              cup_rotation, container_origin, container_rotation)) {
+      case BallState::kCup:
+        ++metrics.balls_in_cup;
+        break;
+      case BallState::kContainer:
+        ++metrics.balls_in_container;
+        break;
+      case BallState::kInFlight:
+        ++metrics.balls_in_flight;
+        break;
+      case BallState::kSpilled:
+        ++metrics.balls_spilled;
+        break;
+    }
+  }
+  return metrics;
+}
+
 ReachMetrics MeasureReach(const ReachSpec& spec, const SceneLayout& layout,
                           const Eigen::MatrixXd& tool_positions) {
   if (tool_positions.cols() != 3 || tool_positions.rows() < 1) {

@@ -8,9 +8,9 @@ target_include_directories(ltldmp_test_support_test PRIVATE ${PROJECT_SOURCE_DIR
 ltldmp_target_defaults(ltldmp_test_support_test)
 gtest_discover_tests(ltldmp_test_support_test TEST_PREFIX "support." DISCOVERY_TIMEOUT 60)
 
-# episode_equality.h needs sim/, which a learn-only build does not have.
+# episode_equality.h and place_ball.h need sim/, which a learn-only build does not have.
 if(NOT LTLDMP_ONLY_LEARN)
-  add_executable(ltldmp_test_support_sim_test episode_equality_test.cc)
+  add_executable(ltldmp_test_support_sim_test episode_equality_test.cc place_ball_test.cc)
   target_link_libraries(ltldmp_test_support_sim_test PRIVATE ltldmp::sim GTest::gmock
                                                              GTest::gtest_main)
   ltldmp_target_defaults(ltldmp_test_support_sim_test)
