@@ -37,19 +37,6 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// Running counts of the balls (pour) for the caption's second line.
-std::string LiveLine(const sim::Scene& scene, const mjData& data, double t) {
-  char line[160];
-  if (scene.spec().task == sim::Task::kPour) {
-    const sim::PourMetrics pour = sim::MeasurePour(scene, data);
-    std::snprintf(line, sizeof(line), "t = %.2f s | spilled %d | poured %d | left %d", t,
-                  pour.balls_spilled, pour.balls_in_container, pour.balls_in_cup);
-  } else {
-    std::snprintf(line, sizeof(line), "t = %.2f s", t);
-  }
-  return line;
-}
-
 std::string JoinLines(const std::string& first, const std::string& second) {
   if (first.empty()) return second;
   return first + "\n" + second;
@@ -127,6 +114,19 @@ std::vector<Region> ReachRegions(const sim::Scene& scene, double bowl_keep_out_r
   green.half_size = Eigen::Vector3d::Constant(scene.spec().reach.reach_tolerance_m);
   green.rgba = {0.1f, 0.9f, 0.2f, 0.35f};
   return {bowl, green};
+}
+
+std::string LiveCounts(const sim::Scene& scene, const mjData& data, double t_s) {
+  char line[160];
+  if (scene.spec().task == sim::Task::kPour) {
+    const sim::LivePourMetrics pour = sim::MeasureLivePour(scene, data);
+    std::snprintf(
+        line, sizeof(line), "t = %.2f s | spilled %d | in flight %d | poured %d | left %d", t_s,
+        pour.balls_spilled, pour.balls_in_flight, pour.balls_in_container, pour.balls_in_cup);
+  } else {
+    std::snprintf(line, sizeof(line), "t = %.2f s", t_s);
+  }
+  return line;
 }
 
 std::string ResultCounts(const sim::Scene& scene, const sim::EpisodeResult& result) {
@@ -226,7 +226,7 @@ sim::EpisodeResult RecordEpisode(const sim::Scene& scene, const sim::PoseTraject
       Clock::time_point phase = Clock::now();
       for (int k = 0; k < pending_count; ++k) writer.AddFrame(pending);
       local.encode_s += Seconds(phase);
-      decorations.caption = JoinLines(video.caption, LiveLine(scene, data, t));
+      decorations.caption = JoinLines(video.caption, LiveCounts(scene, data, t));
       phase = Clock::now();
       pending = renderer.Render(data, video.camera, decorations);
       local.render_s += Seconds(phase);

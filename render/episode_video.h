@@ -3,10 +3,11 @@
 // sim::RunEpisode does (same result, bit-identical metrics and executed path) while grabbing
 // frames at the video's own rate (FrameClock, independent of the physics step) through
 // EpisodeOptions::step_observer, and writes an MP4 with the planned tool path (thin blue line),
-// the executed tool path so far (orange), translucent constraint regions and a caption that ends
-// with the episode's counts (pour: spilled / poured / left in the cup; reach: bowl clearance /
-// green visited / target reached) and the caller's verdict. WriteEpisodeStill writes one PNG of
-// a state with the same decorations (README pictures).
+// the executed tool path so far (orange), translucent constraint regions and a caption with the
+// running counts (pour: spilled / in flight / poured / left in the cup, LiveCounts) that ends
+// with the episode's result (pour: spilled / poured / left; reach: bowl clearance / green
+// visited / target reached, ResultCounts) and the caller's verdict. WriteEpisodeStill writes one
+// PNG of a state with the same decorations (README pictures).
 //
 // Frames: trajectories are torso-frame tool poses (sim/tasks/scene_spec.h); everything drawn is
 // converted to the world frame with scene.layout().world_from_torso (the torso is not rotated).
@@ -91,6 +92,13 @@ std::vector<Region> PourRegions(const sim::Scene& scene, double radius_m, double
 /// cube's visit zone, a sphere of spec.reach.reach_tolerance_m (green). Throws
 /// std::invalid_argument for a pour scene or a radius that is not > 0.
 std::vector<Region> ReachRegions(const sim::Scene& scene, double bowl_keep_out_radius_m);
+
+/// The running caption line of a frame at sim time `t_s` (s) of `data` (positions and
+/// velocities current): pour "t = 3.00 s | spilled 1 | in flight 7 | poured 85 | left 7",
+/// counted by sim::MeasureLivePour, so a ball falling from the cup to the container is in
+/// flight, not spilled, and spilled + in flight is what the result would count as spilled in
+/// this state; reach "t = 3.00 s".
+std::string LiveCounts(const sim::Scene& scene, const mjData& data, double t_s);
 
 /// The counts of a result as one caption line: pour "spilled 3 | poured 90 | left 7", reach
 /// "bowl clearance -0.012 m | green visited: no | target reached: yes".

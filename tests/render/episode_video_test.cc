@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -15,12 +17,14 @@
 #include "sim/tasks/demonstrator.h"
 #include "tests/support/episode_equality.h"
 #include "tests/support/ffprobe.h"
+#include "tests/support/place_ball.h"
 #include "tests/support/scratch_dir.h"
 
 namespace ltldmp::render {
 namespace {
 
 using ::ltldmp::test::EpisodesBitEqual;
+using ::ltldmp::test::PlaceBall;
 using ::ltldmp::test::ProbeVideo;
 using ::ltldmp::test::ScratchDir;
 using ::testing::AllOf;
@@ -222,6 +226,88 @@ TEST(ResultCounts, PourCountsNameSpilledPouredAndLeft) {
   result.stop_reason = "MuJoCo warning";
   EXPECT_EQ(ResultCounts(*pour.scene, result),
             "spilled 1 | poured 8 | left 1 | stopped: MuJoCo warning");
+}
+
+TEST(LiveCounts, PourCaptionTellsInFlightFromSpilled) {
+  const ShortPour pour;
+  const sim::Scene& scene = *pour.scene;
+  sim::MjDataPtr data = scene.MakeInitialState();
+  mj_forward(&scene.model(), data.get());
+  EXPECT_EQ(LiveCounts(scene, *data, 0),
+            "t = 0.00 s | spilled 0 | in flight 0 | poured 0 | left 10");
+  const double r = pour.spec.pour.ball_radius_m;
+  const Eigen::Vector3d container(data->xpos + 3 * scene.container_body());
+  // Ball 0 falls beside the container, above its rim; ball 1 lies on the floor; ball 2 lies in
+  // the container.
+  PlaceBall(scene, *data, 0, container + Eigen::Vector3d(0.3, 0, 0.4), Eigen::Vector3d(0, 0, -2));
+  PlaceBall(scene, *data, 1, Eigen::Vector3d(1.5, 1.0, r - 1e-4), Eigen::Vector3d::Zero());
+  PlaceBall(scene, *data, 2, container + Eigen::Vector3d(0, 0, r), Eigen::Vector3d::Zero());
+  mj_forward(&scene.model(), data.get());
+  EXPECT_EQ(LiveCounts(scene, *data, 3.0),
+            "t = 3.00 s | spilled 1 | in flight 1 | poured 1 | left 7");
+
+  sim::SceneSpec reach_spec;
+  reach_spec.task = sim::Task::kReach;
+  const sim::Scene reach(reach_spec, sim::SampleLayout(reach_spec, 0));
+  sim::MjDataPtr reach_data = reach.MakeInitialState();
+  EXPECT_EQ(LiveCounts(reach, *reach_data, 1.5), "t = 1.50 s");
+}
+
+// The running counts of a caption line: spilled, in flight, poured, left.
+struct CaptionCounts {
+  int spilled = -1, in_flight = -1, poured = -1, left = -1;
+};
+CaptionCounts ParseCounts(const std::string& line) {
+  CaptionCounts c;
+  double t = 0;
+  EXPECT_EQ(std::sscanf(line.c_str(), "t = %lf s | spilled %d | in flight %d | poured %d | left %d",
+                        &t, &c.spilled, &c.in_flight, &c.poured, &c.left),
+            5)
+      << line;
+  return c;
+}
+
+TEST(RecordEpisode, SpilledCountOfTheCaptionEndsAtTheResults) {
+  // The early-tipping pour (balls fly towards the container and some miss it) with 20 balls
+  // and floating hands, recorded; the caption line of every physics step's state is kept.
+  const ScratchDir dir;
+  sim::SceneSpec spec;
+  spec.pour.ball_count = 20;
+  const sim::SceneLayout layout = sim::SampleLayout(spec, 5);
+  const sim::Scene scene(spec, layout);
+  const sim::PoseTrajectory planned = sim::ScriptedDemonstration(spec, layout, 5);
+  std::vector<std::string> lines;
+  sim::EpisodeOptions episode;
+  episode.step_observer = [&](const mjModel&, const mjData& data) {
+    lines.push_back(LiveCounts(scene, data, data.time));
+  };
+  EpisodeVideoOptions video = SmallVideo(dir.File("tip_early.mp4"));
+  video.fps = 10;
+  const sim::EpisodeResult result = RecordEpisode(scene, planned, episode, video);
+  ASSERT_TRUE(result.completed) << result.stop_reason;
+  ASSERT_FALSE(lines.empty());
+  ASSERT_GT(result.pour.balls_spilled, 0) << "expected an early-tipping pour to spill";
+
+  // The last state is the one the result was measured in: every ball has landed, and the
+  // caption says what the result says.
+  const CaptionCounts end = ParseCounts(lines.back());
+  EXPECT_EQ(end.in_flight, 0) << lines.back();
+  EXPECT_EQ(end.spilled, result.pour.balls_spilled) << lines.back();
+  EXPECT_EQ(end.poured, result.pour.balls_in_container) << lines.back();
+  EXPECT_EQ(end.left, result.pour.balls_in_cup) << lines.back();
+  EXPECT_THAT(ResultCounts(scene, result),
+              HasSubstr("spilled " + std::to_string(result.pour.balls_spilled) + " |"));
+  // On the way, balls were in flight (counted as spilled by the final rule), and the spilled
+  // count never fell: a ball counted spilled has landed outside and stays there.
+  int most_in_flight = 0, spilled_before = 0;
+  for (const std::string& line : lines) {
+    const CaptionCounts c = ParseCounts(line);
+    EXPECT_EQ(c.spilled + c.in_flight + c.poured + c.left, 20) << line;
+    most_in_flight = std::max(most_in_flight, c.in_flight);
+    EXPECT_GE(c.spilled, spilled_before) << line;
+    spilled_before = c.spilled;
+  }
+  EXPECT_GT(most_in_flight, 0);
 }
 
 TEST(PourRegions, ZoneSitsAboveTheContainerRim) {
