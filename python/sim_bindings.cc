@@ -22,6 +22,7 @@
 #include "python/arrays.h"
 #include "python/bindings.h"
 #include "render/renderer.h"
+#include "sim/data_dir.h"
 #include "sim/mujoco_model.h"
 #include "sim/tasks/demonstrator.h"
 #include "sim/tasks/scene.h"
@@ -351,7 +352,10 @@ class PyEpisode {
 }  // namespace
 
 void BindSim(py::module_& m) {
-  m.attr("SCENES_DIR") = LTLDMP_SCENES_DIR;
+  m.def("data_dir", [] { return Translated([] { return sim::DataDir().string(); }); },
+        "ltldmp's data folder (scenes/, models/) as sim/data_dir.h finds it: $LTLDMP_DATA_DIR, "
+        "else share/ltldmp above this module (installed or in the build tree). ValueError naming "
+        "the places looked in when there is none.");
   m.def("_run_episode", &RunEpisode, py::arg("scene"), py::arg("poses"), py::arg("csv_path"),
         py::arg("duration_s"), py::arg("seed"), py::arg("carrier"), py::arg("controller"),
         py::arg("hold_s"), py::arg("video"), py::arg("camera"),

@@ -9,6 +9,7 @@
 #include "experiments/robot/robot_run.h"
 #include "experiments/robot/scene_config.h"
 #include "learn/ltl/compile.h"
+#include "sim/data_dir.h"
 #include "sim/tasks/trajectory_io.h"
 
 namespace ltldmp::experiments::robot {
@@ -39,7 +40,7 @@ const NumberRange kHoldAfter{0, 60};  // s
 std::filesystem::path ScenePath(const runner::Settings& s) {
   const std::string& scene = s.GetString("scene");
   if (!scene.empty()) return scene;
-  return std::filesystem::path(LTLDMP_SCENES_DIR) / (s.GetString("task") + ".yaml");
+  return sim::ScenesDir() / (s.GetString("task") + ".yaml");
 }
 
 RobotConfig ToConfig(const runner::Settings& s) {
@@ -244,7 +245,7 @@ runner::ExperimentKind RobotKind() {
        {"demo", "unconstrained", "constrained", "adversarial", "refined"}},
       {"seed", SettingType::kInt, "0", "seed of the scenes, demonstrations and training", {}},
       {"scene", SettingType::kString, "",
-       "scene file (YAML); empty: scenes/<task>.yaml of this checkout", {}},
+       "scene file (YAML); empty: scenes/<task>.yaml of the data folder (installed or built)", {}},
       {"carrier", SettingType::kString, "pr2",
        "who holds the cup / tool: the PR-2 (IK + physics) or floating hands (exact motion)",
        NamesOf(kCarriers)},

@@ -6,7 +6,6 @@ import pathlib
 import warnings
 
 from ._ltldmp import _run_experiment
-from .sim import _SOURCE_DIR
 
 __all__ = ["run"]
 
@@ -34,8 +33,8 @@ def run(experiment, out=None, jobs=1, shard=None, retry_failed=False):
     of dicts (columns: run, every setting, the metrics, seconds, status, failure; numbers as
     int / float).
 
-    experiment    the YAML file (e.g. experiments/paper/quick_one_shot.yaml; a relative path
-                  missing here is looked up in the ltldmp repository the package was built from)
+    experiment    the YAML file, a relative path from the current folder as the CLI reads it
+                  (e.g. experiments/paper/quick_one_shot.yaml from a checkout's top folder)
     out           the results folder; None: results/<name of the experiment>, as the CLI
     jobs          runs in parallel (threads), >= 1
     shard         "K/N" to run only every N-th run starting at K (the CLI's --shard), or None
@@ -46,8 +45,6 @@ def run(experiment, out=None, jobs=1, shard=None, retry_failed=False):
     give a RuntimeWarning and their rows (status "failed", failure says why).
     """
     path = pathlib.Path(os.fspath(experiment))
-    if not path.exists() and not path.is_absolute() and (_SOURCE_DIR / path).exists():
-        path = _SOURCE_DIR / path
     if isinstance(jobs, bool) or not isinstance(jobs, int):
         raise ValueError(f"jobs: expected an integer >= 1, got {jobs!r}")
     code, folder, _table = _run_experiment(str(path), "" if out is None else os.fspath(out),

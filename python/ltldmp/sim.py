@@ -20,8 +20,8 @@ Poses are 6-D tool poses of the left tool frame in the PR-2's torso frame: x, y,
 roll, pitch, yaw in radians, R = Rz(yaw) Ry(pitch) Rx(roll) (sim/tasks/scene_spec.h). Arrays are
 float64; bad shapes, NaN, unknown carriers and bad scene files raise ValueError with a message.
 Scene paths are read relative to the current folder; a relative path that does not exist there
-is looked up in the ltldmp repository this package was built from (so "scenes/pour.yaml" works
-anywhere).
+is looked up in ltldmp's data folder, data_dir() (so "scenes/pour.yaml" works anywhere, with the
+package installed or in the build tree).
 """
 
 import json
@@ -33,16 +33,25 @@ import numpy as np
 from ._ltldmp import sim as _sim
 
 __all__ = ["run_episode", "render_episode", "demonstration", "scene_info",
-           "read_trajectory_csv", "write_trajectory_csv", "PourEnv", "ReachEnv"]
+           "read_trajectory_csv", "write_trajectory_csv", "data_dir", "PourEnv", "ReachEnv"]
 
-_SOURCE_DIR = pathlib.Path(_sim.SCENES_DIR).parent
+
+def data_dir():
+    """ltldmp's data folder, holding scenes/ (the scene files) and models/ (the PR-2), as a
+    pathlib.Path: $LTLDMP_DATA_DIR when set, else share/ltldmp of the install prefix (or of the
+    build tree) this package sits in. ValueError naming the places looked in if there is none."""
+    return pathlib.Path(_sim.data_dir())
 
 
 def _scene_path(scene):
     path = pathlib.Path(os.fspath(scene))
-    if not path.exists() and not path.is_absolute() and (_SOURCE_DIR / path).exists():
-        return str(_SOURCE_DIR / path)
-    return str(path)
+    if path.exists() or path.is_absolute():
+        return str(path)
+    try:
+        installed = data_dir() / path
+    except ValueError:
+        return str(path)  # reading it then fails with the path as the user gave it
+    return str(installed) if installed.exists() else str(path)
 
 
 def scene_info(scene="scenes/pour.yaml"):

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/data_dir.h"
 #include "sim/mjcf_writer.h"
 
 namespace ltldmp::sim {
@@ -335,9 +336,6 @@ std::array<std::string, 7> ArmJointNames(Arm arm) {
 std::string ToolSiteName(Arm arm) { return std::string(ArmPrefix(arm)) + "_tool"; }
 
 void RobotMjcfOptions::Validate() const {
-  if (urdf_path.empty()) {
-    throw std::invalid_argument("RobotMjcfOptions.urdf_path: expected a file path, got \"\"");
-  }
   Require(std::isfinite(torso_lift_m) && torso_lift_m >= 0.0 && torso_lift_m <= 0.33,
           "torso_lift_m", torso_lift_m, "a value in [0, 0.33] m");
   Require(std::isfinite(head_pan_rad), "head_pan_rad", head_pan_rad, "a finite angle");
@@ -369,15 +367,18 @@ RobotMjcf GeneratePr2MjcfFromString(const std::string& urdf_text, const std::str
   return Generator(*model, source, options).Generate();
 }
 
+std::string DefaultPr2UrdfPath() { return (ModelsDir() / "pr2" / "pr2.urdf").string(); }
+
 RobotMjcf GeneratePr2Mjcf(const RobotMjcfOptions& options) {
   options.Validate();
-  std::ifstream in(options.urdf_path, std::ios::binary);
+  const std::string path = options.urdf_path.empty() ? DefaultPr2UrdfPath() : options.urdf_path;
+  std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw std::runtime_error(options.urdf_path + ": cannot open the URDF file");
+    throw std::runtime_error(path + ": cannot open the URDF file");
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return GeneratePr2MjcfFromString(text.str(), options.urdf_path, options);
+  return GeneratePr2MjcfFromString(text.str(), path, options);
 }
 
 std::string AssembleMjcf(const RobotMjcf& robot, const std::string& model_name,

@@ -49,8 +49,8 @@ inline constexpr const char* kHeadCamera = "head_camera";
 
 /// How the PR-2 model is generated. Units: metres, radians, N m / rad, seconds.
 struct RobotMjcfOptions {
-  /// The URDF to read (the project's PR-2 with primitive shapes by default).
-  std::string urdf_path = LTLDMP_MODELS_DIR "/pr2/pr2.urdf";
+  /// The URDF to read; empty: the project's PR-2 with primitive shapes, DefaultPr2UrdfPath().
+  std::string urdf_path;
   /// Frozen torso_lift_joint value, within the URDF limits [0, 0.33] m.
   double torso_lift_m = 0.15;
   /// Frozen head_pan_joint / head_tilt_joint values (URDF limits [-3.007, 3.007] and
@@ -101,7 +101,12 @@ struct RobotMjcf {
   std::string contact;
 };
 
-/// Reads options.urdf_path with urdfdom and generates the MJCF pieces.
+/// The project's PR-2: models/pr2/pr2.urdf in the data folder (sim/data_dir.h). Throws
+/// base::InputError as DataDir() when the data folder is not found.
+std::string DefaultPr2UrdfPath();
+
+/// Reads options.urdf_path (empty: DefaultPr2UrdfPath()) with urdfdom and generates the MJCF
+/// pieces.
 /// Throws std::invalid_argument for bad options (see Validate, and a frozen value outside the
 /// URDF's joint limits, or an attachment to an unknown link) and std::runtime_error
 /// "<path>: <reason>" for a missing/unreadable file, malformed URDF, or missing required

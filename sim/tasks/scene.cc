@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "sim/data_dir.h"
 #include "sim/robot/execute.h"
 #include "sim/robot/pose.h"
 #include "sim/robot/pr2_mjcf.h"
@@ -35,7 +36,7 @@ Scene::Scene(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier)
   const bool pour = spec_.task == Task::kPour;
   const PourSpec& p = spec_.pour;
   mjcf_ = SceneMjcf(spec_, layout_, carrier_);
-  model_ = LoadMjcfString(mjcf_, "scene " + TaskName(spec_.task), LTLDMP_SCENES_DIR);
+  model_ = LoadMjcfString(mjcf_, "scene " + TaskName(spec_.task), ScenesDir().string());
   // Room for contacts and constraint rows (the document has scene_mjcf.h's tiny compile-time
   // sizes). The scripted pours (20 seeds, both carriers, tip-early and careful) peaked at 2.85
   // contacts per ball (285 with 100 balls), a fast learned pour at over 4 per ball (it

@@ -6,6 +6,7 @@
 #include <random>
 #include <sstream>
 
+#include "sim/data_dir.h"
 #include "sim/mjcf_writer.h"
 #include "sim/mujoco_model.h"
 #include "sim/robot/pose.h"
@@ -272,7 +273,7 @@ std::vector<MjcfElement> ReachObjects(const SceneSpec& spec, const SceneLayout& 
 }  // namespace
 
 std::string SceneMjcfPath(Task task) {
-  return std::string(LTLDMP_SCENES_DIR) + "/" + TaskName(task) + ".xml";
+  return (ScenesDir() / (TaskName(task) + ".xml")).string();
 }
 
 std::vector<Eigen::Vector3d> BallLattice(const PourSpec& p, std::uint64_t seed) {

@@ -22,7 +22,8 @@ namespace ltldmp::sim {
 inline constexpr int kCompileNjmax = 64;
 inline constexpr int kCompileNconmax = 16;
 
-/// Full path of a scene's MJCF part: LTLDMP_SCENES_DIR "/pour.xml" or "/reach.xml".
+/// Full path of a scene's MJCF part: pour.xml or reach.xml in ScenesDir() (sim/data_dir.h;
+/// throws base::InputError when the data folder is not found).
 std::string SceneMjcfPath(Task task);
 
 /// Ball centres in the cup frame (centre of the bottom's top face, axis z): hexagonal layers

@@ -19,8 +19,9 @@ add_executable(ltldmp_experiments_test
 target_link_libraries(ltldmp_experiments_test PRIVATE ltldmp::experiments GTest::gmock
                                                       GTest::gtest_main)
 # The committed example traces (experiments/examples/README.md) reach the tests here.
-# The committed experiment files too: every one must load and validate.
+# The committed experiment files too: every one must load and validate. And the committed scenes.
 target_compile_definitions(ltldmp_experiments_test PRIVATE
+  LTLDMP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
   LTLDMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/experiments/examples"
   LTLDMP_EXPERIMENTS_DIR="${PROJECT_SOURCE_DIR}/experiments"
   LTLDMP_PAPER_DIR="${PROJECT_SOURCE_DIR}/experiments/paper")

@@ -85,11 +85,41 @@ def test_render_episode_writes_a_video_with_the_same_metrics(source_dir, tmp_pat
         ltldmp.sim.render_episode(scene, demo, video=tmp_path / "x.avi")
 
 
-def test_relative_scene_paths_are_found_in_the_repository(tmp_path, monkeypatch):
+def test_relative_scene_paths_are_found_in_the_data_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("LTLDMP_DATA_DIR", raising=False)
     info = ltldmp.sim.scene_info("scenes/reach.yaml")
     assert info["task"] == "reach" and info["episode_samples"] >= 2
     assert ltldmp.sim.demonstration("scenes/reach.yaml").shape == (info["episode_samples"], 6)
+
+
+def test_the_build_trees_data_folder_is_the_checkouts(source_dir, monkeypatch):
+    monkeypatch.delenv("LTLDMP_DATA_DIR", raising=False)
+    data = ltldmp.sim.data_dir()
+    assert data.is_absolute() and data.parts[-2:] == ("share", "ltldmp")
+    assert (data / "scenes" / "pour.xml").samefile(source_dir / "scenes" / "pour.xml")
+    assert (data / "models" / "pr2" / "pr2.urdf").samefile(
+        source_dir / "models" / "pr2" / "pr2.urdf")
+
+
+def test_ltldmp_data_dir_overrides_the_data_folder(source_dir, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "data" / "scenes").mkdir(parents=True)
+    (tmp_path / "data" / "models").mkdir()
+    (tmp_path / "data" / "scenes" / "mine.yaml").write_text(
+        (source_dir / "scenes" / "reach.yaml").read_text())
+    monkeypatch.setenv("LTLDMP_DATA_DIR", str(tmp_path / "data"))
+    assert ltldmp.sim.data_dir() == tmp_path / "data"
+    # A relative scene missing here is looked up there, and only there.
+    assert ltldmp.sim.scene_info("scenes/mine.yaml")["task"] == "reach"
+    monkeypatch.setenv("LTLDMP_DATA_DIR", str(tmp_path / "nowhere"))
+    with pytest.raises(ValueError, match=r"^LTLDMP_DATA_DIR=.*nowhere: expected a folder holding "
+                                         r"ltldmp's data \(scenes/ and models/\), got no such "
+                                         r"folder$"):
+        ltldmp.sim.data_dir()
+    # Without a data folder a relative scene is read as given, and its error names it so.
+    with pytest.raises(ValueError, match=r"^scenes/reach\.yaml: cannot read the scene file"):
+        ltldmp.sim.scene_info("scenes/reach.yaml")
 
 
 def test_bad_input_is_a_value_error_with_a_message(source_dir, tmp_path):

@@ -301,7 +301,7 @@ TEST(Pr2Mjcf, UrdfWithoutTheArmsNamesTheMissingJoint) {
 }
 
 TEST(Pr2Mjcf, UrdfWithoutTheToolFrameNamesTheMissingLink) {
-  std::string text = ReadFile(RobotMjcfOptions().urdf_path);
+  std::string text = ReadFile(DefaultPr2UrdfPath());
   // Rename the link and its joint's child so the URDF stays consistent but lacks the frame.
   for (std::size_t at = text.find("\"l_gripper_tool_frame\""); at != std::string::npos;
        at = text.find("\"l_gripper_tool_frame\"")) {
