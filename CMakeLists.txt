@@ -79,8 +79,24 @@ if(LTLDMP_BUILD_PYTHON AND NOT LTLDMP_ONLY_LEARN)
                         "apt-get install python3-dev (or configure with -DLTLDMP_BUILD_PYTHON=OFF)")
   endif()
   ltldmp_require_package(pybind11 pybind11-dev CONFIG)
-  set(LTLDMP_PYTHON_INSTALL_DIR "${Python3_SITEARCH}" CACHE PATH
-      "Where `cmake --install` puts the Python package ltldmp.")
+  # Where `cmake --install` puts the package: relative to the install prefix by default, so
+  # --prefix moves it together with the program and the data (P/lib/python3.11/dist-packages
+  # beside P/bin and P/share/ltldmp; sim/data_dir.h). Debian's python3 reads
+  # /usr/local/lib/python3.11/dist-packages and /usr/lib/python3.11/dist-packages, so with the
+  # prefix /usr/local (the default) or /usr it imports the package as it is; another prefix
+  # needs PYTHONPATH=P/lib/python3.11/dist-packages. An absolute path does not move with the
+  # prefix.
+  set(LTLDMP_INSTALL_PYTHONDIR
+      "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages" CACHE STRING
+      "Where `cmake --install` puts the Python package ltldmp: relative to the install prefix, \
+or absolute.")
+  if(DEFINED LTLDMP_PYTHON_INSTALL_DIR)
+    if(NOT LTLDMP_PYTHON_INSTALL_DIR STREQUAL Python3_SITEARCH)
+      message(WARNING "LTLDMP_PYTHON_INSTALL_DIR is gone: use -DLTLDMP_INSTALL_PYTHONDIR=... "
+                      "(relative to the install prefix, or absolute)")
+    endif()
+    unset(LTLDMP_PYTHON_INSTALL_DIR CACHE)
+  endif()
 endif()
 if(LTLDMP_BUILD_BENCHMARKS)
   ltldmp_require_package(benchmark libbenchmark-dev)

@@ -31,3 +31,5 @@ add_subdirectory(robot)
 add_executable(ltldmp main.cc)
 target_link_libraries(ltldmp PRIVATE ltldmp::experiments)
 ltldmp_target_defaults(ltldmp)
+# <prefix>/bin/ltldmp finds its data in <prefix>/share/ltldmp (sim/data_dir.h).
+install(TARGETS ltldmp RUNTIME DESTINATION bin)

@@ -2,7 +2,7 @@
 # experiments/ (the `ltldmp sim` episode and the `ltldmp run` runner), plus the pure-Python
 # files of python/ltldmp/, assembled in <build>/python/ltldmp/ so that
 #   PYTHONPATH=build/python python3 -c "import ltldmp"
-# works after a build; `cmake --install` puts the package into the system's site-packages.
+# works after a build; `cmake --install` puts the package under the install prefix.
 # NO_EXTRAS: no link-time optimisation or stripping, so the module's code is compiled like the
 # rest of ltldmp.
 pybind11_add_module(_ltldmp MODULE NO_EXTRAS
@@ -34,9 +34,9 @@ foreach(file IN LISTS ltldmp_python_files)
 endforeach()
 add_custom_target(ltldmp_python ALL DEPENDS ${ltldmp_python_outputs} _ltldmp)
 
-# Into the interpreter's site-packages: LTLDMP_PYTHON_INSTALL_DIR, by default Python3_SITEARCH
-# (Debian 12: /usr/lib/python3/dist-packages), an absolute path, so --prefix does not move it
-# (DESTDIR does; tests/python/install_test.cmake installs that way).
-install(TARGETS _ltldmp LIBRARY DESTINATION "${LTLDMP_PYTHON_INSTALL_DIR}/ltldmp")
-install(DIRECTORY ltldmp/ DESTINATION "${LTLDMP_PYTHON_INSTALL_DIR}/ltldmp"
+# Into LTLDMP_INSTALL_PYTHONDIR/ltldmp, by default <prefix>/lib/python3.<minor>/dist-packages
+# (CMakeLists.txt says why). The extension finds the installed data from its own file
+# (sim/data_dir.h).
+install(TARGETS _ltldmp LIBRARY DESTINATION "${LTLDMP_INSTALL_PYTHONDIR}/ltldmp")
+install(DIRECTORY ltldmp/ DESTINATION "${LTLDMP_INSTALL_PYTHONDIR}/ltldmp"
         FILES_MATCHING PATTERN "*.py")

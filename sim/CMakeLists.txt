@@ -17,7 +17,12 @@ target_compile_options(ltldmp_sim PRIVATE -fno-semantic-interposition)
 add_subdirectory(robot)
 add_subdirectory(tasks)
 
-# The data folder of sim/data_dir.h in the build tree: <build>/share/ltldmp with links to the
+# The data read at run time (sim/data_dir.h). Installed into <prefix>/share/ltldmp: the scenes'
+# MJCF parts and settings, and the PR-2's URDF (it names no meshes: primitive shapes only).
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenes/" DESTINATION share/ltldmp/scenes
+        FILES_MATCHING PATTERN "*.xml" PATTERN "*.yaml")
+install(FILES "${PROJECT_SOURCE_DIR}/models/pr2/pr2.urdf" DESTINATION share/ltldmp/models/pr2)
+# The same data folder in the build tree: <build>/share/ltldmp with links to the
 # source folders, so what runs from the build tree (the program, the tests, the Python
 # extension in <build>/python) finds the data of this checkout, and an edited scene is read
 # without a rebuild. Links rather than copies: nothing in the build tree can go stale.

@@ -24,10 +24,16 @@ set_tests_properties(python.examples.pour_env PROPERTIES
   ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
   PASS_REGULAR_EXPRESSION "balls spilled: [0-9]+ of [0-9]+")
 
-# `cmake --install` into a staging folder, then ltldmp imported from there.
+# `cmake --install --prefix` into a staging prefix, moved elsewhere, and the installed program
+# and package run from there on their own (install_test.cmake says what is checked). Only
+# for a package folder relative to the prefix: an absolute one stays behind when the prefix
+# moves, and installing there would write outside the scratch folder.
 add_test(NAME python.install
-  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR}
-          -DROOT=${CMAKE_CURRENT_BINARY_DIR}/install_root -DSITE=${LTLDMP_PYTHON_INSTALL_DIR}
-          -DPYTHON=${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-set_tests_properties(python.install PROPERTIES
-  PASS_REGULAR_EXPRESSION "installed ltldmp imported from .*install_root")
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DPYTHONDIR=${LTLDMP_INSTALL_PYTHONDIR} -DPYTHON=${Python3_EXECUTABLE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+if(IS_ABSOLUTE "${LTLDMP_INSTALL_PYTHONDIR}")
+  message(STATUS "python.install is disabled: LTLDMP_INSTALL_PYTHONDIR is absolute "
+                 "(${LTLDMP_INSTALL_PYTHONDIR})")
+  set_tests_properties(python.install PROPERTIES DISABLED TRUE)
+endif()
