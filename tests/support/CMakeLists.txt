@@ -1,5 +1,6 @@
 # Tests of the shared test helpers themselves: each must fail when what it checks is wrong.
 add_executable(ltldmp_test_support_test
+  decimal_comma_locale_test.cc
   error_message_test.cc
   scratch_dir_test.cc
 )
