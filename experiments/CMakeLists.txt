@@ -8,6 +8,7 @@ add_library(ltldmp_experiments
   figures/figures_command.cc
   figures/figures_config.cc
   figures/results_folder.cc
+  json_output.cc
   learning_settings.cc
   let_constant.cc
   sim_command.cc

@@ -1,14 +1,14 @@
 #include "experiments/check_command.h"
 
 #include <CLI/CLI.hpp>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <memory>
 #include <stdexcept>
 #include <utility>
 
+#include "base/format_number.h"
+#include "experiments/json_output.h"
 #include "experiments/let_constant.h"
 #include "experiments/trace_csv.h"
 #include "learn/ltl/compile.h"
@@ -20,18 +20,7 @@ namespace ltl = learn::ltl;
 
 // Shortest text that reads back as the same double: exact and readable ("0.5", not
 // "0.50000000000000000").
-std::string Shortest(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
-
-std::string Json17(double value) {
-  if (!std::isfinite(value)) return "null";  // JSON has no NaN or Infinity
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  return buffer;
-}
+std::string Shortest(double value) { return base::FormatShortest(value); }
 
 const char* NormalizationName(ltl::SoftNormalization normalization) {
   return normalization == ltl::SoftNormalization::kSum ? "sum" : "mean";
@@ -98,8 +87,8 @@ void PrintText(const CheckArgs& args, const ltl::CompiledFormula& formula, const
 }  // namespace
 
 std::string FormatEvaluationJson(const ltl::Evaluation& evaluation) {
-  return "{\"loss\":" + Json17(evaluation.loss) +
-         ",\"exact_loss\":" + Json17(evaluation.exact_loss) +
+  return "{\"loss\":" + JsonNumber(evaluation.loss) +
+         ",\"exact_loss\":" + JsonNumber(evaluation.exact_loss) +
          ",\"satisfied\":" + (evaluation.satisfied ? "true" : "false") + "}";
 }
 
@@ -219,7 +208,8 @@ void AddCheckCommand(CLI::App& app, CommandRunner* runner) {
       ->default_str("0");
   check->add_flag("--json", args->json,
                   "Print one JSON object on one line, {\"loss\":L,\"exact_loss\":E,"
-                  "\"satisfied\":true|false}, numbers with 17 significant digits.");
+                  "\"satisfied\":true|false}, numbers as the shortest text that reads back as the "
+                  "same double.");
 
   check->footer(
       "Formula syntax: comparisons < <= == != >= > between terms, true, false; ! & | -> "

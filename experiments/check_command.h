@@ -34,8 +34,9 @@ struct CheckArgs {
 // never throws for bad input.
 int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err);
 
-// Formats the --json output: {"loss":L,"exact_loss":E,"satisfied":B} with 17 significant
-// digits (so the numbers read back exactly) and `null` for a value that is not finite.
+// Formats the --json output: {"loss":L,"exact_loss":E,"satisfied":B}, numbers as the shortest
+// text that reads back as the same double (experiments/json_output.h), `null` for a value that
+// is not finite.
 std::string FormatEvaluationJson(const learn::ltl::Evaluation& evaluation);
 
 // Registers the `check` subcommand and its options on `app`. When the command line selects it,

@@ -2,13 +2,13 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <memory>
-#include <sstream>
 #include <utility>
 
+#include "base/format_number.h"
+#include "experiments/json_output.h"
 #include "experiments/robot/robot_learning.h"
 #include "experiments/robot/scene_config.h"
 #include "render/episode_video.h"
@@ -25,53 +25,8 @@ int Fail(std::ostream& err, const std::string& message, int code) {
   return code;
 }
 
-std::string Json17(double value) {
-  if (!std::isfinite(value)) return "null";  // JSON has no NaN or Infinity
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  return buffer;
-}
-
 // Four significant digits: enough to read, metrics differ in the first two.
-std::string Readable(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.4g", value);
-  return buffer;
-}
-
-std::string JsonString(const std::string& text) {
-  std::string quoted = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        quoted += "\\\"";
-        break;
-      case '\\':
-        quoted += "\\\\";
-        break;
-      case '\n':
-        quoted += "\\n";
-        break;
-      case '\t':
-        quoted += "\\t";
-        break;
-      case '\r':
-        quoted += "\\r";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof(buffer), "\\u%04x", static_cast<unsigned>(c));
-          quoted += buffer;
-        } else {
-          quoted += c;
-        }
-    }
-  }
-  return quoted + "\"";
-}
-
-const char* Bool(bool value) { return value ? "true" : "false"; }
+std::string Readable(double value) { return base::FormatSignificant(value, 4); }
 
 const char* CarrierName(sim::Carrier carrier) {
   return carrier == sim::Carrier::kPr2 ? "pr2" : "floating_hands";
@@ -142,43 +97,75 @@ std::string WithOption(const char* option, const std::string& message) {
 
 }  // namespace
 
+std::vector<EpisodeField> EpisodeSummary(const sim::SceneSpec& spec, const sim::SceneLayout& layout,
+                                         sim::Carrier carrier,
+                                         const sim::PoseTrajectory& trajectory,
+                                         const sim::EpisodeResult& result) {
+  const auto number = [](double value) -> EpisodeValue {
+    if (!std::isfinite(value)) return nullptr;
+    return value;
+  };
+  const auto count = [](auto value) -> EpisodeValue { return static_cast<std::int64_t>(value); };
+  std::vector<EpisodeField> fields = {{"task", sim::TaskName(spec.task)},
+                                      {"seed", layout.seed},
+                                      {"carrier", std::string(CarrierName(carrier))},
+                                      {"samples", count(trajectory.poses.rows())},
+                                      {"duration_s", number(trajectory.duration_s)}};
+  if (spec.task == sim::Task::kPour) {
+    const sim::PourMetrics& pour = result.pour;
+    fields.insert(fields.end(), {{"balls_total", count(pour.balls_total)},
+                                 {"balls_in_container", count(pour.balls_in_container)},
+                                 {"balls_spilled", count(pour.balls_spilled)},
+                                 {"balls_in_cup", count(pour.balls_in_cup)}});
+  } else {
+    const sim::ReachMetrics& reach = result.reach;
+    fields.insert(fields.end(), {{"final_target_distance_m", number(reach.final_target_distance_m)},
+                                 {"reached_target", reach.reached_target},
+                                 {"min_bowl_distance_m", number(reach.min_bowl_distance_m)},
+                                 {"bowl_clearance_m", number(reach.bowl_clearance_m)},
+                                 {"min_green_distance_m", number(reach.min_green_distance_m)},
+                                 {"visited_green", reach.visited_green}});
+  }
+  fields.insert(fields.end(), {{"start_offset_m", number(StartOffset(layout, trajectory))},
+                               {"max_tracking_error_m", number(result.max_tracking_error_m)},
+                               {"saturated_steps", count(result.saturated_steps)},
+                               {"completed", result.completed},
+                               {"stop_reason", result.completed ? EpisodeValue(nullptr)
+                                                                : EpisodeValue(result.stop_reason)},
+                               {"issues", result.issues},
+                               {"sim_seconds", number(result.sim_seconds)},
+                               {"wall_seconds", number(result.wall_seconds)},
+                               {"realtime_factor", number(RealtimeFactor(result))}});
+  return fields;
+}
+
 std::string FormatEpisodeJson(const sim::SceneSpec& spec, const sim::SceneLayout& layout,
                               sim::Carrier carrier, const sim::PoseTrajectory& trajectory,
                               const sim::EpisodeResult& result) {
-  std::ostringstream json;
-  json << "{\"task\":" << JsonString(sim::TaskName(spec.task)) << ",\"seed\":" << layout.seed
-       << ",\"carrier\":" << JsonString(CarrierName(carrier))
-       << ",\"samples\":" << trajectory.poses.rows()
-       << ",\"duration_s\":" << Json17(trajectory.duration_s);
-  if (spec.task == sim::Task::kPour) {
-    const sim::PourMetrics& pour = result.pour;
-    json << ",\"balls_total\":" << pour.balls_total
-         << ",\"balls_in_container\":" << pour.balls_in_container
-         << ",\"balls_spilled\":" << pour.balls_spilled
-         << ",\"balls_in_cup\":" << pour.balls_in_cup;
-  } else {
-    const sim::ReachMetrics& reach = result.reach;
-    json << ",\"final_target_distance_m\":" << Json17(reach.final_target_distance_m)
-         << ",\"reached_target\":" << Bool(reach.reached_target)
-         << ",\"min_bowl_distance_m\":" << Json17(reach.min_bowl_distance_m)
-         << ",\"bowl_clearance_m\":" << Json17(reach.bowl_clearance_m)
-         << ",\"min_green_distance_m\":" << Json17(reach.min_green_distance_m)
-         << ",\"visited_green\":" << Bool(reach.visited_green);
+  struct Writer {
+    std::string* out;
+    void operator()(std::nullptr_t) const { *out += "null"; }
+    void operator()(bool value) const { *out += value ? "true" : "false"; }
+    void operator()(std::int64_t value) const { *out += std::to_string(value); }
+    void operator()(std::uint64_t value) const { *out += std::to_string(value); }
+    void operator()(double value) const { *out += JsonNumber(value); }
+    void operator()(const std::string& value) const { *out += JsonString(value); }
+    void operator()(const std::vector<sim::EpisodeIssue>& issues) const {
+      *out += '[';
+      for (size_t i = 0; i < issues.size(); ++i) {
+        *out += (i == 0 ? "{\"sample\":" : ",{\"sample\":") + std::to_string(issues[i].sample) +
+                ",\"what\":" + JsonString(issues[i].what) + "}";
+      }
+      *out += ']';
+    }
+  };
+  std::string json = "{";
+  for (const EpisodeField& field : EpisodeSummary(spec, layout, carrier, trajectory, result)) {
+    if (json.size() > 1) json += ',';
+    json += JsonString(field.key) + ":";
+    std::visit(Writer{&json}, field.value);
   }
-  json << ",\"start_offset_m\":" << Json17(StartOffset(layout, trajectory))
-       << ",\"max_tracking_error_m\":" << Json17(result.max_tracking_error_m)
-       << ",\"saturated_steps\":" << result.saturated_steps
-       << ",\"completed\":" << Bool(result.completed) << ",\"stop_reason\":"
-       << (result.completed ? std::string("null") : JsonString(result.stop_reason))
-       << ",\"issues\":[";
-  for (size_t i = 0; i < result.issues.size(); ++i) {
-    json << (i == 0 ? "" : ",") << "{\"sample\":" << result.issues[i].sample
-         << ",\"what\":" << JsonString(result.issues[i].what) << "}";
-  }
-  json << "],\"sim_seconds\":" << Json17(result.sim_seconds)
-       << ",\"wall_seconds\":" << Json17(result.wall_seconds)
-       << ",\"realtime_factor\":" << Json17(RealtimeFactor(result)) << "}";
-  return json.str();
+  return json + "}";
 }
 
 SimEpisode RunSimEpisode(const SimArgs& args, const sim::PoseTrajectory* trajectory) {
@@ -338,8 +325,10 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
                    "land).")
       ->type_name("S")
       ->default_str("1");
-  sim_command->add_flag("--json", sim_args->json,
-                        "Print one JSON object on one line (numbers with 17 significant digits).");
+  sim_command->add_flag(
+      "--json", sim_args->json,
+      "Print one JSON object on one line (numbers as the shortest text that reads "
+      "back as the same double).");
   sim_command->footer(
       "Example, the round trip with a scripted demonstration:\n"
       "  ltldmp demo --scene scenes/pour.yaml --seed 3 --out demo.csv\n"

@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "experiments/command.h"
 #include "sim/tasks/demonstrator.h"
@@ -65,16 +67,33 @@ SimEpisode RunSimEpisode(const SimArgs& args, const sim::PoseTrajectory* traject
 // throws for bad input.
 int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err);
 
-// The --json output of `sim`: one object on one line with the keys
+// One entry of an episode's summary: null (a number that is not finite, JSON having none, or
+// the stop_reason of a completed run), a Boolean, a count, the seed, a number, a string, or the
+// issue list.
+using EpisodeValue = std::variant<std::nullptr_t, bool, std::int64_t, std::uint64_t, double,
+                                  std::string, std::vector<sim::EpisodeIssue>>;
+struct EpisodeField {
+  std::string key;
+  EpisodeValue value;
+};
+
+// What `ltldmp sim --json` prints and ltldmp.sim.run_episode returns, as values, in this order:
 //   task, seed, carrier, samples, duration_s,
 //   pour:  balls_total, balls_in_container, balls_spilled, balls_in_cup
 //   reach: final_target_distance_m, reached_target, min_bowl_distance_m, bowl_clearance_m,
 //          min_green_distance_m, visited_green
-//   start_offset_m, max_tracking_error_m, completed, stop_reason (null when completed),
-//   issues ([{"sample":I,"what":TEXT}, ...]), sim_seconds, wall_seconds, realtime_factor.
-// Numbers have 17 significant digits (non-finite ones are null); only wall_seconds and
-// realtime_factor depend on the wall clock. `start_offset_m` is the distance (m) from the
-// trajectory's first position to the layout's start position.
+//   start_offset_m, max_tracking_error_m, saturated_steps, completed, stop_reason (null when
+//   completed), issues, sim_seconds, wall_seconds, realtime_factor.
+// Only wall_seconds and realtime_factor depend on the wall clock. `start_offset_m` is the
+// distance (m) from the trajectory's first position to the layout's start position.
+std::vector<EpisodeField> EpisodeSummary(const sim::SceneSpec& spec, const sim::SceneLayout& layout,
+                                         sim::Carrier carrier,
+                                         const sim::PoseTrajectory& trajectory,
+                                         const sim::EpisodeResult& result);
+
+// The --json output of `sim`: EpisodeSummary as one object on one line, issues as
+// [{"sample":I,"what":TEXT}, ...]. Numbers are the shortest text that reads back as the same
+// double (experiments/json_output.h), whatever the process's locale.
 std::string FormatEpisodeJson(const sim::SceneSpec& spec, const sim::SceneLayout& layout,
                               sim::Carrier carrier, const sim::PoseTrajectory& trajectory,
                               const sim::EpisodeResult& result);

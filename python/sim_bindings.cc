@@ -14,6 +14,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "base/input_error.h"
@@ -106,12 +108,38 @@ py::array_t<double> ArrayOf(const Eigen::VectorXd& vector) {
   return out;
 }
 
-// run_episode / render_episode: the `ltldmp sim` episode, returned as its JSON text plus the
-// executed path and tracking errors (the JSON has only their maximum).
-py::tuple RunEpisode(const std::string& scene_path, const py::object& poses,
-                     const std::string& csv_path, double duration_s, long long seed,
-                     const std::string& carrier, const std::string& controller, double hold_s,
-                     const std::string& video, const std::string& camera) {
+// An entry of experiments::EpisodeSummary as the Python value json.loads makes of its --json
+// text: None, bool, int, float, str, or a list of {"sample": int, "what": str}.
+py::object ToPython(const experiments::EpisodeValue& value) {
+  struct Convert {
+    py::object operator()(std::nullptr_t) const { return py::none(); }
+    py::object operator()(bool v) const { return py::bool_(v); }
+    py::object operator()(std::int64_t v) const { return py::int_(v); }
+    py::object operator()(std::uint64_t v) const { return py::int_(v); }
+    py::object operator()(double v) const { return py::float_(v); }
+    py::object operator()(const std::string& v) const { return py::str(v); }
+    py::object operator()(const std::vector<sim::EpisodeIssue>& issues) const {
+      py::list list;
+      for (const sim::EpisodeIssue& issue : issues) {
+        py::dict entry;
+        entry["sample"] = issue.sample;
+        entry["what"] = issue.what;
+        list.append(std::move(entry));
+      }
+      return std::move(list);
+    }
+  };
+  return std::visit(Convert{}, value);
+}
+
+// run_episode / render_episode: the `ltldmp sim` episode as a dict, built from the C++ result
+// (no text in between, so no locale can change a number): the keys of `ltldmp sim --json`
+// (experiments::EpisodeSummary) plus the executed path and tracking errors, of which the JSON
+// has only the maximum.
+py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
+                    const std::string& csv_path, double duration_s, long long seed,
+                    const std::string& carrier, const std::string& controller, double hold_s,
+                    const std::string& video, const std::string& camera) {
   experiments::SimArgs args;
   args.scene_path = scene_path;
   args.seed = ParseSeed(seed);
@@ -129,13 +157,18 @@ py::tuple RunEpisode(const std::string& scene_path, const py::object& poses,
   }
   const experiments::SimEpisode episode =
       Translated([&] { return experiments::RunSimEpisode(args, given ? &*given : nullptr); });
-  const std::string json = experiments::FormatEpisodeJson(
-      episode.spec, episode.layout, args.carrier, episode.trajectory, episode.result);
+  py::dict result;
+  for (const experiments::EpisodeField& field : experiments::EpisodeSummary(
+           episode.spec, episode.layout, args.carrier, episode.trajectory, episode.result)) {
+    result[py::str(field.key)] = ToPython(field.value);
+  }
   Eigen::VectorXd errors(static_cast<Eigen::Index>(episode.result.tracking_error_m.size()));
   for (Eigen::Index i = 0; i < errors.size(); ++i) {
     errors(i) = episode.result.tracking_error_m[static_cast<size_t>(i)];
   }
-  return py::make_tuple(json, ArrayOf(episode.result.executed), ArrayOf(errors));
+  result["executed"] = ArrayOf(episode.result.executed);
+  result["tracking_error_m"] = ArrayOf(errors);
+  return result;
 }
 
 py::tuple Demonstration(const std::string& scene_path, long long seed, const std::string& style) {
@@ -355,8 +388,8 @@ void BindSim(py::module_& m) {
   m.def("_run_episode", &RunEpisode, py::arg("scene"), py::arg("poses"), py::arg("csv_path"),
         py::arg("duration_s"), py::arg("seed"), py::arg("carrier"), py::arg("controller"),
         py::arg("hold_s"), py::arg("video"), py::arg("camera"),
-        "The episode of `ltldmp sim`: (JSON text, executed (T, 6), tracking errors (T,)). Use "
-        "ltldmp.sim.run_episode.");
+        "The episode of `ltldmp sim` as a dict: the keys of --json plus executed (T, 6) and "
+        "tracking_error_m (T,). Use ltldmp.sim.run_episode.");
   m.def("_demonstration", &Demonstration, py::arg("scene"), py::arg("seed"), py::arg("style"),
         "The scripted demonstration of `ltldmp demo`: (poses (T, 6), duration_s).");
   m.def("_scene_summary", &SceneSummary, py::arg("scene"),

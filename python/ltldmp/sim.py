@@ -24,7 +24,6 @@ is looked up in the ltldmp repository this package was built from (so "scenes/po
 anywhere).
 """
 
-import json
 import os
 import pathlib
 
@@ -70,7 +69,7 @@ def read_trajectory_csv(path):
 
 def write_trajectory_csv(path, poses, duration_s):
     """Writes (T, 6) poses over duration_s as the trajectory CSV that `ltldmp sim` reads
-    (17 significant digits: reading it back gives the same numbers)."""
+    (each number the shortest text that reads back as the same double, whatever the locale)."""
     _sim._write_trajectory_csv(os.fspath(path), poses, float(duration_s))
 
 
@@ -90,13 +89,8 @@ def _episode(scene, trajectory, duration_s, seed, carrier, controller, hold_s, v
             duration = float(duration)
         except (TypeError, ValueError):
             raise ValueError(f"duration_s: expected a number of seconds, got {duration_s!r}")
-    text, executed, errors = _sim._run_episode(
-        scene, poses, csv_path, duration, int(seed), carrier, controller, float(hold_s), video,
-        camera)
-    result = json.loads(text)
-    result["executed"] = executed
-    result["tracking_error_m"] = errors
-    return result
+    return _sim._run_episode(scene, poses, csv_path, duration, int(seed), carrier, controller,
+                             float(hold_s), video, camera)
 
 
 def run_episode(scene="scenes/pour.yaml", trajectory=None, duration_s=None, seed=0,
@@ -120,7 +114,9 @@ def run_episode(scene="scenes/pour.yaml", trajectory=None, duration_s=None, seed
     min_green_distance_m, visited_green; start_offset_m, max_tracking_error_m,
     saturated_steps, completed, stop_reason, issues, sim_seconds, wall_seconds,
     realtime_factor) plus executed (T, 6), the executed tool poses at the samples, and
-    tracking_error_m (T,). Only wall_seconds and realtime_factor depend on the clock.
+    tracking_error_m (T,). Counts and the seed are int, times and distances float (None where
+    not finite, as the JSON's null); the dict is built from the C++ result, so no locale can
+    change a number. Only wall_seconds and realtime_factor depend on the clock.
     """
     return _episode(scene, trajectory, duration_s, seed, carrier, controller, hold_s, "",
                     "overview")

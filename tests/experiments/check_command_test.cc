@@ -86,7 +86,7 @@ TEST_F(CheckCommandTest, JsonOutputIsOneObjectWithExactKeysThatRoundTrips) {
   EXPECT_EQ(result.err, "");
   const JsonResult json = ParseJsonLine(result.out);
 
-  // The printed numbers read back as exactly what the library computes (17 digits).
+  // The printed numbers read back as exactly what the library computes.
   const TraceData data = ReadTraceCsv(trace);
   learn::ltl::Evaluator evaluator(learn::ltl::CompiledFormula::Compile(formula, data.signature));
   const learn::ltl::Evaluation expected = evaluator.Evaluate(data.trace, {}, 0);
@@ -97,13 +97,13 @@ TEST_F(CheckCommandTest, JsonOutputIsOneObjectWithExactKeysThatRoundTrips) {
   EXPECT_NEAR(json.exact_loss, 0.15, 1e-12);  // max(0.25 - 0.1, 0.9 - 0.75)
 }
 
-TEST_F(CheckCommandTest, FormatsJsonWith17SignificantDigitsAndNullForNonFinite) {
+TEST_F(CheckCommandTest, FormatsJsonWithTheShortestExactNumbersAndNullForNonFinite) {
   EXPECT_EQ(FormatEvaluationJson({0.1, 0, true}),
-            R"({"loss":0.10000000000000001,"exact_loss":0,"satisfied":true})");
+            R"({"loss":0.1,"exact_loss":0,"satisfied":true})");
   EXPECT_EQ(FormatEvaluationJson({1e-5, 12345.5, false}),
-            R"({"loss":1.0000000000000001e-05,"exact_loss":12345.5,"satisfied":false})");
-  EXPECT_EQ(FormatEvaluationJson({-1e300, 0.5, false}),
-            R"({"loss":-1.0000000000000001e+300,"exact_loss":0.5,"satisfied":false})");
+            R"({"loss":1e-05,"exact_loss":12345.5,"satisfied":false})");
+  EXPECT_EQ(FormatEvaluationJson({-1e300, 1.0 / 3, false}),
+            R"({"loss":-1e+300,"exact_loss":0.3333333333333333,"satisfied":false})");
   EXPECT_EQ(FormatEvaluationJson({std::numeric_limits<double>::infinity(),
                                   std::numeric_limits<double>::quiet_NaN(), false}),
             R"({"loss":null,"exact_loss":null,"satisfied":false})");
@@ -408,7 +408,7 @@ TEST_F(CheckCommandTest, HelpDescribesEveryOptionWithDefaultsAndAnExample) {
                                    "--false-loss", "--at", "--json"}) {
     EXPECT_THAT(result.out, HasSubstr(option)) << option;
   }
-  for (const std::string text : {"0.005", "mean", "sum", "REQUIRED", "Repeat", "17 significant",
+  for (const std::string text : {"0.005", "mean", "sum", "REQUIRED", "Repeat", "shortest text",
                                  "ltldmp check --formula 'G(norm(p - o2)^2 >= 0.1)' --let "
                                  "o2=0.5,0.5",
                                  "Exit status"}) {
