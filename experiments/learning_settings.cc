@@ -1,10 +1,10 @@
 #include "experiments/learning_settings.h"
 
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <sstream>
 
+#include "base/format_number.h"
 #include "base/parse_number.h"
 
 namespace ltldmp::experiments {
@@ -75,11 +75,7 @@ std::vector<int> ParseWidths(const runner::Settings& settings, const std::string
 
 }  // namespace
 
-std::string FormatMetric(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.9g", value);
-  return buffer;
-}
+std::string FormatMetric(double value) { return base::FormatSignificant(value, 9); }
 
 std::vector<runner::SettingSpec> LearningSettings() {
   return {

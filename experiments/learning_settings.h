@@ -38,7 +38,8 @@ void ValidateLearningSettings(const runner::Settings& settings);
 /// would write is fine; beyond this it is a typo.
 inline constexpr std::int64_t kMaxSeed = 1000000000;
 
-/// "%.9g": how kinds format metric values.
+/// How kinds format metric values: 9 significant digits, as printf's "%.9g" in the C locale
+/// (base::FormatSignificant), whatever the process's locale.
 std::string FormatMetric(double value);
 
 }  // namespace ltldmp::experiments

@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 
+#include "base/format_number.h"
 #include "render/png.h"
 #include "sim/mujoco_model.h"
 #include "sim/tasks/metrics.h"
@@ -26,11 +25,7 @@ void Fail(const std::string& field, const std::string& expected, const std::stri
                               got);
 }
 
-std::string Num(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
+std::string Num(double value) { return base::FormatSignificant(value, 6); }
 
 bool EndsWith(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() &&
@@ -39,15 +34,11 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 
 // Running counts of the balls (pour) for the caption's second line.
 std::string LiveLine(const sim::Scene& scene, const mjData& data, double t) {
-  char line[160];
-  if (scene.spec().task == sim::Task::kPour) {
-    const sim::PourMetrics pour = sim::MeasurePour(scene, data);
-    std::snprintf(line, sizeof(line), "t = %.2f s | spilled %d | poured %d | left %d", t,
-                  pour.balls_spilled, pour.balls_in_container, pour.balls_in_cup);
-  } else {
-    std::snprintf(line, sizeof(line), "t = %.2f s", t);
-  }
-  return line;
+  const std::string time = "t = " + base::FormatFixed(t, 2) + " s";
+  if (scene.spec().task != sim::Task::kPour) return time;
+  const sim::PourMetrics pour = sim::MeasurePour(scene, data);
+  return time + " | spilled " + std::to_string(pour.balls_spilled) + " | poured " +
+         std::to_string(pour.balls_in_container) + " | left " + std::to_string(pour.balls_in_cup);
 }
 
 std::string JoinLines(const std::string& first, const std::string& second) {
@@ -130,17 +121,16 @@ std::vector<Region> ReachRegions(const sim::Scene& scene, double bowl_keep_out_r
 }
 
 std::string ResultCounts(const sim::Scene& scene, const sim::EpisodeResult& result) {
-  char line[200];
+  std::string text;
   if (scene.spec().task == sim::Task::kPour) {
-    std::snprintf(line, sizeof(line), "spilled %d | poured %d | left %d", result.pour.balls_spilled,
-                  result.pour.balls_in_container, result.pour.balls_in_cup);
+    text = "spilled " + std::to_string(result.pour.balls_spilled) + " | poured " +
+           std::to_string(result.pour.balls_in_container) + " | left " +
+           std::to_string(result.pour.balls_in_cup);
   } else {
-    std::snprintf(line, sizeof(line),
-                  "bowl clearance %.3f m | green visited: %s | target reached: %s",
-                  result.reach.bowl_clearance_m, result.reach.visited_green ? "yes" : "no",
-                  result.reach.reached_target ? "yes" : "no");
+    text = "bowl clearance " + base::FormatFixed(result.reach.bowl_clearance_m, 3) +
+           " m | green visited: " + (result.reach.visited_green ? "yes" : "no") +
+           " | target reached: " + (result.reach.reached_target ? "yes" : "no");
   }
-  std::string text = line;
   if (!result.completed) text += " | stopped: " + result.stop_reason;
   return text;
 }

@@ -18,6 +18,7 @@
 #include <string>
 #include <utility>
 
+#include "base/format_number.h"
 #include "render/renderer.h"
 
 #ifndef LTLDMP_FFMPEG
@@ -35,11 +36,8 @@ void Require(bool ok, const std::string& field, const std::string& expected,
   }
 }
 
-std::string FormatNumber(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.10g", value);
-  return text;
-}
+// Numbers in ffmpeg's arguments: a '.' decimal point whatever this process's locale is.
+std::string FormatNumber(double value) { return base::FormatSignificant(value, 10); }
 
 const char* PresetName(VideoOptions::Speed speed) {
   switch (speed) {

@@ -1,9 +1,8 @@
 #include "sim/mjcf_writer.h"
 
-#include <array>
-#include <charconv>
 #include <stdexcept>
-#include <system_error>
+
+#include "base/format_number.h"
 
 namespace ltldmp::sim {
 
@@ -12,11 +11,7 @@ std::string MjcfNumber(double value, int digits) {
     throw std::invalid_argument("MjcfNumber: expected 1..17 significant digits, got " +
                                 std::to_string(digits));
   }
-  // std::to_chars in general format is printf's %g without the locale.
-  std::array<char, 32> buffer;
-  const std::to_chars_result written = std::to_chars(buffer.data(), buffer.data() + buffer.size(),
-                                                     value, std::chars_format::general, digits);
-  return std::string(buffer.data(), written.ptr);
+  return base::FormatSignificant(value, digits);
 }
 
 std::string EscapeMjcfAttribute(std::string_view text) {

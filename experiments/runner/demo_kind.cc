@@ -3,10 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <random>
 #include <thread>
 
+#include "base/format_number.h"
 #include "base/uniform.h"
 
 namespace ltldmp::experiments::runner {
@@ -15,11 +15,7 @@ namespace {
 // The data's loss starts near 5; a million means the iteration is blowing up.
 constexpr double kDivergedLoss = 1e6;
 
-std::string Format(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
-  return buffer;
-}
+std::string Format(double value) { return base::FormatSignificant(value, 6); }
 
 RunOutput RunDemo(const Settings& settings, const RunContext& context) {
   std::mt19937_64 random(static_cast<std::uint64_t>(settings.GetInt("seed")));

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "base/format_number.h"
+
 namespace ltldmp::experiments::runner {
 namespace {
 
@@ -108,8 +110,7 @@ void ProgressReporter::Finished(int index, const std::string& id, RunStatus stat
   running_.erase(index);
   ++done_;
   ++finished_here_;
-  char time[32];
-  std::snprintf(time, sizeof(time), "%.1f s", seconds);
+  const std::string time = base::FormatFixed(seconds, 1) + " s";
   const std::string counter = "[" + std::to_string(done_) + "/" + std::to_string(total_) + "]";
   if (!options_.terminal) {
     err_ << counter << " " << RunStatusName(status) << " " << time << "  " << id;

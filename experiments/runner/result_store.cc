@@ -1,7 +1,6 @@
 #include "experiments/runner/result_store.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -10,6 +9,7 @@
 #include "base/atomic_file.h"
 #include "base/build_info.h"
 #include "base/csv.h"
+#include "base/format_number.h"
 #include "experiments/runner/config_error.h"
 
 namespace ltldmp::experiments::runner {
@@ -92,12 +92,10 @@ RunRecord MakeRunRecord(const RunSpec& run, const RunOutput& output, double seco
                       std::string("invalid output of the experiment kind: ") + problem;
   }
   record.status = record.failure.empty() ? RunStatus::kOk : RunStatus::kFailed;
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3f", seconds);
   record.columns.insert(record.columns.end(), {kSecondsColumn, kStatusColumn, kFailureColumn,
                                                kCommitColumn, kBuildColumn, kCpuColumn});
   record.values.insert(record.values.end(),
-                       {buffer, RunStatusName(record.status), record.failure,
+                       {base::FormatFixed(seconds, 3), RunStatusName(record.status), record.failure,
                         base::ThisBuild().commit, base::ThisBuild().flags, base::CpuModel()});
   return record;
 }

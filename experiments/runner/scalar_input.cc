@@ -1,8 +1,8 @@
 #include "experiments/runner/scalar_input.h"
 
-#include <charconv>
 #include <cmath>
 
+#include "base/format_number.h"
 #include "base/parse_number.h"
 
 namespace ltldmp::experiments::runner {
@@ -14,9 +14,7 @@ std::string Shortest(double value) {
   if (value == std::floor(value) && std::abs(value) < 1e15) {
     return std::to_string(static_cast<long long>(value));
   }
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
+  return base::FormatShortest(value);
 }
 
 }  // namespace

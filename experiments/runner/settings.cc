@@ -1,8 +1,9 @@
 #include "experiments/runner/settings.h"
 
-#include <charconv>
 #include <cmath>
 #include <stdexcept>
+
+#include "base/format_number.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
@@ -39,11 +40,7 @@ const char* SettingTypeName(SettingType type) {
 
 std::string FormatSettingValue(const SettingValue& value) {
   if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
-  if (const auto* d = std::get_if<double>(&value)) {
-    char buffer[32];
-    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), *d);
-    return std::string(buffer, result.ptr);
-  }
+  if (const auto* d = std::get_if<double>(&value)) return base::FormatShortest(*d);
   if (const auto* s = std::get_if<std::string>(&value)) return *s;
   return std::get<bool>(value) ? "true" : "false";
 }

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 
 #include "base/atomic_file.h"
+#include "base/format_number.h"
 #include "experiments/runner/grid.h"
 #include "experiments/runner/parallel_for.h"
 #include "experiments/runner/result_store.h"
@@ -21,11 +21,7 @@ double Seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::string Fixed(double value, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, value);
-  return buffer;
-}
+std::string Fixed(double value, int digits) { return base::FormatFixed(value, digits); }
 
 // Performs one run; exceptions of the kind become the failure reason.
 RunOutput Perform(const ExperimentKind& kind, const RunSpec& run, const RunContext& context) {

@@ -1,10 +1,10 @@
 #include "experiments/runner/table.h"
 
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <set>
 
+#include "base/format_number.h"
 #include "base/parse_number.h"
 #include "base/quote.h"
 #include "experiments/runner/config_error.h"
@@ -20,11 +20,7 @@ struct Group {
   const ReferenceRow* reference = nullptr;
 };
 
-std::string Number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.4g", value);
-  return buffer;
-}
+std::string Number(double value) { return base::FormatSignificant(value, 4); }
 
 // A metric that is not finite (a diverged loss) would poison the mean: it is counted among
 // the "not numbers" instead.

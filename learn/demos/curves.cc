@@ -2,20 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
+
+#include "base/format_number.h"
 
 namespace ltldmp::learn::demos {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string Num(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  return buffer;
-}
+std::string Num(double value) { return base::FormatSignificant(value, 17); }
 
 void CheckFinite(const Eigen::MatrixXd& m, const std::string& where, const char* what) {
   if (m.allFinite()) return;

@@ -1,7 +1,6 @@
 #include "learn/demos/demo_folder.h"
 
 #include <array>
-#include <charconv>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -12,7 +11,7 @@
 #include <system_error>
 #include <utility>
 
-#include "base/check.h"
+#include "base/format_number.h"
 #include "base/numeric_table.h"
 #include "base/quote.h"
 
@@ -93,12 +92,7 @@ base::NumericTable ReadNumberFile(const fs::path& path) {
   return file;
 }
 
-std::string FormatNumber(double value) {
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  LTLDMP_DEMAND(ec == std::errc());  // 64 bytes hold every double
-  return std::string(buffer, end);
-}
+std::string FormatNumber(double value) { return base::FormatShortest(value); }
 
 void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

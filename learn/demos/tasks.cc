@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "base/check.h"
+#include "base/format_number.h"
 #include "base/uniform.h"
 #include "learn/demos/curves.h"
 
@@ -17,11 +17,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxPatrolAttempts = 1000;
 
-std::string Num(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
-  return buffer;
-}
+std::string Num(double value) { return base::FormatSignificant(value, 6); }
 
 std::string Point(const Eigen::Vector2d& p) { return "(" + Num(p.x()) + ", " + Num(p.y()) + ")"; }
 

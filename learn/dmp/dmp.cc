@@ -2,19 +2,16 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <cstdio>
 #include <string>
 
 #include <Eigen/QR>
 
+#include "base/format_number.h"
+
 namespace ltldmp::learn::dmp {
 namespace {
 
-std::string Text(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%g", value);
-  return buffer;
-}
+std::string Text(double value) { return base::FormatSignificant(value, 6); }
 
 void RequirePositive(const char* field, double value) {
   if (!std::isfinite(value) || value <= 0) {

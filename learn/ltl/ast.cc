@@ -1,10 +1,11 @@
 #include "learn/ltl/ast.h"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <utility>
+
+#include "base/format_number.h"
+#include "base/parse_number.h"
 
 namespace ltldmp::learn::ltl {
 namespace {
@@ -45,15 +46,17 @@ void CheckWindow(const Window& window) {
   }
 }
 
-// Shortest decimal text that reads back as exactly `value`.
+// The fewest %g digits that read back as exactly `value`, locale-free (the parser reads '.'
+// whatever the locale; "1e+02", not "100", as printf's %g writes it).
 std::string FormatNumber(double value) {
   if (!std::isfinite(value)) throw std::invalid_argument("formula numbers must be finite");
-  char buffer[32];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
-    if (std::strtod(buffer, nullptr) == value) break;
+  std::string text;
+  for (int digits = 1; digits <= base::kMaxFormatDigits; ++digits) {
+    text = base::FormatSignificant(value, digits);
+    double parsed = 0;
+    if (base::ParseFiniteNumber(text, &parsed).empty() && parsed == value) break;
   }
-  return buffer;
+  return text;
 }
 
 // Binding strength of printed terms; a child printed below its required level gets

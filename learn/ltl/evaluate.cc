@@ -1,9 +1,9 @@
 #include "learn/ltl/evaluate.h"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
+#include "base/format_number.h"
 #include "learn/ltl/adjoint.h"
 #include "learn/ltl/boolean.h"
 #include "learn/ltl/forward_impl.h"
@@ -11,11 +11,7 @@
 namespace ltldmp::learn::ltl {
 
 void LossOptions::Validate() const {
-  auto number = [](double v) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof(buffer), "%g", v);
-    return std::string(buffer);
-  };
+  auto number = [](double v) { return base::FormatSignificant(v, 6); };
   if (!std::isfinite(gamma) || gamma < 0) {
     throw std::invalid_argument("LossOptions.gamma: expected a finite number >= 0, got " +
                                 number(gamma));

@@ -1,7 +1,6 @@
 #include "learn/nn/mlp_io.h"
 
 #include <cerrno>
-#include <charconv>
 #include <climits>
 #include <cstring>
 #include <fstream>
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "base/atomic_file.h"
+#include "base/format_number.h"
 #include "base/parse_number.h"
 #include "base/quote.h"
 
@@ -23,10 +23,7 @@ constexpr int kSignificantDigits = 17;  // enough for every double to round-trip
 
 // Appends `value` with 17 significant digits, independent of the locale.
 void AppendNumber(double value, std::string* out) {
-  char buffer[64];
-  const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof(buffer), value,
-                                                    std::chars_format::general, kSignificantDigits);
-  out->append(buffer, result.ptr);
+  *out += base::FormatSignificant(value, kSignificantDigits);
 }
 
 using base::Quote;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "base/format_number.h"
 #include "base/uniform.h"
 #include "learn/ltl/ast.h"
 #include "learn/nn/adam.h"
@@ -12,11 +13,7 @@
 namespace ltldmp::learn::train {
 namespace {
 
-std::string Number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%g", value);
-  return buffer;
-}
+std::string Number(double value) { return base::FormatSignificant(value, 6); }
 
 // Uniform integer in [0, n) straight from the generator's bits, so that a seed gives the same
 // run on every standard library (the std distributions are implementation-defined); uniform

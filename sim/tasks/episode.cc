@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/format_number.h"
 #include "sim/robot/joint_spline.h"
 #include "sim/robot/pose.h"
 
@@ -200,7 +201,8 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
           static_cast<int>(std::min<double>(std::round(u), static_cast<double>(samples - 1)));
       result.issues.push_back({sample, "MuJoCo warning: " + warnings});
       result.completed = false;
-      result.stop_reason = "MuJoCo warning at t = " + std::to_string(d->time) + " s: " + warnings;
+      result.stop_reason =
+          "MuJoCo warning at t = " + base::FormatFixed(d->time, 6) + " s: " + warnings;
       break;
     }
     // Record at the sample times.

@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <fstream>
-#include <iomanip>
 #include <sstream>
 #include <vector>
 
+#include "base/format_number.h"
 #include "base/input_error.h"
 #include "base/numeric_table.h"
 
@@ -62,13 +62,12 @@ void WriteFile(const std::filesystem::path& path, const std::string& text) {
 }
 
 std::string FormatRow(const Eigen::VectorXd& row, char separator) {
-  std::ostringstream out;
-  out << std::setprecision(17);
+  std::string out;
   for (int j = 0; j < row.size(); ++j) {
-    if (j > 0) out << separator;
-    out << row[j];
+    if (j > 0) out += separator;
+    out += base::FormatShortest(row[j]);
   }
-  return out.str();
+  return out;
 }
 
 }  // namespace
@@ -100,9 +99,9 @@ PoseTrajectory ParseTrajectoryCsv(const std::string& text, const std::string& na
            FormatRow(Eigen::VectorXd::Constant(1, values[0]), ','));
     }
     if (!times.empty() && !(values[0] > times.back())) {
-      std::ostringstream got;
-      got << values[0] << " after " << times.back();
-      Fail(Where(name, line_number), "column 't'", "strictly increasing times", got.str());
+      Fail(Where(name, line_number), "column 't'", "strictly increasing times",
+           base::FormatSignificant(values[0], 6) + " after " +
+               base::FormatSignificant(times.back(), 6));
     }
     times.push_back(values[0]);
     Eigen::Matrix<double, 6, 1> pose;
@@ -117,10 +116,9 @@ PoseTrajectory ParseTrajectoryCsv(const std::string& text, const std::string& na
   for (size_t i = 0; i < n; ++i) {
     const double expected = duration * static_cast<double>(i) / static_cast<double>(n - 1);
     if (std::abs(times[i] - expected) > 1e-6) {
-      std::ostringstream got;
-      got << std::setprecision(10) << times[i] << " for sample " << i << " (expected " << expected
-          << ")";
-      Fail(name, "column 't'", "evenly spaced samples within 1e-6 s", got.str());
+      Fail(name, "column 't'", "evenly spaced samples within 1e-6 s",
+           base::FormatSignificant(times[i], 10) + " for sample " + std::to_string(i) +
+               " (expected " + base::FormatSignificant(expected, 10) + ")");
     }
   }
   PoseTrajectory trajectory;

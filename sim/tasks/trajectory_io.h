@@ -24,8 +24,8 @@ class TrajectoryFormatError : public base::InputError {
   using base::InputError::InputError;
 };
 
-/// CSV text of a trajectory; t of row i is duration_s * i / (T - 1). Numbers are written with
-/// 17 significant digits, so reading the text back gives the same doubles.
+/// CSV text of a trajectory; t of row i is duration_s * i / (T - 1). Numbers are the shortest
+/// text that reads back as the same double (base::FormatShortest), whatever the locale.
 /// Throws std::invalid_argument if poses is not T x 6 with T >= 2 or holds non-finite values.
 std::string FormatTrajectoryCsv(const PoseTrajectory& trajectory);
 
