@@ -3,6 +3,7 @@
 add_executable(ltldmp_experiments_test
   check_command_test.cc
   cli_test.cc
+  decimal_comma_locale_test.cc
   examples_test.cc
   learning_settings_test.cc
   let_constant_test.cc
