@@ -5,6 +5,7 @@ add_executable(ltldmp_experiments_test
   cli_test.cc
   decimal_comma_locale_test.cc
   examples_test.cc
+  json_output_test.cc
   learning_settings_test.cc
   let_constant_test.cc
   sim_command_test.cc
