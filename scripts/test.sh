@@ -8,6 +8,7 @@
 # as root).
 #   bash scripts/test.sh            everything
 #   FUZZ_SECONDS=10 bash scripts/test.sh
+#   LTLDMP_SKIP_BARE_MACHINE=1 bash scripts/test.sh     without stage 5
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 root=$(ltldmp_root)
@@ -44,7 +45,9 @@ echo "== 4/5 fuzzing the formula parser"
 bash scripts/fuzz.sh "${FUZZ_SECONDS:-60}"
 
 echo "== 5/5 the main job and an install on a bare Debian 12"
-if [[ $(id -u) -eq 0 ]]; then
+if [[ -n "${LTLDMP_SKIP_BARE_MACHINE:-}" ]]; then
+  echo "== skipped: LTLDMP_SKIP_BARE_MACHINE is set (e.g. when this script itself runs on a bare root)"
+elif [[ $(id -u) -eq 0 ]]; then
   bash scripts/check_bare_machine.sh
 else
   echo "== skipped: the bare-machine check makes a root file system and a chroot as root (CI runs as root)"

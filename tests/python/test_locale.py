@@ -128,11 +128,14 @@ def test_formula_evaluate_and_text():
     assert_same(plain, comma)
 
 
-def test_run_experiment(tmp_path, capsys):
-    # Two of quick_one_shot's 24 runs (--shard 1/12), into a fresh folder each time.
+def test_run_experiment(tmp_path, capsys, source_dir):
+    # Two of quick_one_shot's 24 runs (--shard 1/12), into a fresh folder each time; the file is
+    # named from the checkout, as ltldmp.run reads paths relative to the working folder.
+    experiment = source_dir / "experiments" / "paper" / "quick_one_shot.yaml"
+
     def run():
         out = tmp_path / f"quick-{locale.setlocale(locale.LC_NUMERIC)}"
-        return ltldmp.run("experiments/paper/quick_one_shot.yaml", out=out, shard="1/12")
+        return ltldmp.run(str(experiment), out=out, shard="1/12")
 
     plain, comma = in_c_and_comma(run)
     capsys.readouterr()
