@@ -1,5 +1,6 @@
 # Tests of experiments/runner/ (the `ltldmp run` experiment runner), one file per source file,
-# with a fake experiment kind (fake_kind.h) standing in for real ones.
+# with a fake experiment kind (fake_kind.h) standing in for real ones and events (sync.h)
+# instead of sleeps for the tests of parallel and interrupted runs.
 add_executable(ltldmp_runner_test
   child_process_test.cc
   config_test.cc
@@ -16,6 +17,7 @@ add_executable(ltldmp_runner_test
   slurm_command_test.cc
   slurm_script_test.cc
   sweep_test.cc
+  sync_test.cc
   table_test.cc
   yaml_input_test.cc
 )

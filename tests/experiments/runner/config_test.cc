@@ -43,8 +43,7 @@ class ConfigTest : public ::testing::Test {
 };
 
 // Every message names the same list of the fake kind's settings.
-const char kFakeSettings[] =
-    "task, mode, seed, epochs, lr, verbose, throw_seed, fail_seed, sleep_ms";
+const char kFakeSettings[] = "task, mode, seed, epochs, lr, verbose, throw_seed, fail_seed";
 
 TEST_F(ConfigTest, ParsesAFullFile) {
   const ExperimentConfig config = Parse(R"(name: avoid_sweep

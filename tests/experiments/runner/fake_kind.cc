@@ -1,10 +1,8 @@
 #include "tests/experiments/runner/fake_kind.h"
 
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
-#include <thread>
 
 namespace ltldmp::experiments::runner::test {
 
@@ -21,7 +19,6 @@ ExperimentKind FakeKind(std::shared_ptr<FakeProbe> probe) {
       {"verbose", SettingType::kBool, "false", "chatty", {}},
       {"throw_seed", SettingType::kInt, "-1", "the seed whose run throws", {}},
       {"fail_seed", SettingType::kInt, "-1", "the seed whose run fails", {}},
-      {"sleep_ms", SettingType::kInt, "0", "sleep per run", {}},
   };
   kind.validate = [](const Settings& settings) {
     if (settings.GetInt("epochs") < 1) settings.Reject("epochs", "at least 1");
@@ -39,12 +36,10 @@ ExperimentKind FakeKind(std::shared_ptr<FakeProbe> probe) {
       FakeProbe* probe;
       ~Leave() { --probe->running; }
     } leave{probe.get()};
+    if (probe->on_run) probe->on_run(context);
 
     const std::int64_t seed = settings.GetInt("seed");
     const std::int64_t epochs = settings.GetInt("epochs");
-    if (settings.GetInt("sleep_ms") > 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(settings.GetInt("sleep_ms")));
-    }
     if (seed == settings.GetInt("throw_seed")) {
       throw std::runtime_error("fake exception for seed " + std::to_string(seed));
     }

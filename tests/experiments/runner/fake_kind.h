@@ -1,11 +1,14 @@
 #pragma once
 // A fake experiment kind for the runner's tests: its metrics are simple functions of its
-// settings (so expected values are known), and chosen seeds sleep, throw or fail, so resume,
-// failure recording and parallelism can be observed. A probe counts the calls.
+// settings (so expected values are known), and chosen seeds throw or fail, so resume and failure
+// recording can be observed. A probe counts the calls and lets a test hold runs back or make
+// them meet (tests/experiments/runner/sync.h), so parallelism and interruption are observed
+// through events, never through sleeps.
 
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -23,9 +26,12 @@ using ::ltldmp::test::ScratchDir;
 // What the fake kind observed; shared by all its runs (thread-safe).
 struct FakeProbe {
   std::mutex mutex;
-  std::vector<std::string> calls;  // run ids, in call order
-  std::atomic<int> running{0};
-  std::atomic<int> max_running{0};
+  std::vector<std::string> calls;   // run ids, in call order
+  std::atomic<int> running{0};      // runs inside `run` now, this one included
+  std::atomic<int> max_running{0};  // the most there ever were
+  // Called first thing by every run, on the run's thread, after `running` counts it. Tests
+  // hold runs back or make them meet here. Set it before the sweep starts; empty: nothing.
+  std::function<void(const RunContext&)> on_run;
 
   std::vector<std::string> Calls() {
     std::lock_guard<std::mutex> lock(mutex);
@@ -35,8 +41,8 @@ struct FakeProbe {
 
 // Kind "fake". Settings: task (avoid|patrol|slow, default avoid), mode (train|adversarial,
 // default train), seed (int, 0), epochs (int, 3), lr (double, 0.5), verbose (bool, false),
-// throw_seed (int, -1: the run with this seed throws), fail_seed (int, -1: returns a failure),
-// sleep_ms (int, 0). With verbose, writes note.txt (the run id) into its output folder. Metrics:
+// throw_seed (int, -1: the run with this seed throws), fail_seed (int, -1: returns a failure).
+// With verbose, writes note.txt (the run id) into its output folder. Metrics:
 // score = seed * lr + epochs (%.6g), label = task/mode, epochs_run. Log: epoch,loss for epochs
 // rows. `validate` rejects epochs < 1.
 ExperimentKind FakeKind(std::shared_ptr<FakeProbe> probe);

@@ -62,7 +62,7 @@ TEST_F(GridTest, EveryRunHasEverySettingFromGridFixedOrDefault) {
   EXPECT_EQ(settings.Location("seed").ToString(), "exp.yaml:7:13");
   EXPECT_EQ(settings.Location("epochs").ToString(), "exp.yaml:4:11");
   EXPECT_EQ(settings.Location("task").ToString(), "the default of setting 'task' of kind 'fake'");
-  ASSERT_EQ(settings.entries().size(), 9u);
+  ASSERT_EQ(settings.entries().size(), 8u);
   EXPECT_EQ(settings.entries()[0].name, "task");  // the kind's order
 }
 

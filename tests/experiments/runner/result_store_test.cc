@@ -46,10 +46,10 @@ TEST_F(ResultStoreTest, RecordHasRunSettingsMetricsSecondsStatusFailureAndProven
       MakeRunRecord(runs_[1], Output({{"loss", "0.25"}, {"acc", "1"}}), 1.23456);
   EXPECT_EQ(record.columns,
             (std::vector<std::string>{"run", "task", "mode", "seed", "epochs", "lr", "verbose",
-                                      "throw_seed", "fail_seed", "sleep_ms", "loss", "acc",
-                                      "seconds", "status", "failure", "commit", "build", "cpu"}));
+                                      "throw_seed", "fail_seed", "loss", "acc", "seconds", "status",
+                                      "failure", "commit", "build", "cpu"}));
   EXPECT_EQ(record.values, (std::vector<std::string>{"seed=2", "avoid", "train", "2", "3", "0.5",
-                                                     "false", "-1", "-1", "0", "0.25", "1", "1.235",
+                                                     "false", "-1", "-1", "0.25", "1", "1.235",
                                                      "ok", "", base::ThisBuild().commit,
                                                      base::ThisBuild().flags, base::CpuModel()}));
   EXPECT_EQ(record.status, RunStatus::kOk);
@@ -59,8 +59,8 @@ TEST_F(ResultStoreTest, ProvenanceSurvivesTheMergeAndOldRecordsWithoutItStillRea
   store_.Write(runs_[0], MakeRunRecord(runs_[0], Output({{"loss", "1"}}), 0), Output({}));
   // A record written before provenance was recorded.
   scratch_.Write("out/runs/seed=2.csv",
-                 "run,task,mode,seed,epochs,lr,verbose,throw_seed,fail_seed,sleep_ms,loss,seconds,"
-                 "status,failure\nseed=2,avoid,train,2,3,0.5,false,-1,-1,0,2,0.5,ok,\n");
+                 "run,task,mode,seed,epochs,lr,verbose,throw_seed,fail_seed,loss,seconds,"
+                 "status,failure\nseed=2,avoid,train,2,3,0.5,false,-1,-1,2,0.5,ok,\n");
   const MergedResults merged = store_.Merge(runs_);
   ASSERT_EQ(merged.rows.size(), 2u);
   const std::vector<std::string> tail(merged.columns.end() - 6, merged.columns.end());
@@ -84,7 +84,7 @@ TEST_F(ResultStoreTest, FailureAndInvalidOutputAreRecordedNotDropped) {
   };
   EXPECT_EQ(value_of("status"), "failed");
   EXPECT_EQ(value_of("failure"), "loss is nan at epoch 3");
-  EXPECT_EQ(failed.columns[10], "loss") << "partial metrics are kept";
+  EXPECT_EQ(failed.columns[9], "loss") << "partial metrics are kept";
 
   const RunRecord clash = MakeRunRecord(runs_[0], Output({{"seed", "1"}}), 0);
   EXPECT_EQ(clash.status, RunStatus::kFailed);
@@ -171,7 +171,7 @@ TEST_F(ResultStoreTest, MergeKeepsGridOrderAndTheUnionOfColumns) {
   ASSERT_EQ(merged.missing.size(), 1u);
   EXPECT_EQ(merged.missing[0]->id, "seed=2");
   EXPECT_EQ(merged.stray_files, std::vector<std::string>{"old_run.csv"});
-  const std::vector<std::string> tail(merged.columns.begin() + 10, merged.columns.end());
+  const std::vector<std::string> tail(merged.columns.begin() + 9, merged.columns.end());
   EXPECT_EQ(tail, (std::vector<std::string>{"a", "b", "c", "seconds", "status", "failure", "commit",
                                             "build", "cpu"}));
   EXPECT_EQ(merged.rows[0][merged.ColumnIndex("c")], "");

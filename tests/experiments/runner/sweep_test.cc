@@ -2,12 +2,15 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstddef>
 #include <filesystem>
 #include <memory>
 #include <set>
@@ -19,12 +22,15 @@
 #include "base/build_info.h"
 #include "experiments/runner/config.h"
 #include "tests/experiments/runner/fake_kind.h"
+#include "tests/experiments/runner/sync.h"
 #include "tests/support/csv_fields.h"
 
 namespace ltldmp::experiments::runner {
 namespace {
 
 namespace fs = std::filesystem;
+using test::Barrier;
+using test::Event;
 using ::testing::HasSubstr;
 using ::testing::UnorderedElementsAre;
 using Table = std::vector<std::vector<std::string>>;
@@ -98,6 +104,90 @@ class SweepTest : public ::testing::Test {
         std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
   }
 
+  static std::set<std::string> FileNames(const fs::path& folder) {
+    std::set<std::string> names;
+    if (!fs::is_directory(folder)) return names;
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      names.insert(entry.path().filename().string());
+    }
+    return names;
+  }
+
+  // The ids of the runs in the order the progress without a terminal printed them finished:
+  // "[3/12] ok 0.0 s  ID" or "[3/12] failed 0.0 s  ID: reason".
+  static std::vector<std::string> FinishOrder(const std::string& err) {
+    std::vector<std::string> ids;
+    std::istringstream lines(err);
+    for (std::string line; std::getline(lines, line);) {
+      const size_t id = line.find("  ");
+      if (line.empty() || line[0] != '[' || id == std::string::npos) continue;
+      const size_t end = line.find(": ", id);
+      ids.push_back(line.substr(id + 2, end == std::string::npos ? end : end - id - 2));
+    }
+    return ids;
+  }
+
+  // Sweeps `config` into `dir` on 2 threads in a child process in which every run with grid
+  // index >= `finished` blocks, and kills the child with SIGKILL once both threads block. Needs
+  // at least finished + 2 runs, so that each thread reaches a blocking run.
+  void KillWhenBlocked(const ExperimentConfig& config, const fs::path& dir, size_t finished) {
+    int started[2], release[2];
+    ASSERT_EQ(pipe(started), 0);
+    ASSERT_EQ(pipe(release), 0);
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      close(started[0]);
+      close(release[1]);
+      probe_->on_run = [&](const RunContext& context) {
+        if (context.index() < static_cast<int>(finished)) return;
+        const char byte = 'b';
+        if (write(started[1], &byte, 1) != 1) _exit(3);
+        // The test never writes to `release`: this returns when the test's end closes it, or
+        // when the guard runs out, and the child then leaves without finishing the run.
+        pollfd wait = {release[0], POLLIN, 0};
+        poll(&wait, 1, static_cast<int>(4 * test::kHangGuard.count()));
+        _exit(4);
+      };
+      SweepOptions options;
+      options.out_dir = dir;
+      options.jobs = 2;
+      std::ostringstream out, err;
+      try {
+        RunSweep(config, options, out, err);
+      } catch (...) {
+        _exit(2);
+      }
+      _exit(5);  // the sweep ended although its runs block
+    }
+    close(started[1]);
+    close(release[0]);
+    int blocked = 0;
+    const auto deadline = std::chrono::steady_clock::now() + test::kHangGuard;
+    while (blocked < 2) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      pollfd readable = {started[0], POLLIN, 0};
+      const int ready = poll(&readable, 1, static_cast<int>(std::max<long>(left.count(), 0)));
+      if (ready < 0 && errno == EINTR) continue;
+      if (ready <= 0) break;  // the hang guard ran out
+      char bytes[8];
+      const ssize_t got = read(started[0], bytes, sizeof(bytes));
+      if (got <= 0) break;  // the child ended
+      blocked += static_cast<int>(got);
+    }
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    close(started[0]);
+    close(release[1]);
+    ASSERT_EQ(blocked, 2) << "of the 2 threads, those that reached a blocking run within "
+                          << test::kHangGuard.count() << " ms (child's wait status " << status
+                          << ")";
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
+        << "the child ended by itself before the kill, wait status " << status;
+  }
+
   ::ltldmp::test::ScratchDir scratch_;
   std::shared_ptr<test::FakeProbe> probe_ = std::make_shared<test::FakeProbe>();
   const std::vector<ExperimentKind> kinds_ = {test::FakeKind(probe_)};
@@ -122,15 +212,13 @@ TEST_F(SweepTest, RunsEveryRunAndFillsTheResultsFolder) {
   ASSERT_EQ(rows.size(), 13u);
   EXPECT_EQ(rows[0],
             (std::vector<std::string>{"run", "task", "mode", "seed", "epochs", "lr", "verbose",
-                                      "throw_seed", "fail_seed", "sleep_ms", "score", "label",
-                                      "epochs_run", "status", "failure", "commit", "build",
-                                      "cpu"}));
+                                      "throw_seed", "fail_seed", "score", "label", "epochs_run",
+                                      "status", "failure", "commit", "build", "cpu"}));
   EXPECT_EQ(Ids(rows), GridIds(config)) << "results.csv is in grid order";
-  EXPECT_EQ(rows[3], (std::vector<std::string>{"task=avoid,mode=train,seed=3", "avoid", "train",
-                                               "3", "4", "0.5", "false", "-1", "-1", "0", "5.5",
-                                               "avoid/train", "4", "ok", "",
-                                               base::ThisBuild().commit, base::ThisBuild().flags,
-                                               base::CpuModel()}));
+  EXPECT_EQ(rows[3], (std::vector<std::string>{
+                         "task=avoid,mode=train,seed=3", "avoid", "train", "3", "4", "0.5", "false",
+                         "-1", "-1", "5.5", "avoid/train", "4", "ok", "", base::ThisBuild().commit,
+                         base::ThisBuild().flags, base::CpuModel()}));
 
   // The table is printed and written; score = seed * 0.5 + 4 over seeds 1..3 = 5 ± 0.5.
   const std::string table = test::ReadFile(Dir("out") / "table.md");
@@ -190,38 +278,48 @@ TEST_F(SweepTest, AKilledRunLeavesATemporaryFileThatTheRerunRemovesAndRecomputes
   EXPECT_EQ(Results(Dir("out")), complete);
 }
 
-TEST_F(SweepTest, Kill9LosesAndDuplicatesNothing) {
-  const ExperimentConfig config = Config(
-      "name: k\nkind: fake\nsettings:\n  sleep_ms: 15\ngrid:\n  seed: {from: 1, count: 24}\n");
-  const fs::path dir = Dir("out");
-  const pid_t child = fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    SweepOptions options;
-    options.out_dir = dir;
-    options.jobs = 2;
-    std::ostringstream out, err;
-    RunSweep(config, options, out, err);
-    _exit(0);
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  kill(child, SIGKILL);
-  int status = 0;
-  waitpid(child, &status, 0);
-  const size_t done = CountFiles(dir / "runs");  // may include temporaries of the killed runs
-  size_t finished = 0;
-  for (const RunSpec& run : ExpandGrid(config)) {
-    finished += fs::exists(dir / "runs" / (run.name + ".csv")) ? 1 : 0;
-  }
-  // 24 runs of 15 ms on 2 threads need at least 180 ms: the kill came in the middle.
-  EXPECT_LT(finished, 24u);
+// Kill -9 of a sweep on 2 threads while it holds exactly `finished` finished runs: runs with
+// grid index >= `finished` block inside the kind (on a pipe nobody writes) after telling the
+// test through another pipe that they have started. Once the two threads have each said so,
+// every run before them has been recorded (a thread takes its next run only after recording
+// the last) and nothing else can happen, so the kill lands with exactly those runs recorded.
+TEST_F(SweepTest, Kill9KeepsTheFinishedRunsAndTheRerunDoesOnlyTheRest) {
+  const ExperimentConfig config =
+      Config("name: k\nkind: fake\ngrid:\n  seed: {from: 1, count: 24}\n");
+  const std::vector<RunSpec> runs = ExpandGrid(config);
+  for (const size_t finished : {0u, 9u, 22u}) {
+    SCOPED_TRACE(std::to_string(finished) + " runs finished before the kill");
+    const fs::path dir = Dir("out" + std::to_string(finished));
+    KillWhenBlocked(config, dir, finished);
+    if (HasFatalFailure()) return;
 
-  const SweepSummary summary = Sweep(config, dir, 2);
-  EXPECT_EQ(summary.skipped, static_cast<int>(finished));
-  EXPECT_EQ(summary.ran + summary.skipped, 24);
-  EXPECT_EQ(probe_->Calls().size(), 24 - finished) << done << " files after the kill";
-  EXPECT_EQ(Ids(Results(dir)), GridIds(config)) << "every run exactly once";
-  EXPECT_EQ(CountFiles(dir / "runs"), 24u) << "no temporary file left";
+    std::set<std::string> expected;
+    std::vector<std::string> records;
+    for (size_t i = 0; i < finished; ++i) {
+      expected.insert(runs[i].name + ".csv");
+      records.push_back(test::ReadFile(dir / "runs" / (runs[i].name + ".csv")));
+    }
+    EXPECT_EQ(FileNames(dir / "runs"), expected) << "the finished runs, and only they";
+    EXPECT_EQ(FileNames(dir / "logs"), expected);
+    EXPECT_FALSE(fs::exists(dir / "results.csv")) << "killed before the merge";
+
+    probe_->calls.clear();
+    const SweepSummary summary = Sweep(config, dir, 2);
+    EXPECT_EQ(summary.skipped, static_cast<int>(finished));
+    EXPECT_EQ(summary.ran, static_cast<int>(runs.size() - finished));
+    EXPECT_EQ(summary.failed, 0);
+    EXPECT_EQ(summary.removed_temporaries, 0);
+    std::vector<std::string> rest;
+    for (size_t i = finished; i < runs.size(); ++i) rest.push_back(runs[i].id);
+    EXPECT_THAT(probe_->Calls(), ::testing::UnorderedElementsAreArray(rest))
+        << "the rerun does exactly the runs that had not finished";
+    EXPECT_EQ(Ids(Results(dir)), GridIds(config)) << "every run exactly once";
+    EXPECT_EQ(CountFiles(dir / "runs"), runs.size()) << "no temporary file left";
+    for (size_t i = 0; i < finished; ++i) {
+      EXPECT_EQ(test::ReadFile(dir / "runs" / (runs[i].name + ".csv")), records[i])
+          << runs[i].id << ": a record from before the kill stays as it was";
+    }
+  }
 }
 
 TEST_F(SweepTest, ShardsIntoOneFolderOrCopiedTogetherMergeToTheUnshardedResults) {
@@ -298,26 +396,74 @@ TEST_F(SweepTest, FailedRunsAreRecordedWithStatusAndReasonAndRetriedOnlyWhenAske
 }
 
 TEST_F(SweepTest, ResultsAreTheSameForOneAndTwoJobs) {
-  // Sleeps of different lengths make the parallel runs finish out of grid order.
   const ExperimentConfig config = Config(
-      "name: d\nkind: fake\ngrid:\n  sleep_ms: [9, 1, 5]\n  seed: {from: 0, count: 4}\n"
+      "name: d\nkind: fake\ngrid:\n  lr: [0.25, 1, 0.5]\n  seed: {from: 0, count: 4}\n"
       "settings:\n  fail_seed: 2\n");
+  const std::vector<RunSpec> runs = ExpandGrid(config);
   Sweep(config, Dir("one"), 1);
+  // On two threads run 0 waits until the last run has started, which the other thread reaches
+  // only after finishing every run between: the runs finish out of grid order.
+  Event last_started;
+  probe_->on_run = [&](const RunContext& context) {
+    if (context.index() == static_cast<int>(runs.size()) - 1) last_started.Set();
+    if (context.index() == 0) {
+      EXPECT_TRUE(last_started.WaitFor()) << "the last run did not start while run 0 ran";
+    }
+  };
   Sweep(config, Dir("two"), 2);
+  const std::vector<std::string> order = FinishOrder(err_);
+  ASSERT_EQ(order.size(), runs.size()) << err_;
+  EXPECT_GE(std::find(order.begin(), order.end(), runs[0].id) - order.begin(),
+            static_cast<std::ptrdiff_t>(runs.size()) - 2)
+      << "run 0 finished among the last two";
+
   EXPECT_EQ(Results(Dir("one")), Results(Dir("two")));
   EXPECT_EQ(test::ReadFile(Dir("one") / "table.md"), test::ReadFile(Dir("two") / "table.md"));
-  for (const RunSpec& run : ExpandGrid(config)) {
+  for (const RunSpec& run : runs) {
     EXPECT_EQ(test::ReadFile(Dir("one") / "logs" / (run.name + ".csv")),
               test::ReadFile(Dir("two") / "logs" / (run.name + ".csv")));
   }
 }
 
+// Runs meet at a barrier in rounds of 3, which they can pass only when 3 run at the same time;
+// the probe's count of runs inside shows that more never do.
 TEST_F(SweepTest, JobsRunInParallelUpToTheLimit) {
-  const ExperimentConfig config = Config(
-      "name: p\nkind: fake\nsettings:\n  sleep_ms: 30\ngrid:\n  seed: {from: 1, count: 6}\n");
-  Sweep(config, Dir("out"), 3);
-  EXPECT_GT(probe_->max_running.load(), 1);
-  EXPECT_LE(probe_->max_running.load(), 3);
+  const ExperimentConfig config =
+      Config("name: p\nkind: fake\ngrid:\n  seed: {from: 1, count: 6}\n");
+  Barrier barrier(3);
+  probe_->on_run = [&](const RunContext& context) {
+    EXPECT_TRUE(barrier.ArriveAndWait())
+        << context.id() << ": fewer than 3 runs ran at the same time";
+  };
+  const SweepSummary summary = Sweep(config, Dir("out"), 3);
+  EXPECT_EQ(summary.ran, 6);
+  EXPECT_EQ(summary.failed, 0);
+  EXPECT_EQ(probe_->max_running.load(), 3);
+}
+
+// More jobs than runs: one thread per run, all at once.
+TEST_F(SweepTest, MoreJobsThanRunsRunThemAllAtOnce) {
+  const ExperimentConfig config = Config("name: p\nkind: fake\ngrid:\n  seed: [1, 2]\n");
+  Barrier barrier(2);
+  probe_->on_run = [&](const RunContext& context) {
+    EXPECT_TRUE(barrier.ArriveAndWait()) << context.id() << ": the 2 runs did not run together";
+  };
+  EXPECT_EQ(Sweep(config, Dir("out"), 8).ran, 2);
+  EXPECT_THAT(err_, HasSubstr("2 to run on 2 threads"));
+}
+
+// One job: every run on the calling thread, each alone, in grid order.
+TEST_F(SweepTest, OneJobRunsOneRunAtATimeInGridOrder) {
+  const ExperimentConfig config =
+      Config("name: p\nkind: fake\ngrid:\n  seed: {from: 1, count: 6}\n");
+  const std::thread::id caller = std::this_thread::get_id();
+  probe_->on_run = [&](const RunContext& context) {
+    EXPECT_EQ(probe_->running.load(), 1) << context.id() << " overlaps another run";
+    EXPECT_EQ(std::this_thread::get_id(), caller) << context.id();
+  };
+  EXPECT_EQ(Sweep(config, Dir("out"), 1).ran, 6);
+  EXPECT_EQ(probe_->Calls(), GridIds(config));
+  EXPECT_EQ(probe_->max_running.load(), 1);
 }
 
 TEST_F(SweepTest, ExtraFilesGoToTheRunsFolderAndStaleOnesAreCleared) {
