@@ -5,8 +5,9 @@
 #      that the merged results.csv equals a local `ltldmp run` of the same file (all columns but
 #      the wall-time ones), that each task ran as many runs at a time as it has cores, and that
 #      the merge waited for the array;
-#   2. cancels one shard of a second sweep mid-run (scancel), checks that the merge was
-#      cancelled with it, submits the same command again and checks that the table is then
+#   2. suspends one shard of a second sweep once it has recorded a run, cancels it (scancel),
+#      checks that it kept exactly the runs recorded when it was suspended and that the merge
+#      was cancelled with it, submits the same command again and checks that the table is then
 #      complete, has no duplicate run, and that the runs recorded before were not rerun;
 #   3. runs the robot kind (quick_pour without its video) through the same path and compares
 #      it with a local run.
@@ -283,9 +284,10 @@ done
 grep -q "merged 24 of 24 runs" "$logs/merge-$merge_id.out" || fail "the merge did not merge 24 runs"
 echo "  4 shards of 6 runs, each on 1 thread (its CPU), merged after the array"
 
-# ---- 2. one shard cancelled mid-run, then the same command again ----------------------------
-echo "== 2. a shard cancelled mid-run (scancel), then resubmitted"
-# Slower runs (more epochs), so that a shard is still running when it is cancelled.
+# ---- 2. one shard suspended mid-run and cancelled, then the same command again ------------
+echo "== 2. a shard suspended mid-run and cancelled (scancel), then resubmitted"
+# Slower runs (more epochs), so that shard 1 still has runs to do when it is suspended after
+# its first (checked below, not assumed).
 slow=$work/one_shot_slow.yaml
 sed -e 's/^name: quick_one_shot$/name: quick_one_shot_slow/' -e 's/^  epochs: 200$/  epochs: 1000/' "$file" >"$slow"
 grep -q 'epochs: 1000' "$slow" || fail "could not derive $slow"
@@ -302,10 +304,29 @@ shard1_progress() {
   done_runs=${BASH_REMATCH[1]}
   pending_runs=${BASH_REMATCH[2]}
 }
-mid_run() { shard1_progress && ((done_runs >= 1 && pending_runs >= 2)); }
-wait_for 120 "shard 1 to record a run" mid_run
+# Once shard 1 has recorded a run it is suspended (slurmd stops its processes) and its records
+# are counted while it cannot run; then it is cancelled. Slurm kills a suspended job without
+# resuming it, so the cancel lands with exactly the runs counted, however the machine is loaded.
+recorded_one() { shard1_progress && ((done_runs >= 1)); }
+wait_for 120 "shard 1 to record a run" recorded_one
+shard1_job=$(scontrol -o show job "${first_array}_1" | sed -n 's/^JobId=\([0-9]*\) .*/\1/p')
+[[ -n $shard1_job ]] || fail "no job id for shard 1 (${first_array}_1)"
+scontrol suspend "$shard1_job" || fail "scontrol suspend $shard1_job (shard 1) failed"
+# Every process of the job is stopped (ps state T).
+shard1_stopped() {
+  local pids pid
+  pids=$(scontrol listpids "$shard1_job" 2>/dev/null | awk 'NR > 1 { print $1 }')
+  [[ -n $pids ]] || return 1
+  for pid in $pids; do
+    [[ $(ps -o stat= -p "$pid") == T* ]] || return 1
+  done
+}
+wait_for 30 "the processes of shard 1 (job $shard1_job) to stop" shard1_stopped
+shard1_progress || fail "cannot list shard 1"
+kept=$done_runs
+((pending_runs >= 1)) || fail "shard 1 recorded all its runs before it was suspended (runs too short)"
 scancel "${first_array}_1"
-echo "  cancelled shard 1 (job ${first_array}_1) after $done_runs of its 6 runs"
+echo "  suspended shard 1 (job ${first_array}_1) after $kept of its 6 runs, then cancelled it"
 wait_job "$first_merge" 60
 expect_state "$first_merge" CANCELLED
 [[ ! -e $out/slurm/logs/merge-$first_merge.out ]] || fail "the merge ran although a shard was cancelled"
@@ -314,8 +335,7 @@ wait_job "$first_array" 180
   fail "shard 1 was not cancelled"
 echo "  the merge was cancelled with the shard"
 shard1_progress || fail "cannot list shard 1"
-kept=$done_runs
-((kept >= 1 && kept < 6)) || fail "expected shard 1 to be partly done, got $kept of 6 runs"
+((done_runs == kept)) || fail "shard 1 holds $done_runs records after the cancel, $kept while suspended"
 before=$(cd "$out/runs" && stat -c '%n %i %Y' -- *.csv | sort)
 resume_start=$EPOCHREALTIME
 submit "${args[@]}"
