@@ -309,8 +309,8 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
           },
           "How the PR-2 arm follows the plan: 'joint_trajectory' (cubic spline through the IK "
           "solutions, inverse-dynamics feed-forward, PID with the real PR-2's gains, torques "
-          "within the URDF's effort limits) or 'position_servo' (the earlier executor, for "
-          "comparison).")
+          "within the URDF's effort limits) or 'position_servo' (a simpler executor: a PD servo "
+          "to the planned joint positions, no inertial feed-forward; for comparison).")
       ->type_name("joint_trajectory|position_servo")
       ->default_str("joint_trajectory")
       ->check(

@@ -251,8 +251,9 @@ runner::ExperimentKind RobotKind() {
        NamesOf(kCarriers)},
       {"controller", SettingType::kString, "joint_trajectory",
        "how the PR-2 arm follows the plan: joint_trajectory (spline, inverse-dynamics "
-       "feed-forward, PID with the real PR-2's gains) or position_servo (the earlier "
-       "executor, which lags fast plans)",
+       "feed-forward, PID with the real PR-2's gains) or position_servo (a simpler "
+       "executor: a PD servo to the planned joint positions, no inertial feed-forward; lags "
+       "fast plans; for comparison)",
        NamesOf(kControllers)},
       {"train_scenes", SettingType::kInt, "1", "scenes to train on (1: one-shot)", {}},
       {"test_scenes", SettingType::kInt, "0",
