@@ -11,3 +11,7 @@ ltldmp_target_defaults(sim_benchmark)
 add_executable(merge_benchmark merge_benchmark.cc)
 target_link_libraries(merge_benchmark PRIVATE ltldmp::runner benchmark::benchmark)
 ltldmp_target_defaults(merge_benchmark)
+
+add_executable(retiming_benchmark retiming_benchmark.cc)
+target_link_libraries(retiming_benchmark PRIVATE ltldmp::sim_retiming benchmark::benchmark)
+ltldmp_target_defaults(retiming_benchmark)
