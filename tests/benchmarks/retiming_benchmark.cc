@@ -30,9 +30,9 @@ RetimingProblem SevenJointProblem(bool torque_rows) {
       path.ddq(i, j) = -amp * w * w * std::sin(w * grid(i) + phase);
     }
   }
-  RetimingProblem p = ltldmp::sim::JointLimitProblem(
-      grid, path, Eigen::VectorXd::Constant(kJoints, 1.0), Eigen::VectorXd::Constant(kJoints, 4.0),
-      4.0);
+  RetimingProblem p =
+      ltldmp::sim::JointLimitProblem(grid, path, Eigen::VectorXd::Constant(kJoints, 1.0),
+                                     Eigen::VectorXd::Constant(kJoints, 4.0), 4.0);
   if (torque_rows) {
     const Eigen::Index rows = p.a.cols();
     for (Eigen::MatrixXd* m : {&p.a, &p.b, &p.c, &p.lower, &p.upper}) {
