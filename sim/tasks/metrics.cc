@@ -41,27 +41,14 @@ PourMetrics MeasurePour(const Scene& scene, const mjData& data) {
     throw std::invalid_argument("MeasurePour: expected a pour scene, got a " +
                                 TaskName(scene.spec().task) + " scene");
   }
-  Eigen::Vector3d cup_origin;
-  Eigen::Matrix3d cup_rotation;
-  scene.CupFrame(data, cup_origin, cup_rotation);
-  const Eigen::Vector3d container_origin = BodyPosition(data, scene.container_body());
-  const Eigen::Matrix3d container_rotation = BodyRotation(data, scene.container_body());
+  // The live classification refines kSpilled only (ClassifyBallState), so its in-flight and
+  // spilled balls together are the balls outside the cup and the container.
+  const LivePourMetrics live = MeasureLivePour(scene, data);
   PourMetrics metrics;
-  for (int body : scene.ball_bodies()) {
-    ++metrics.balls_total;
-    switch (ClassifyBall(scene.spec().pour, BodyPosition(data, body), cup_origin, cup_rotation,
-                         container_origin, container_rotation)) {
-      case BallPlace::kCup:
-        ++metrics.balls_in_cup;
-        break;
-      case BallPlace::kContainer:
-        ++metrics.balls_in_container;
-        break;
-      case BallPlace::kSpilled:
-        ++metrics.balls_spilled;
-        break;
-    }
-  }
+  metrics.balls_total = live.balls_total;
+  metrics.balls_in_container = live.balls_in_container;
+  metrics.balls_in_cup = live.balls_in_cup;
+  metrics.balls_spilled = live.balls_in_flight + live.balls_spilled;
   return metrics;
 }
 
