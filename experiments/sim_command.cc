@@ -75,6 +75,9 @@ void PrintText(const SimArgs& args, const sim::SceneSpec& spec, const sim::Scene
               ? ", torque limits hit in " + std::to_string(result.saturated_steps) + " steps"
               : std::string())
       << "\n"
+      << "timing      " << Readable(result.executed_duration_s) << " s executed for "
+      << Readable(result.planned_duration_s) << " s planned, peak effort "
+      << Readable(result.peak_effort_ratio) << " of the limit\n"
       << "run         "
       << (result.completed ? std::string("completed") : "stopped: " + result.stop_reason) << "\n"
       << "issues      " << (result.issues.empty() ? "none" : std::to_string(result.issues.size()))
@@ -129,6 +132,9 @@ std::vector<EpisodeField> EpisodeSummary(const sim::SceneSpec& spec, const sim::
   fields.insert(fields.end(), {{"start_offset_m", number(StartOffset(layout, trajectory))},
                                {"max_tracking_error_m", number(result.max_tracking_error_m)},
                                {"saturated_steps", count(result.saturated_steps)},
+                               {"peak_effort_ratio", number(result.peak_effort_ratio)},
+                               {"planned_duration_s", number(result.planned_duration_s)},
+                               {"executed_duration_s", number(result.executed_duration_s)},
                                {"completed", result.completed},
                                {"stop_reason", result.completed ? EpisodeValue(nullptr)
                                                                 : EpisodeValue(result.stop_reason)},
@@ -172,6 +178,7 @@ SimEpisode RunSimEpisode(const SimArgs& args, const sim::PoseTrajectory* traject
   sim::EpisodeOptions options;
   options.hold_after_s = args.hold_s;
   options.execution.control.mode = args.controller;
+  options.execution.timing = args.execution;
   options.Validate();
   SimEpisode episode;
   episode.spec = robot::LoadSceneConfig(args.scene_path);
@@ -317,6 +324,22 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
           [](const std::string& name) -> std::string {
             if (name == "joint_trajectory" || name == "position_servo") return {};
             return "expected 'joint_trajectory' or 'position_servo', got '" + name + "'";
+          },
+          "");
+  sim_command
+      ->add_option_function<std::string>(
+          "--execution",
+          [sim_args](const std::string& name) { sim_args->execution = sim::ParseTiming(name); },
+          "How the plan's timing reaches the motors: 'retimed' (the path re-timed within the "
+          "arm's velocity and torque limits, never faster than planned, as a real robot stack "
+          "does; floating hands run the same timing) or 'as_planned' (the plan's own timing; "
+          "torques beyond the limits are clamped and reported).")
+      ->type_name("retimed|as_planned")
+      ->default_str("retimed")
+      ->check(
+          [](const std::string& name) -> std::string {
+            if (name == "retimed" || name == "as_planned") return {};
+            return "expected 'retimed' or 'as_planned', got '" + name + "'";
           },
           "");
   sim_command

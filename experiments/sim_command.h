@@ -36,6 +36,7 @@ struct SimArgs {
                                 // the duration is the last t
   std::uint64_t seed = 0;       // layout seed (sim::SampleLayout)
   sim::Carrier carrier = sim::Carrier::kPr2;
+  sim::Timing execution = sim::Timing::kRetimed;  // retimed within the arm's limits or as planned
   sim::ArmControl controller = sim::ArmControl::kJointTrajectory;  // how the PR-2 arm follows
   double hold_s = 1.0;  // time the last pose is held before the metrics (s, >= 0)
   bool json = false;    // one JSON object on one line instead of text

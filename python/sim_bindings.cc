@@ -140,8 +140,14 @@ py::object ToPython(const experiments::EpisodeValue& value) {
 py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
                     const std::string& csv_path, double duration_s, long long seed,
                     const std::string& carrier, const std::string& controller, double hold_s,
-                    const std::string& video, const std::string& camera) {
+                    const std::string& video, const std::string& camera,
+                    const std::string& execution) {
   experiments::SimArgs args;
+  if (execution != "retimed" && execution != "as_planned") {
+    throw py::value_error("execution: expected 'retimed' or 'as_planned', got '" + execution +
+                          "'");
+  }
+  args.execution = sim::ParseTiming(execution);
   args.scene_path = scene_path;
   args.seed = ParseSeed(seed);
   args.carrier = ParseCarrier(carrier);
@@ -426,7 +432,7 @@ void BindSim(py::module_& m) {
         "the places looked in when there is none.");
   m.def("_run_episode", &RunEpisode, py::arg("scene"), py::arg("poses"), py::arg("csv_path"),
         py::arg("duration_s"), py::arg("seed"), py::arg("carrier"), py::arg("controller"),
-        py::arg("hold_s"), py::arg("video"), py::arg("camera"),
+        py::arg("hold_s"), py::arg("video"), py::arg("camera"), py::arg("execution"),
         "The episode of `ltldmp sim` as a dict: the keys of --json plus executed (T, 6) and "
         "tracking_error_m (T,). Use ltldmp.sim.run_episode.");
   m.def("_demonstration", &Demonstration, py::arg("scene"), py::arg("seed"), py::arg("style"),

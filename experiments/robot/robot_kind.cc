@@ -26,6 +26,10 @@ constexpr Named<sim::Carrier> kCarriers[] = {{"pr2", sim::Carrier::kPr2},
 constexpr Named<sim::ArmControl> kControllers[] = {
     {"joint_trajectory", sim::ArmControl::kJointTrajectory},
     {"position_servo", sim::ArmControl::kPositionServo}};
+constexpr Named<sim::Timing> kTimings[] = {{"retimed", sim::Timing::kRetimed},
+                                           {"as_planned", sim::Timing::kAsPlanned}};
+constexpr Named<sim::AccelerationLimits> kAccelerationLimits[] = {
+    {"none", sim::AccelerationLimits::kNone}, {"pr2_moveit", sim::AccelerationLimits::kPr2MoveIt}};
 constexpr Named<bool> kInputs[] = {{"ground_truth", false}, {"camera", true}};
 constexpr Named<sim::PourStyle> kPourStyles[] = {{"tip_early", sim::PourStyle::kTipEarly},
                                                  {"careful", sim::PourStyle::kCareful}};
@@ -36,6 +40,8 @@ const IntegerRange kSeed{0, kMaxSeed};
 const IntegerRange kTrainScenes{1, 1000};
 const IntegerRange kTestScenes{0, 1000};
 const NumberRange kHoldAfter{0, 60};  // s
+const NumberRange kEffortFraction{0.05, 1};
+const IntegerRange kIntervalsPerSegment{1, 100};
 
 std::filesystem::path ScenePath(const runner::Settings& s) {
   const std::string& scene = s.GetString("scene");
@@ -48,6 +54,12 @@ RobotConfig ToConfig(const runner::Settings& s) {
   config.scene = LoadSceneConfig(ScenePath(s));
   config.carrier = s.GetEnum("carrier", kCarriers);
   config.episode.execution.control.mode = s.GetEnum("controller", kControllers);
+  config.episode.execution.timing = s.GetEnum("execution", kTimings);
+  config.episode.execution.retiming.effort_fraction = s.GetDouble("effort_fraction");
+  config.episode.execution.retiming.acceleration =
+      s.GetEnum("acceleration_limits", kAccelerationLimits);
+  config.episode.execution.retiming.intervals_per_segment =
+      static_cast<int>(s.GetInt("retiming_intervals_per_segment"));
   config.mode = ParseRobotMode(s.GetString("mode"));
   config.seed = static_cast<std::uint64_t>(s.GetInt("seed"));
   config.train_scenes = static_cast<int>(s.GetInt("train_scenes"));
@@ -90,6 +102,10 @@ void Validate(const runner::Settings& s) {
   // The enum settings through their tables.
   const bool on_pr2 = s.GetEnum("carrier", kCarriers) == sim::Carrier::kPr2;
   s.GetEnum("controller", kControllers);
+  s.GetEnum("execution", kTimings);
+  s.GetEnum("acceleration_limits", kAccelerationLimits);
+  s.RequireIn("effort_fraction", kEffortFraction);
+  s.RequireIn("retiming_intervals_per_segment", kIntervalsPerSegment);
   s.GetEnum("pour_style", kPourStyles);
   WantsVideo(s);  // checks the list
   if (s.GetString("video_camera") == "head_camera" && !on_pr2) {
@@ -191,6 +207,18 @@ runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext
   add("saturated_steps", Mean(scenes, [](const ExecutedScene& e) {
         return static_cast<double>(e.episode.saturated_steps);
       }));
+  add("peak_effort_ratio", Mean(scenes, [](const ExecutedScene& e) {
+        return e.episode.peak_effort_ratio;
+      }));
+  add("planned_duration_s",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.planned_duration_s; }));
+  add("executed_duration_s",
+      Mean(scenes, [](const ExecutedScene& e) { return e.episode.executed_duration_s; }));
+  add("duration_ratio", Mean(scenes, [](const ExecutedScene& e) {
+        return e.episode.planned_duration_s > 0
+                   ? e.episode.executed_duration_s / e.episode.planned_duration_s
+                   : std::nan("");
+      }));
   add("completed",
       Mean(scenes, [](const ExecutedScene& e) { return e.episode.completed ? 1.0 : 0.0; }));
   double issues = 0, sim_seconds = 0, wall_seconds = 0;
@@ -255,6 +283,21 @@ runner::ExperimentKind RobotKind() {
        "executor: a PD servo to the planned joint positions, no inertial feed-forward; lags "
        "fast plans; for comparison)",
        NamesOf(kControllers)},
+      {"execution", SettingType::kString, "retimed",
+       "how the plan's timing reaches the motors: retimed (the path re-timed within the arm's "
+       "velocity and torque limits, never faster than planned, as a real robot stack does; "
+       "floating hands run the same timing) or as_planned (the plan's own timing; torques "
+       "beyond the limits are clamped)",
+       NamesOf(kTimings)},
+      {"effort_fraction", SettingType::kDouble, "0.8",
+       "retimed: the share of each motor's effort limit the feed-forward may use (the rest is "
+       "the PID's headroom)", {}},
+      {"acceleration_limits", SettingType::kString, "none",
+       "retimed: extra joint acceleration (and velocity) limits: none or pr2_moveit (the PR-2 "
+       "MoveIt configuration's)",
+       NamesOf(kAccelerationLimits)},
+      {"retiming_intervals_per_segment", SettingType::kInt, "4",
+       "retimed: grid intervals per plan segment", {}},
       {"train_scenes", SettingType::kInt, "1", "scenes to train on (1: one-shot)", {}},
       {"test_scenes", SettingType::kInt, "0",
        "unseen scenes to execute (0: execute the training scene)", {}},
@@ -283,6 +326,8 @@ runner::ExperimentKind RobotKind() {
                   "balls_spilled",    "balls_in_cup",      "target_distance_m", "reached",
                   "bowl_distance_m",  "green_distance_m",  "visited",  "perception_error_m",
                   "tracking_error_m", "tracking_error_mean_m", "saturated_steps",
+                  "peak_effort_ratio", "planned_duration_s", "executed_duration_s",
+                  "duration_ratio",
                   "completed",        "sim_issues",        "first_issue",      "train_seconds",
                   "refine_seconds",   "sim_seconds",       "sim_wall_seconds", "realtime_factor"};
   kind.run = Run;

@@ -199,7 +199,7 @@ RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress) {
                       std::to_string(config.seed);
       video.end_hold_s = 1.0;
       video.verdict = [&](const sim::EpisodeResult& episode) -> std::string {
-        if (episode.executed.rows() != learned.rows()) return "spec: not evaluated (stopped)";
+        if (!episode.motion_completed) return "spec: not evaluated (stopped)";
         const bool ok =
             evaluate(ToLearned(episode.executed), scene.example.inputs, config.train.ltl).satisfied;
         return ok ? "spec: satisfied" : "spec: violated";
@@ -210,7 +210,8 @@ RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress) {
                                    : render::ReachRegions(physics, kReachBowlClearanceM);
       out.episode = render::RecordEpisode(physics, out.planned, config.episode, video, regions);
     }
-    if (out.episode.executed.rows() == learned.rows()) {
+    if (out.episode.motion_completed) {
+      // Judged as executed: the tool path at the plan's sample period of executed time.
       const learn::ltl::Evaluation done =
           evaluate(ToLearned(out.episode.executed), scene.example.inputs, config.train.ltl);
       out.executed_exact = done.exact_loss;

@@ -82,7 +82,8 @@ def write_trajectory_csv(path, poses, duration_s):
     _sim._write_trajectory_csv(os.fspath(path), poses, float(duration_s))
 
 
-def _episode(scene, trajectory, duration_s, seed, carrier, controller, hold_s, video, camera):
+def _episode(scene, trajectory, duration_s, seed, carrier, controller, hold_s, video, camera,
+             execution):
     scene = _scene_path(scene)
     if trajectory is None:
         trajectory = demonstration(scene, seed)
@@ -99,11 +100,11 @@ def _episode(scene, trajectory, duration_s, seed, carrier, controller, hold_s, v
         except (TypeError, ValueError):
             raise ValueError(f"duration_s: expected a number of seconds, got {duration_s!r}")
     return _sim._run_episode(scene, poses, csv_path, duration, int(seed), carrier, controller,
-                             float(hold_s), video, camera)
+                             float(hold_s), video, camera, execution)
 
 
 def run_episode(scene="scenes/pour.yaml", trajectory=None, duration_s=None, seed=0,
-                carrier="pr2", controller="joint_trajectory", hold_s=1.0):
+                carrier="pr2", controller="joint_trajectory", hold_s=1.0, execution="retimed"):
     """Runs one episode as `ltldmp sim --json` does and returns its dict.
 
     scene       scene YAML (scenes/pour.yaml, scenes/reach.yaml)
@@ -116,24 +117,28 @@ def run_episode(scene="scenes/pour.yaml", trajectory=None, duration_s=None, seed
                 "floating_hands" (a mocap hand that follows the trajectory exactly)
     controller  "joint_trajectory" or "position_servo" (PR-2)
     hold_s      time the last pose is held before the metrics (s), as `--hold`
+    execution   "retimed" (the path re-timed within the arm's velocity and torque limits,
+                never faster than planned; floating hands run the same timing) or
+                "as_planned" (the plan's own timing), as `--execution`
 
     Returns the keys of `ltldmp sim --json` with the same values (task, seed, carrier,
     samples, duration_s; pour: balls_total, balls_in_container, balls_spilled, balls_in_cup;
     reach: final_target_distance_m, reached_target, min_bowl_distance_m, bowl_clearance_m,
     min_green_distance_m, visited_green; start_offset_m, max_tracking_error_m,
-    saturated_steps, completed, stop_reason, issues, sim_seconds, wall_seconds,
-    realtime_factor) plus executed (T, 6), the executed tool poses at the samples, and
-    tracking_error_m (T,). Counts and the seed are int, times and distances float (None where
+    saturated_steps, peak_effort_ratio, planned_duration_s, executed_duration_s, completed,
+    stop_reason, issues, sim_seconds, wall_seconds, realtime_factor) plus executed (K + 1, 6),
+    the executed tool poses at the plan's sample period of executed time (K + 1 = T as
+    planned, more when the retimed motion is slower), and tracking_error_m (K + 1,). Counts and the seed are int, times and distances float (None where
     not finite, as the JSON's null); the dict is built from the C++ result, so no locale can
     change a number. Only wall_seconds and realtime_factor depend on the clock.
     """
     return _episode(scene, trajectory, duration_s, seed, carrier, controller, hold_s, "",
-                    "overview")
+                    "overview", execution)
 
 
 def render_episode(scene="scenes/pour.yaml", trajectory=None, duration_s=None, seed=0,
                    carrier="pr2", controller="joint_trajectory", hold_s=1.0, *, video,
-                   camera="overview"):
+                   camera="overview", execution="retimed"):
     """run_episode that also writes an MP4 (H.264, 640x480, 30 fps) of the episode to `video`,
     as `ltldmp sim --video`: the planned (blue) and executed (orange) tool paths, the
     constraint regions and the running counts. camera: "overview" (or "head_camera" with the
@@ -142,7 +147,7 @@ def render_episode(scene="scenes/pour.yaml", trajectory=None, duration_s=None, s
     if not video.endswith(".mp4"):
         raise ValueError(f"video: expected a file name ending in .mp4, got {video!r}")
     return _episode(scene, trajectory, duration_s, seed, carrier, controller, hold_s, video,
-                    camera)
+                    camera, execution)
 
 
 class _SceneEnv:

@@ -2,6 +2,7 @@
 target_sources(ltldmp_sim PRIVATE
   arm_controller.cc
   arm_ik.cc
+  arm_retiming.cc
   dynamics_scratch.cc
   execute.cc
   joint_spline.cc

@@ -1,7 +1,9 @@
 #include "sim/robot/execute.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -57,6 +59,7 @@ long long WarningCount(const mjData& data) {
 void ExecutionOptions::Validate() const {
   ik.Validate();
   control.Validate();
+  retiming.Validate();
   if (substeps < 0) {
     throw std::invalid_argument("ExecutionOptions.substeps: expected a value >= 0, got " +
                                 std::to_string(substeps));
@@ -129,6 +132,139 @@ std::optional<SimIssue> MoveArmTo(const mjModel& model, mjData& data, const XyzR
   return std::nullopt;
 }
 
+JointPlan SolveJointPlan(const mjModel& model, const mjData& data,
+                         const PoseTrajectory& trajectory, const ExecutionOptions& options) {
+  ValidateTrajectory(trajectory);
+  options.Validate();
+  const Eigen::Index samples = trajectory.poses.rows();
+  JointPlan plan;
+  plan.joint_targets.resize(samples, 7);
+  DynamicsScratch scratch(model);
+  scratch.CopyPositions(data);
+  const ArmIk scratch_ik(scratch.model(), options.arm, options.ik);
+  Eigen::VectorXd q = scratch_ik.ArmQpos(data);
+  for (Eigen::Index t = 0; t < samples; ++t) {
+    const XyzRpy pose = trajectory.poses.row(t).transpose();
+    const IkResult solved = scratch_ik.Solve(PoseFromXyzRpy(pose), q, scratch.data());
+    if (!solved.converged) plan.issues.push_back({static_cast<int>(t), solved.reason});
+    q = solved.q;
+    plan.joint_targets.row(t) = q.transpose();
+  }
+  return plan;
+}
+
+namespace {
+
+// When each sample is commanded and recorded: physics steps since the first sample, and the
+// plan time (path parameter) of each recorded sample.
+struct Schedule {
+  std::vector<long> plan_step;  // T: the step at which sample t is planned (the spline's knots)
+  std::vector<long> record_step;  // K + 1: steps at which the executed samples are recorded
+  std::vector<double> record_s;   // K + 1: the path parameter commanded at those steps
+  std::optional<RetimedPath> timing;  // retimed; empty: s(t) = t
+  double period_s = 0.0;  // the plan's sample period (s)
+};
+
+// The step of each sample in plan time: a fixed number per segment if options.substeps is set,
+// else the step nearest t * duration / (T - 1), so the samples sit within half a time step of
+// their times (at least one step per segment).
+std::vector<long> PlanSteps(const PoseTrajectory& trajectory, const ExecutionOptions& options,
+                            double dt) {
+  const Eigen::Index samples = trajectory.poses.rows();
+  std::vector<long> steps(static_cast<size_t>(samples), 0);
+  for (Eigen::Index t = 1; t < samples; ++t) {
+    const long nearest = options.substeps > 0
+                             ? static_cast<long>(t) * options.substeps
+                             : std::lround(static_cast<double>(t) * trajectory.duration_s /
+                                           static_cast<double>(samples - 1) / dt);
+    steps[t] = std::max(nearest, steps[t - 1] + 1);
+  }
+  return steps;
+}
+
+Eigen::VectorXd KnotTimes(const std::vector<long>& plan_steps, double dt) {
+  Eigen::VectorXd times(static_cast<Eigen::Index>(plan_steps.size()));
+  for (size_t t = 0; t < plan_steps.size(); ++t) {
+    times(static_cast<Eigen::Index>(t)) = static_cast<double>(plan_steps[t]) * dt;
+  }
+  return times;
+}
+
+// Retimed: the executed samples keep the plan's sample period in executed time until the
+// retimed path has ended (the last one at or after its end).
+void ScheduleRecording(const PoseTrajectory& trajectory, double dt, Schedule& schedule) {
+  if (!schedule.timing) {
+    schedule.record_step = schedule.plan_step;
+    for (long step : schedule.plan_step) schedule.record_s.push_back(static_cast<double>(step) * dt);
+    return;
+  }
+  const double period = schedule.period_s;
+  const double duration = schedule.timing->duration();
+  const long intervals = std::max<long>(
+      static_cast<long>(std::ceil(duration / period - 1e-9)),
+      static_cast<long>(trajectory.poses.rows() - 1));
+  long previous = 0;
+  for (long k = 0; k <= intervals; ++k) {
+    const long step = k == 0 ? 0
+                             : std::max(std::lround(static_cast<double>(k) * period / dt),
+                                        previous + 1);
+    schedule.record_step.push_back(step);
+    schedule.record_s.push_back(SamplePathTime(*schedule.timing, static_cast<double>(step) * dt).s);
+    previous = step;
+  }
+}
+
+// The arm's setpoint at executed time t: the joint spline at s(t), with the chain rule.
+class Setpoints {
+ public:
+  Setpoints(const JointSpline& spline, const std::optional<RetimedPath>& timing)
+      : spline_(spline), timing_(timing) {}
+
+  void At(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd) const {
+    if (!timing_) {
+      spline_.Evaluate(t, q, qd, qdd);
+      return;
+    }
+    const PathTimeSample st = SamplePathTime(*timing_, t);
+    spline_.Evaluate(st.s, q, qd, qdd);
+    qdd = qdd * (st.s_dot * st.s_dot) + qd * st.s_ddot;
+    qd *= st.s_dot;
+  }
+  // The plan time s at executed time t.
+  double PathTime(double t) const { return timing_ ? SamplePathTime(*timing_, t).s : t; }
+  double PathRate(double t) const { return timing_ ? SamplePathTime(*timing_, t).s_dot : 1.0; }
+
+ private:
+  const JointSpline& spline_;
+  const std::optional<RetimedPath>& timing_;
+};
+
+// The position servo's target at plan time s: the IK solutions interpolated linearly.
+Eigen::VectorXd LinearTarget(const Eigen::VectorXd& knot_times, const Eigen::MatrixXd& targets,
+                             double s, Eigen::VectorXd* segment_velocity) {
+  const Eigen::Index last = knot_times.size() - 1;
+  const double* begin = knot_times.data();
+  Eigen::Index i = std::upper_bound(begin, begin + last + 1, s) - begin - 1;
+  i = std::clamp<Eigen::Index>(i, 0, last - 1);
+  const double h = knot_times(i + 1) - knot_times(i);
+  const double alpha = std::clamp((s - knot_times(i)) / h, 0.0, 1.0);
+  *segment_velocity = (targets.row(i + 1) - targets.row(i)).transpose() / h;
+  return ((1.0 - alpha) * targets.row(i) + alpha * targets.row(i + 1)).transpose();
+}
+
+}  // namespace
+
+RetimedPath RetimeTrajectory(const mjModel& model, const mjData& data,
+                             const PoseTrajectory& trajectory, const ExecutionOptions& options) {
+  const JointPlan plan = SolveJointPlan(model, data, trajectory, options);
+  const JointSpline spline(KnotTimes(PlanSteps(trajectory, options, model.opt.timestep),
+                                     model.opt.timestep),
+                           plan.joint_targets);
+  DynamicsScratch scratch(model);
+  scratch.CopyPositions(data);
+  return RetimeArmPath(scratch, options.arm, spline, options.retiming);
+}
+
 ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
                                   const PoseTrajectory& trajectory, const ExecutionOptions& options,
                                   const SampleObserver& observer) {
@@ -143,50 +279,59 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
   const auto wall_start = std::chrono::steady_clock::now();
   const ArmIk ik(model, options.arm, options.ik);
   const Eigen::Index samples = trajectory.poses.rows();
+  const double dt = model.opt.timestep;
 
+  // 1. IK: the joint path through the samples.
   ExecutionResult result;
-  result.joint_targets.resize(samples, 7);
+  JointPlan plan = SolveJointPlan(model, data, trajectory, options);
+  result.joint_targets = std::move(plan.joint_targets);
+  result.issues = std::move(plan.issues);
+
+  // 2. Timing: the spline's knots sit at the plan's steps, so sample t is planned exactly where
+  // the executed pose is read as planned; retimed, the same spline is followed at s(t).
+  Schedule schedule;
+  schedule.plan_step = PlanSteps(trajectory, options, dt);
+  schedule.period_s = options.substeps > 0
+                          ? static_cast<double>(options.substeps) * dt
+                          : trajectory.duration_s / static_cast<double>(samples - 1);
+  const Eigen::VectorXd knot_times = KnotTimes(schedule.plan_step, dt);
+  const JointSpline spline(knot_times, result.joint_targets);
   DynamicsScratch scratch(model);
   scratch.CopyPositions(data);
-  {
-    const ArmIk scratch_ik(scratch.model(), options.arm, options.ik);
-    Eigen::VectorXd q = ik.ArmQpos(data);
-    for (Eigen::Index t = 0; t < samples; ++t) {
-      const XyzRpy pose = trajectory.poses.row(t).transpose();
-      const IkResult solved = scratch_ik.Solve(PoseFromXyzRpy(pose), q, scratch.data());
-      if (!solved.converged) result.issues.push_back({static_cast<int>(t), solved.reason});
-      q = solved.q;
-      result.joint_targets.row(t) = q.transpose();
+  result.planned_duration_s = knot_times(samples - 1);
+  result.executed_duration_s = result.planned_duration_s;
+  if (options.timing == Timing::kRetimed) {
+    try {
+      schedule.timing = RetimeArmPath(scratch, options.arm, spline, options.retiming);
+    } catch (const RetimingInfeasible& e) {
+      result.issues.push_back({-1, e.what()});
+      result.executed = Eigen::MatrixXd(0, 6);
+      result.tracking_error_m.resize(0);
+      result.path_time_s.resize(0);
+      result.completed = false;
+      result.wall_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      return result;
     }
+    scratch.CopyPositions(data);  // the retiming moved the scratch's arm
+    result.executed_duration_s = schedule.timing->duration();
   }
+  ScheduleRecording(trajectory, dt, schedule);
+  const Setpoints setpoints(spline, schedule.timing);
+  // The commanded tool pose between samples (retimed): the C2 spline of the plan's poses, the
+  // same path the joint spline follows through the IK solutions.
+  const JointSpline pose_spline(knot_times, trajectory.poses);
 
-  const double dt = model.opt.timestep;
-  // Physics step at which sample t is recorded (after settling): a fixed number per segment if
-  // options.substeps is set, else the step nearest t * duration / (T - 1), so the samples sit
-  // within half a time step of their times (at least one step per segment).
-  std::vector<long> sample_step(samples, 0);
-  for (Eigen::Index t = 1; t < samples; ++t) {
-    const long nearest = options.substeps > 0
-                             ? static_cast<long>(t) * options.substeps
-                             : std::lround(static_cast<double>(t) * trajectory.duration_s /
-                                           static_cast<double>(samples - 1) / dt);
-    sample_step[t] = std::max(nearest, sample_step[t - 1] + 1);
-  }
+  // 3. Control: the feed-forward + PID controller (or the servo) at every physics step.
+  const long long warnings_before = WarningCount(data);
   const double start_time = data.time;
-  long long warnings = WarningCount(data);
-
   const bool servo = options.control.mode == ArmControl::kPositionServo;
   const ArmController controller(model, options.arm,
                                  servo ? ServoGains(options.control)
                                        : options.control.gains);
   const ArmController other(model, OtherArm(options.arm));
   ArmFeedforward feedforward(scratch, options.arm);
-  // The spline's knots sit at the recorded steps, so sample t is planned exactly where the
-  // executed pose is read.
-  Eigen::VectorXd knot_times(samples);
-  for (Eigen::Index t = 0; t < samples; ++t) knot_times(t) = static_cast<double>(sample_step[t]) * dt;
-  const JointSpline spline(knot_times, result.joint_targets);
-  Eigen::VectorXd q(7), qd(7), qdd(7), torque(7);
+  Eigen::VectorXd q(7), qd(7), qdd(7), torque(7), velocity(7);
   Eigen::VectorXd damping(7);
   for (int i = 0; i < 7; ++i) damping(i) = model.dof_damping[controller.dof_index(i)];
 
@@ -231,27 +376,36 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
       result.issues.push_back({sample, "MuJoCo error: " + error});
       return true;
     }
-    if (WarningCount(data) != warnings) {
+    if (WarningCount(data) != warnings_before) {
       result.issues.push_back({sample, "MuJoCo warning: " + DescribeWarnings(data)});
       return true;
     }
     return false;
   };
 
-  result.executed.resize(samples, 6);
-  result.tracking_error_m = Eigen::VectorXd::Zero(samples);
+  const Eigen::Index records = static_cast<Eigen::Index>(schedule.record_step.size());
+  result.executed.resize(records, 6);
+  result.tracking_error_m = Eigen::VectorXd::Zero(records);
+  result.path_time_s.resize(records);
+  for (Eigen::Index k = 0; k < records; ++k) result.path_time_s(k) = schedule.record_s[k];
   Eigen::Index recorded = 0;
-  auto record = [&](Eigen::Index t) {
+  auto commanded_pose = [&](Eigen::Index k) -> XyzRpy {
+    if (!schedule.timing) return trajectory.poses.row(k).transpose();
+    Eigen::VectorXd pose(6), unused_velocity(6), unused_acceleration(6);
+    pose_spline.Evaluate(schedule.record_s[k], pose, unused_velocity, unused_acceleration);
+    return pose;
+  };
+  auto record = [&](Eigen::Index k) {
     // mj_step2 leaves the kinematics of the state the step started from; the pose of the state
     // it reached is one step further along (at 1 m/s, 2 mm). mj_step1 recomputes all of it, so
     // this changes nothing in the simulation.
     mj_kinematics(&model, &data);
-    const XyzRpy planned = trajectory.poses.row(t).transpose();
+    const XyzRpy planned = commanded_pose(k);
     const XyzRpy done = XyzRpyNear(ik.ToolPoseInTorso(data), planned);
-    result.executed.row(t) = done.transpose();
-    result.tracking_error_m(t) = (done.head<3>() - planned.head<3>()).norm();
-    recorded = t + 1;
-    if (observer) observer(static_cast<int>(t), model, data);
+    result.executed.row(k) = done.transpose();
+    result.tracking_error_m(k) = (done.head<3>() - planned.head<3>()).norm();
+    recorded = k + 1;
+    if (observer) observer(static_cast<int>(k), model, data);
   };
 
   bool ok = true;
@@ -265,39 +419,52 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
   if (trouble(-1)) ok = false;
   if (ok) record(0);
   long step_index = 0;  // steps since the first sample
-  for (Eigen::Index t = 1; t < samples && ok; ++t) {
-    const Eigen::VectorXd from = result.joint_targets.row(t - 1).transpose();
-    const Eigen::VectorXd to = result.joint_targets.row(t).transpose();
-    const long substeps = sample_step[t] - sample_step[t - 1];
-    const Eigen::VectorXd velocity = (to - from) / (static_cast<double>(substeps) * dt);
-    if (servo) torque = damping.cwiseProduct(velocity);  // the servo's damping feed-forward
-    for (long s = 1; s <= substeps && ok; ++s, ++step_index) {
-      if (servo) {
+  for (Eigen::Index k = 1; k < records && ok; ++k) {
+    const long substeps = schedule.record_step[k] - schedule.record_step[k - 1];
+    if (servo && !schedule.timing) {
+      // As planned, the servo moves linearly from one IK solution to the next in each segment.
+      const Eigen::VectorXd from = result.joint_targets.row(k - 1).transpose();
+      const Eigen::VectorXd to = result.joint_targets.row(k).transpose();
+      velocity = (to - from) / (static_cast<double>(substeps) * dt);
+      torque = damping.cwiseProduct(velocity);  // the servo's damping feed-forward
+      for (long s = 1; s <= substeps && ok; ++s, ++step_index) {
         // As a MuJoCo position actuator: the target at the end of the step.
         const double alpha = static_cast<double>(s) / static_cast<double>(substeps);
         q = (1.0 - alpha) * from + alpha * to;
         ok = step([&] { return controller.Apply(q, velocity, torque, data); });
-      } else {
-        // The setpoint of the state the step starts from (time step_index * dt); Euler then
-        // lands on the plan at the step's end up to O(dt^2) per step.
-        spline.Evaluate(static_cast<double>(step_index) * dt, q, qd, qdd);
-        feedforward.MotorTorques(q, qd, qdd, torque);
-        ok = step([&] { return controller.Apply(q, qd, torque, data); });
+      }
+    } else {
+      for (long s = 1; s <= substeps && ok; ++s, ++step_index) {
+        const double t = static_cast<double>(step_index) * dt;
+        if (servo) {
+          // Retimed servo: the linear target at the end of the step, at s(t + dt).
+          q = LinearTarget(knot_times, result.joint_targets, setpoints.PathTime(t + dt),
+                           &velocity);
+          velocity *= setpoints.PathRate(t + dt);
+          torque = damping.cwiseProduct(velocity);
+          ok = step([&] { return controller.Apply(q, velocity, torque, data); });
+        } else {
+          // The setpoint of the state the step starts from (time t); Euler then lands on the
+          // plan at the step's end up to O(dt^2) per step.
+          setpoints.At(t, q, qd, qdd);
+          feedforward.MotorTorques(q, qd, qdd, torque);
+          ok = step([&] { return controller.Apply(q, qd, torque, data); });
+        }
       }
     }
-    if (trouble(static_cast<int>(t))) ok = false;
-    if (ok) record(t);
+    if (trouble(static_cast<int>(k))) ok = false;
+    if (ok) record(k);
   }
   // From now on the arm holds the last sample's joints.
   controller.SetHoldTarget(data, result.joint_targets.row(samples - 1).transpose());
   // Rows never reached repeat the last recorded pose (or the plan if nothing was recorded).
-  for (Eigen::Index t = recorded; t < samples; ++t) {
+  for (Eigen::Index k = recorded; k < records; ++k) {
     if (recorded > 0) {
-      result.executed.row(t) = result.executed.row(recorded - 1);
+      result.executed.row(k) = result.executed.row(recorded - 1);
     } else {
-      result.executed.row(t) = trajectory.poses.row(t);
+      result.executed.row(k) = commanded_pose(k).transpose();
     }
-    result.tracking_error_m(t) = recorded > 0 ? result.tracking_error_m(recorded - 1) : 0.0;
+    result.tracking_error_m(k) = recorded > 0 ? result.tracking_error_m(recorded - 1) : 0.0;
   }
   result.max_tracking_error_m = result.tracking_error_m.maxCoeff();
   result.completed = ok;

@@ -19,6 +19,7 @@
 
 #include "sim/robot/arm_controller.h"
 #include "sim/robot/arm_ik.h"
+#include "sim/robot/arm_retiming.h"
 #include "sim/robot/pose.h"
 
 namespace ltldmp::sim {
@@ -47,6 +48,11 @@ struct ExecutionOptions {
   double settle_s = 0.2;
   /// The controller (joint trajectory by default; the position servo for comparison).
   ArmControllerOptions control;
+  /// How the plan's timing reaches the motors: retimed within the arm's limits (the default,
+  /// as a real robot stack does) or as planned. Retimed, the joint path is followed at the
+  /// speed s-dot(t) <= 1 RetimeArmPath finds (the position servo follows the same s(t)).
+  Timing timing = Timing::kRetimed;
+  ArmRetimingOptions retiming;
   /// If set, called after every physics step (settling and trajectory), e.g. to grab video
   /// frames. Empty (the default): nothing is called. Results are bit-identical either way.
   StepObserver step_observer;
@@ -62,9 +68,18 @@ struct SimIssue {
 
 /// What happened.
 struct ExecutionResult {
-  Eigen::MatrixXd executed;          ///< T x 6 tool poses at the sample times (rows after a stop
-                                     ///< are the last recorded pose); rpy chosen near the plan's
-  Eigen::VectorXd tracking_error_m;  ///< T: |executed xyz - planned xyz|
+  /// K + 1 tool poses at the sample times of executed time: every duration_s / (T - 1) s from
+  /// the start, until the (retimed) path has ended (K = T - 1 as planned; K >= T - 1 retimed).
+  /// Rows after a stop are the last recorded pose; rpy chosen near the plan's.
+  Eigen::MatrixXd executed;
+  /// K + 1: |executed xyz - commanded xyz|, the commanded pose being the plan's at the path
+  /// parameter of that time (as planned: the plan's sample; retimed: the C2 spline of the
+  /// plan's poses at s(t), the geometric path the joints follow).
+  Eigen::VectorXd tracking_error_m;
+  /// K + 1: the plan time s (s) each executed sample was commanded at (as planned: its time).
+  Eigen::VectorXd path_time_s;
+  double planned_duration_s = 0.0;   ///< the plan's duration (last sample, on the step grid)
+  double executed_duration_s = 0.0;  ///< the executed path's duration (= planned as planned)
   double max_tracking_error_m = 0.0;
   std::vector<SimIssue> issues;  ///< IK failures, torque saturation, warnings, errors, in order
   bool completed = false;        ///< all samples simulated without a warning or error
@@ -77,6 +92,25 @@ struct ExecutionResult {
   double peak_effort_ratio = 0.0;
 };
 
+/// The joint-space plan of a tool trajectory: IK per sample, warm-started along the path.
+struct JointPlan {
+  Eigen::MatrixXd joint_targets;  ///< T x 7 IK solutions (rad)
+  std::vector<SimIssue> issues;   ///< samples where IK did not converge (best q kept)
+};
+
+/// IK of every sample of `trajectory` for options.arm, from the arm's joints in `data`, on a
+/// scratch copy of the model (the simulation's data is not touched).
+JointPlan SolveJointPlan(const mjModel& model, const mjData& data,
+                         const PoseTrajectory& trajectory, const ExecutionOptions& options);
+
+/// The s(t) ExecuteTrajectory follows retimed for `trajectory` from `data`'s state: the joint
+/// spline through SolveJointPlan's solutions, knots at the plan's physics steps, retimed by
+/// RetimeArmPath with options.retiming (whatever options.timing says). Throws
+/// RetimingInfeasible when the arm cannot follow the path. Floating hands use it to run the
+/// PR-2's timing.
+RetimedPath RetimeTrajectory(const mjModel& model, const mjData& data,
+                             const PoseTrajectory& trajectory, const ExecutionOptions& options);
+
 /// Called after each sample is recorded: (sample index, model, data). The data's kinematics
 /// (xpos, site_xpos, ...) are those of its current qpos (mj_kinematics was called).
 using SampleObserver = std::function<void(int, const mjModel&, const mjData&)>;
@@ -87,7 +121,9 @@ using SampleObserver = std::function<void(int, const mjModel&, const mjData&)>;
 /// arm dofs the last counterbalance (other dofs are not touched). Use MoveArmTo / SetArmJoints
 /// first so the arm starts at the first pose and the other arm holds where it is. A demanded
 /// torque beyond an effort limit is clamped and reported as a SimIssue at its sample (the run
-/// goes on: the arm does what its motors can).
+/// goes on: the arm does what its motors can). Retimed (options.timing), a path the arm cannot
+/// follow at any speed (RetimingInfeasible) is an issue at sample -1 naming the plan time, the
+/// joint and the limit, and nothing runs (completed = false).
 /// Throws std::invalid_argument for a bad trajectory (T < 2, columns != 6, non-finite value:
 /// message names the sample and column; duration <= 0) or bad options, or if the model lacks
 /// the robot. IK that does not converge at a sample gives a SimIssue and the best q is used;

@@ -427,12 +427,13 @@ RetimedPath RetimePath(const RetimingProblem& problem, const RetimingOptions& op
     result.controllable_max(i) = k.hi;
   }
 
-  // The start condition must lie in K_0.
-  if (p.x_start < result.controllable_min(0) - tol ||
-      p.x_start > result.controllable_max(0) + tol) {
+  // The start condition must lie in K_0 (with an upper bound only: reach down to it).
+  const double x_start =
+      p.x_start_is_upper_bound ? std::min(p.x_start, result.controllable_max(0)) : p.x_start;
+  if (x_start < result.controllable_min(0) - tol || x_start > result.controllable_max(0) + tol) {
     throw Diagnose(
-        p, 0, p.x_start, p.x_start, n > 0, result.controllable_min(1), result.controllable_max(1),
-        "the start condition x_0 = " + Num(p.x_start) + " lies outside the controllable set " +
+        p, 0, x_start, x_start, n > 0, result.controllable_min(1), result.controllable_max(1),
+        "the start condition x_0 = " + Num(x_start) + " lies outside the controllable set " +
             IntervalText(result.controllable_min(0), result.controllable_max(0)),
         options);
   }
@@ -440,7 +441,7 @@ RetimedPath RetimePath(const RetimingProblem& problem, const RetimingOptions& op
   // Forward pass: the largest u_i keeping x_{i+1} in K_{i+1}.
   result.x.resize(n + 1);
   result.u.resize(n + 1);
-  result.x(0) = std::clamp(p.x_start, result.controllable_min(0), result.controllable_max(0));
+  result.x(0) = std::clamp(x_start, result.controllable_min(0), result.controllable_max(0));
   for (Eigen::Index i = 0; i < n; ++i) {
     const double delta = p.s(i + 1) - p.s(i), x = result.x(i);
     fill_point_planes(i);
@@ -555,6 +556,27 @@ JointSetpoint ComposeJointPath(const JointPath& path, const RetimedPath& timing,
   // out holds q(s), q'(s), q''(s); the chain rule turns them into time derivatives.
   out.qdd = out.qd * st.s_ddot + out.qdd * (st.s_dot * st.s_dot);
   out.qd *= st.s_dot;
+  return out;
+}
+
+RetimingProblem WithNextPointRows(const RetimingProblem& problem) {
+  ValidateProblem(problem);
+  const Eigen::Index points = problem.s.size(), rows = problem.a.cols();
+  RetimingProblem out = problem;
+  out.a.resize(points, 2 * rows);
+  out.b.resize(points, 2 * rows);
+  out.c.resize(points, 2 * rows);
+  out.lower.resize(points, 2 * rows);
+  out.upper.resize(points, 2 * rows);
+  for (Eigen::Index i = 0; i < points; ++i) {
+    const Eigen::Index next = std::min(i + 1, points - 1);
+    const double delta = next > i ? problem.s(next) - problem.s(i) : 0.0;
+    out.a.row(i) << problem.a.row(i), problem.a.row(next) + 2.0 * delta * problem.b.row(next);
+    out.b.row(i) << problem.b.row(i), problem.b.row(next);
+    out.c.row(i) << problem.c.row(i), problem.c.row(next);
+    out.lower.row(i) << problem.lower.row(i), problem.lower.row(next);
+    out.upper.row(i) << problem.upper.row(i), problem.upper.row(next);
+  }
   return out;
 }
 

@@ -38,6 +38,9 @@ struct RetimingProblem {
   Eigen::MatrixXd upper;   ///< (N + 1) x M upper bounds; +infinity for none.
   Eigen::VectorXd x_max;   ///< N + 1 finite upper bounds on x = s-dot^2 (>= 0).
   double x_start = 0.0;    ///< x_0 (s-dot^2 at s_0): 0 starts at rest, 1 at plan speed.
+  /// If set, x_start is only an upper bound: x_0 = min(x_start, max K_0), the fastest start
+  /// the constraints allow (for a path whose q' is 0 at s_0, any x_0 starts at rest).
+  bool x_start_is_upper_bound = false;
   double x_end_min = 0.0;  ///< x_N must lie in [x_end_min, x_end_max]; equal for a
   double x_end_max = 0.0;  ///< given end speed, [0, x_max_N] for a free one.
 };
@@ -137,6 +140,15 @@ JointSetpoint ComposeJointPath(const JointPath& path, const RetimedPath& timing,
 RetimingProblem JointLimitProblem(const Eigen::VectorXd& grid, const JointPath& path,
                                   const Eigen::VectorXd& velocity_limit,
                                   const Eigen::VectorXd& acceleration_limit, double x_max);
+
+/// The same problem with every interval's control also bound by the next grid point's rows
+/// (TOPP-RA's first-order interpolation scheme, Pham and Pham 2018, section VI-B): row j + M of
+/// point i < N is row j of point i + 1 at (u_i, x_{i+1} = x_i + 2 delta_i u_i), i.e.
+/// a' = a_{i+1} + 2 delta_i b_{i+1}, b' = b_{i+1}, c' = c_{i+1}, with its bounds; point N
+/// repeats its own rows. So each interval's constant s-ddot meets the limits at both of its
+/// ends, where imposing them at the start only (collocation) lets the end of an interval
+/// overshoot when x changes much within it. 2 M rows; row r names row r mod M of the input.
+RetimingProblem WithNextPointRows(const RetimingProblem& problem);
 
 namespace internal {
 

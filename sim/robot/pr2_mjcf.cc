@@ -102,7 +102,8 @@ class Generator {
                                          MjcfElement("size")
                                              .Set("njmax", options_.njmax)
                                              .Set("nconmax", options_.nconmax)
-                                             .Set("nuserdata", kArmControllerUserdata)});
+                                             .Set("nuserdata", kArmControllerUserdata)
+                                             .Set("nuser_jnt", kJointUserSize)});
 
     MjcfElement asset("asset");
     for (const auto& [name, material] : model_.materials_) {
@@ -272,6 +273,11 @@ class Generator {
         hinge.Set("limited", "true").Set("range", {joint->limits->lower, joint->limits->upper});
       }
       hinge.Set("damping", damping).Set("armature", options_.arm_armature);
+      // The URDF's velocity limit travels with the joint (jnt_user), so the retiming reads it
+      // from the compiled model instead of the URDF again.
+      const double velocity = joint->limits ? joint->limits->velocity : 0.0;
+      if (!(velocity > 0.0)) Fail("arm joint '" + joint->name + "' has no positive velocity limit");
+      hinge.Set("user", velocity);
       body.Add(std::move(hinge));
     }
     AddGeoms(link, body);

@@ -44,6 +44,11 @@ inline constexpr const char* kTorsoBody = "torso_lift_link";
 /// mjData makes a copy of the data a complete copy of the simulation.
 inline constexpr int kArmControllerUserdata = 28;
 
+/// Size of each joint's jnt_user in the generated model: entry kJointUserVelocityLimit of an
+/// arm joint is the URDF's velocity limit (rad/s); other joints' entries are 0.
+inline constexpr int kJointUserSize = 1;
+inline constexpr int kJointUserVelocityLimit = 0;
+
 /// Name of the head camera in the generated model.
 inline constexpr const char* kHeadCamera = "head_camera";
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,6 +23,17 @@ double Seconds(Clock::time_point since) {
 
 // Tool pose in the torso frame from the l_tool site.
 XyzRpy ToolPose(const Scene& scene, const mjData& data) { return scene.ToolPoseInTorso(data); }
+
+// The s(t) the PR-2 would follow retimed for this trajectory in this layout, from the arms'
+// start pose (the held balls do not enter the arm's dynamics on the scratch).
+RetimedPath HandTiming(const Scene& scene, const PoseTrajectory& trajectory,
+                       const ExecutionOptions& execution) {
+  const Scene pr2(scene.spec(), scene.layout(), Carrier::kPr2);
+  const MjDataPtr start = pr2.MakeStartPose();
+  ExecutionOptions options = execution;
+  options.arm = Arm::kLeft;
+  return RetimeTrajectory(pr2.model(), *start, trajectory, options);
+}
 
 }  // namespace
 
@@ -104,8 +116,15 @@ EpisodeResult RunPr2(const Scene& scene, const PoseTrajectory& trajectory,
   }
   result.max_tracking_error_m = executed.max_tracking_error_m;
   result.saturated_steps = executed.saturated_steps;
+  result.peak_effort_ratio = executed.peak_effort_ratio;
+  result.planned_duration_s = executed.planned_duration_s;
+  result.executed_duration_s = executed.executed_duration_s;
+  for (Eigen::Index i = 0; i < result.executed.rows(); ++i) {
+    result.path_time_s.push_back(executed.path_time_s(i));
+  }
   for (const SimIssue& issue : executed.issues) result.issues.push_back({issue.sample, issue.what});
   result.completed = executed.completed;
+  result.motion_completed = executed.completed;
   if (!executed.completed) {
     result.stop_reason =
         executed.issues.empty() ? "the executor stopped" : executed.issues.back().what;
@@ -138,7 +157,29 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
   const Eigen::Index samples = poses.rows();
   const double dt_sample = trajectory.duration_s / static_cast<double>(samples - 1);
   const double timestep = m.opt.timestep;
-  const long move_steps = std::lround(trajectory.duration_s / timestep);
+  result.planned_duration_s = trajectory.duration_s;
+  std::optional<RetimedPath> timing;
+  if (options.execution.timing == Timing::kRetimed) {
+    try {
+      timing = HandTiming(scene, trajectory, options.execution);
+    } catch (const RetimingInfeasible& e) {
+      result.issues.push_back({-1, e.what()});
+      result.stop_reason = e.what();
+      result.completed = false;
+      result.executed.resize(0, 6);
+      result.wall_seconds = Seconds(start);
+      return result;
+    }
+  }
+  const double duration = timing ? timing->duration() : trajectory.duration_s;
+  result.executed_duration_s = duration;
+  // Executed samples: the plan's period in executed time, until the motion has ended.
+  const Eigen::Index records =
+      std::max<Eigen::Index>(samples, static_cast<Eigen::Index>(
+                                          std::ceil(duration / dt_sample - 1e-9)) + 1);
+  // Until the last executed sample (at or after the end; the hand holds the end pose there).
+  const long move_steps = std::lround(
+      std::max(duration, static_cast<double>(records - 1) * dt_sample) / timestep);
   const long hold_steps = std::lround(options.hold_after_s / timestep);
   const int mocap = scene.hand_mocap();
   const Eigen::Vector3d torso = scene.layout().world_from_torso;
@@ -152,19 +193,23 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
   Eigen::VectorXd hand(6), hand_velocity(6), hand_acceleration(6);
   std::vector<Eigen::Vector3d> path;  // tool position (torso frame) at every step
   path.reserve(static_cast<size_t>(move_steps + hold_steps + 1));
-  result.executed.resize(samples, 6);
+  result.executed.resize(records, 6);
   Eigen::Index recorded = 0;
   // The command of the current step: the sample time falls between physics steps, so the
   // executed pose is compared with what was commanded at the step it is recorded after.
   Eigen::Vector3d commanded = poses.row(0).head<3>().transpose();
+  XyzRpy commanded_pose = poses.row(0).transpose();
+  double commanded_s = 0.0;
   auto record_sample = [&](Eigen::Index i) {
     // Angles near the plan's (as the PR-2 executor records them), not wrapped to (-pi, pi].
     const XyzRpy raw = ToolPose(scene, *d);
-    const XyzRpy pose = XyzRpyNear(PoseFromXyzRpy(raw), poses.row(i).transpose());
+    const XyzRpy near = timing ? commanded_pose : XyzRpy(poses.row(i).transpose());
+    const XyzRpy pose = XyzRpyNear(PoseFromXyzRpy(raw), near);
     result.executed.row(i) = pose.transpose();
     const double error = (pose.head<3>() - commanded).norm();
     result.tracking_error_m.push_back(error);
     result.max_tracking_error_m = std::max(result.max_tracking_error_m, error);
+    result.path_time_s.push_back(timing ? commanded_s : static_cast<double>(i) * dt_sample);
     recorded = i + 1;
   };
   record_sample(0);
@@ -173,10 +218,14 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
 
   result.completed = true;
   for (long s = 1; s <= move_steps; ++s) {
-    // Command for the end of this step: the trajectory at time s * timestep, clamped.
-    const double t = std::min(static_cast<double>(s) * timestep, trajectory.duration_s);
+    // Command for the end of this step: the trajectory at time s * timestep, clamped (retimed:
+    // at the path parameter s(t) of that time).
+    const double t_exec = std::min(static_cast<double>(s) * timestep, duration);
+    const double t = timing ? SamplePathTime(*timing, t_exec).s : t_exec;
     const double u = t / dt_sample;
     hand_path.Evaluate(t, hand, hand_velocity, hand_acceleration);
+    commanded_pose = hand;
+    commanded_s = t;
     const Eigen::Vector3d p = hand.head<3>();
     const Eigen::Quaterniond q = QuatFromRpy(hand(3), hand(4), hand(5));
     const Eigen::Vector3d pw = torso + p;
@@ -206,12 +255,13 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
       break;
     }
     // Record at the sample times.
-    if (recorded < samples && static_cast<double>(s) * timestep >=
+    if (recorded < records && static_cast<double>(s) * timestep >=
                                   static_cast<double>(recorded) * dt_sample - 0.5 * timestep) {
       record_sample(recorded);
     }
   }
   result.executed.conservativeResize(recorded, 6);
+  result.motion_completed = result.completed && recorded == records;
   if (result.completed) {
     result.completed = Hold(scene, d, hold_steps, static_cast<int>(samples - 1), &path,
                             options.step_observer, result);

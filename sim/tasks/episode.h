@@ -18,6 +18,9 @@ struct EpisodeOptions {
   /// Time the last pose is held after the trajectory ends, before the metrics (s, >= 0).
   double hold_after_s = 1.0;
   /// How the PR-2 executes the trajectory (Carrier::kPr2; the arm is always the left one).
+  /// execution.timing applies to both carriers: retimed, floating hands follow the s(t) the
+  /// PR-2's retiming gives for the same trajectory in the same layout (RetimeTrajectory from
+  /// the arms' start pose), so both carriers run the same timing and differ only in the body.
   ExecutionOptions execution;
   /// If set, called once for the initial state and after every physics step of the trajectory
   /// and of the hold (with the PR-2 also of the executor's settling, through
@@ -39,8 +42,19 @@ struct EpisodeResult {
   /// state where it stopped.
   bool completed = false;
   std::string stop_reason;
-  /// Executed tool poses at the trajectory's samples, torso frame, T x 6 (rows up to the stop).
+  /// Executed tool poses, torso frame, K + 1 x 6 (rows up to the stop): at the plan's sample
+  /// period in executed time until the path has ended (ExecutionResult::executed; K = T - 1
+  /// as planned, K >= T - 1 retimed).
   Eigen::MatrixXd executed;
+  /// The motion ran to its end (every executed sample recorded), even if the hold after it
+  /// stopped; only then is `executed` the whole executed path.
+  bool motion_completed = false;
+  /// The plan time (path parameter, s) commanded at each executed sample.
+  std::vector<double> path_time_s;
+  double planned_duration_s = 0;   ///< the trajectory's duration (s)
+  double executed_duration_s = 0;  ///< how long the (retimed) motion took (s)
+  /// PR-2: largest |motor torque| / effort limit the controller asked for (1 = at the limit).
+  double peak_effort_ratio = 0;
   /// Distance between commanded and executed tool position per executed sample (m).
   std::vector<double> tracking_error_m;
   double max_tracking_error_m = 0;

@@ -123,7 +123,7 @@ void Scene::Step(mjData* data) const {
   mj_step2(model_.get(), data);
 }
 
-MjDataPtr Scene::MakeInitialState() const {
+MjDataPtr Scene::MakeStartPose() const {
   const mjModel& m = *model_;
   MjDataPtr data = MakeData(m);
   mjData* d = data.get();
@@ -141,6 +141,13 @@ MjDataPtr Scene::MakeInitialState() const {
     MoveArmsToStart(d);
   }
   mj_forward(&m, d);
+  return data;
+}
+
+MjDataPtr Scene::MakeInitialState() const {
+  const mjModel& m = *model_;
+  MjDataPtr data = MakeStartPose();
+  mjData* d = data.get();
   if (spec_.task != Task::kPour) return data;
 
   Eigen::Vector3d cup_origin;

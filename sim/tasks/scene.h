@@ -77,6 +77,10 @@ class Scene {
   /// PR-2, if the start pose cannot be reached.
   MjDataPtr MakeInitialState() const;
 
+  /// The arms (PR-2) or the hand (floating hands) at the layout's start pose, mj_forward, the
+  /// balls where the scene file puts them (not yet dropped into the cup): what the arm's
+  /// kinematics and dynamics need without MakeInitialState's settling.
+  MjDataPtr MakeStartPose() const;
   /// One physics step with the arms held: mj_step for floating hands; for the PR-2 mj_step1 /
   /// mj_step2 with both arms' controllers holding their hold targets (ArmController::Hold, as
   /// sim/robot/execute.h holds the other arm).

@@ -160,7 +160,8 @@ TEST(SimCommand, JsonHasEveryReachFieldOnOneLine) {
                            ",\"min_green_distance_m\":" + number + ",\"visited_green\":" + boolean +
                            ",\"start_offset_m\":0"
                            ",\"max_tracking_error_m\":" +
-                           number + ",\"saturated_steps\":0" +
+                           number + ",\"saturated_steps\":0,\"peak_effort_ratio\":0" +
+                           ",\"planned_duration_s\":5,\"executed_duration_s\":" + number +
                            ",\"completed\":true,\"stop_reason\":null,\"issues\":\\[\\],"
                            "\"sim_seconds\":" +
                            number + ",\"wall_seconds\":" + number +
@@ -288,7 +289,8 @@ TEST(SimCommand, AnyTrajectoryLengthOfTwoOrMoreRuns) {
 }
 
 TEST(SimCommand, MujocoWarningStopsTheRunWithAReasonAndExitZero) {
-  // The floating hand jumps 1000 km in 10 ms: the cup's weld blows up the accelerations.
+  // The floating hand jumps 1000 km in 10 ms: the cup's weld blows up the accelerations. As
+  // planned: retimed, the hand would take the PR-2's (slower) timing of the same path.
   const ltldmp::test::ScratchDir dir;
   const std::string scene = dir.Write("pour.yaml", kSmallPour).string();
   const std::filesystem::path demo = dir.path() / "demo.csv";
@@ -298,14 +300,16 @@ TEST(SimCommand, MujocoWarningStopsTheRunWithAReasonAndExitZero) {
   const std::string csv =
       dir.Write("wild.csv", lines[0] + "\n" + lines[1] + "\n0.01,1e6,0,0,0,0,0\n").string();
   const CliResult text = RunCli({"sim", "--scene", scene, "--trajectory", csv, "--seed", "1",
-                                 "--carrier", "floating_hands", "--hold", "0.1"});
+                                 "--carrier", "floating_hands", "--hold", "0.1", "--execution",
+                                 "as_planned"});
   EXPECT_EQ(text.exit_code, kExitSuccess) << text.err;
   EXPECT_EQ(text.err, "");
   EXPECT_THAT(text.out, HasSubstr("run         stopped: MuJoCo warning"));
   EXPECT_THAT(text.out, MatchesRegex("(.|\n)*issues      [1-9][0-9]*\n  sample [0-9]+: MuJoCo "
                                      "warning: (.|\n)*"));
   const CliResult json = RunCli({"sim", "--scene", scene, "--trajectory", csv, "--seed", "1",
-                                 "--carrier", "floating_hands", "--hold", "0.1", "--json"});
+                                 "--carrier", "floating_hands", "--hold", "0.1", "--json",
+                                 "--execution", "as_planned"});
   EXPECT_EQ(json.exit_code, kExitSuccess) << json.err;
   EXPECT_THAT(json.out, HasSubstr("\"completed\":false,\"stop_reason\":\"MuJoCo warning"));
   EXPECT_THAT(json.out, HasSubstr("\"issues\":[{\"sample\":"));
@@ -385,6 +389,13 @@ TEST(SimCommand, UnknownControllerIsAUsageError) {
   EXPECT_EQ(result.exit_code, kExitUsageError);
   EXPECT_THAT(result.err,
               HasSubstr("expected 'joint_trajectory' or 'position_servo', got 'servo'"));
+}
+
+TEST(SimCommand, UnknownExecutionIsAUsageError) {
+  const CliResult result = RunCli(
+      {"sim", "--scene", kReachScene, "--trajectory", "t.csv", "--execution", "fast"});
+  EXPECT_EQ(result.exit_code, kExitUsageError);
+  EXPECT_THAT(result.err, HasSubstr("expected 'retimed' or 'as_planned', got 'fast'"));
 }
 
 TEST(SimCommand, ThePositionServoLagsTheJointTrajectoryController) {

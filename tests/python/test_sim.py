@@ -46,11 +46,16 @@ def test_scripted_demonstration_equals_ltldmp_sim_json(ltldmp_binary, source_dir
     if task == "pour":
         assert result["balls_total"] == (result["balls_in_container"] + result["balls_spilled"]
                                          + result["balls_in_cup"])
-    # The per-sample path: (T, 6), and its errors are the ones the JSON's maximum is of.
-    assert result["executed"].shape == (demo.shape[0], 6)
-    assert result["tracking_error_m"].shape == (demo.shape[0],)
+    # The executed path at the plan's sample period of executed time: (K + 1, 6) with K + 1 >= T
+    # (retimed, one more sample for every period the motion took longer), and its errors are
+    # the ones the JSON's maximum is of.
+    period = duration / (demo.shape[0] - 1)
+    rows = max(demo.shape[0], int(np.ceil(result["executed_duration_s"] / period - 1e-9)) + 1)
+    assert result["executed"].shape == (rows, 6)
+    assert result["tracking_error_m"].shape == (rows,)
     assert result["tracking_error_m"].max() == result["max_tracking_error_m"]
-    assert np.abs(result["executed"][:, :3] - demo[:, :3]).max() < 0.05
+    n = demo.shape[0]
+    assert np.abs(result["executed"][:n, :3] - demo[:, :3]).max() < 0.05
 
 
 def test_a_csv_path_and_a_short_trajectory_equal_the_cli(ltldmp_binary, source_dir, tmp_path):

@@ -80,7 +80,11 @@ TEST(RecordEpisode, ShortPourGivesAnH264VideoWithOneFramePerPeriodAndTheSameResu
   EXPECT_TRUE(EpisodesBitEqual(recorded, plain));
   EXPECT_EQ(verdict_calls, 1);
 
-  const int expected_frames = static_cast<int>(std::floor(1.5 * 30)) + 1;  // 46
+  // The video's time axis is executed time: retimed (the default), the motion lasts until
+  // its last executed sample, which may be later than the plan's 1 s.
+  const double move_s = static_cast<double>(recorded.executed.rows() - 1) / 20.0;
+  EXPECT_GE(move_s, 1.0 - 1e-12);
+  const int expected_frames = static_cast<int>(std::floor((move_s + 0.5) * 30)) + 1;
   EXPECT_NEAR(stats.frames, expected_frames, 1);
   const std::map<std::string, std::string> probe = ProbeVideo(path);
   ASSERT_EQ(probe.count("nb_read_frames"), 1u) << "ffprobe could not read " << path;
@@ -103,8 +107,11 @@ TEST(RecordEpisode, EndHoldRepeatsTheLastFrame) {
   video.fps = 10;
   video.end_hold_s = 1.0;
   EpisodeVideoStats stats;
-  RecordEpisode(*pour.scene, pour.planned, episode, video, {}, &stats);
-  const int expected_frames = 11 + 10;  // floor(1.0 s * 10 fps) + 1, then 1 s at 10 fps
+  const sim::EpisodeResult recorded =
+      RecordEpisode(*pour.scene, pour.planned, episode, video, {}, &stats);
+  // floor(motion s * 10 fps) + 1, then 1 s at 10 fps (the motion as executed, see above).
+  const double move_s = static_cast<double>(recorded.executed.rows() - 1) / 20.0;
+  const int expected_frames = static_cast<int>(std::floor(move_s * 10)) + 1 + 10;
   EXPECT_NEAR(stats.frames, expected_frames, 1);
   const std::map<std::string, std::string> probe = ProbeVideo(path);
   ASSERT_EQ(probe.count("nb_read_frames"), 1u) << "ffprobe could not read " << path;

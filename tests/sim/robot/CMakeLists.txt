@@ -2,6 +2,7 @@
 add_executable(ltldmp_sim_robot_test
   arm_controller_test.cc
   arm_ik_test.cc
+  arm_retiming_test.cc
   execute_test.cc
   joint_spline_test.cc
   pose_test.cc

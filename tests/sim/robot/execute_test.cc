@@ -94,11 +94,15 @@ TEST(ExecuteTrajectory, TheJointTrajectoryControllerTracksBetterThanTheOldServo)
 
 TEST(ExecuteTrajectory, AFastTrajectoryReportsTorqueSaturationAtItsSamples) {
   // The smooth motion squeezed into 0.3 s asks far more than the 10-30 N m motors give.
+  // As planned: retimed (the default), the same plan runs within the limits
+  // (arm_retiming_test.cc).
   Robot robot = PlacedRobot();
   PoseTrajectory trajectory = SmoothTrajectory();
   trajectory.duration_s = 0.3;
+  ExecutionOptions as_planned;
+  as_planned.timing = Timing::kAsPlanned;
   const ExecutionResult result =
-      ExecuteTrajectory(*robot.model, *robot.data, trajectory, ExecutionOptions());
+      ExecuteTrajectory(*robot.model, *robot.data, trajectory, as_planned);
   EXPECT_TRUE(result.completed);  // saturation is reported, not a stop
   EXPECT_GT(result.saturated_steps, 0);
   EXPECT_GT(result.peak_effort_ratio, 1.0);
@@ -141,8 +145,12 @@ TEST(ExecuteTrajectory, UnreachableSampleIsReportedAndTheRunContinues) {
   Robot robot = PlacedRobot();
   PoseTrajectory trajectory = SmoothTrajectory();
   trajectory.poses(30, 0) += 2.0;
+  // As planned, executed sample 30 is plan sample 30 (retimed, the samples are at the plan's
+  // period of executed time, and the arm slows down where the IK's best q jumps).
+  ExecutionOptions as_planned;
+  as_planned.timing = Timing::kAsPlanned;
   const ExecutionResult result =
-      ExecuteTrajectory(*robot.model, *robot.data, trajectory, ExecutionOptions());
+      ExecuteTrajectory(*robot.model, *robot.data, trajectory, as_planned);
   ASSERT_FALSE(result.issues.empty());
   EXPECT_EQ(result.issues.front().sample, 30);
   EXPECT_THAT(result.issues.front().what, HasSubstr("did not converge"));
