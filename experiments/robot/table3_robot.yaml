@@ -11,7 +11,7 @@
 #         & G(norm(d(p[0:3])) <= 0.02) & G(abs(d(p[3])) <= 0.03)
 #   reach G(norm(p[0:3] - bowl) >= 0.15) & F(norm(p[0:3] - green) <= 0.01)
 name: table3_robot
-description: Paper Table III on the simulated PR-2 and on floating hands, 2 tasks x 4 modes x 20 seeds x 2 carriers.
+description: Paper Table III on the simulated PR-2 and on floating hands, 2 tasks x 4 modes x 20 seeds x 2 carriers x 2 executions.
 kind: robot
 settings:
   epochs: 200
@@ -33,14 +33,19 @@ grid:
   mode: [demo, unconstrained, constrained, refined]
   seed: {from: 0, count: 20}
   carrier: [pr2, floating_hands]
+  # retimed (the default): the path re-timed within the arm's velocity and torque limits, as a
+  # real robot stack does, and floating hands on the same timing; as_planned: the plan's own
+  # 20 Hz timing, torques clamped at the limits (for comparison).
+  execution: [retimed, as_planned]
 table:
-  group_by: [task, mode, carrier]
+  group_by: [task, mode, carrier, execution]
   columns: [planned_imitation, planned_constraint_soft, planned_constraint_exact, executed_exact,
             executed_satisfied, balls_spilled, balls_in_container, balls_in_cup, bowl_distance_m,
             green_distance_m, visited, target_distance_m, tracking_error_m,
-            tracking_error_mean_m, saturated_steps, realtime_factor]
+            tracking_error_mean_m, saturated_steps, peak_effort_ratio, duration_ratio,
+            realtime_factor]
   reference:
-    - {task: pour, mode: unconstrained, carrier: pr2, planned_imitation: 0.0033, planned_constraint_soft: 0.0833}
-    - {task: pour, mode: constrained, carrier: pr2, planned_imitation: 0.0293, planned_constraint_soft: 0.0038}
-    - {task: reach, mode: unconstrained, carrier: pr2, planned_imitation: 0.0059, planned_constraint_soft: 0.1143}
-    - {task: reach, mode: constrained, carrier: pr2, planned_imitation: 0.0710, planned_constraint_soft: 0.0104}
+    - {task: pour, mode: unconstrained, carrier: pr2, execution: retimed, planned_imitation: 0.0033, planned_constraint_soft: 0.0833}
+    - {task: pour, mode: constrained, carrier: pr2, execution: retimed, planned_imitation: 0.0293, planned_constraint_soft: 0.0038}
+    - {task: reach, mode: unconstrained, carrier: pr2, execution: retimed, planned_imitation: 0.0059, planned_constraint_soft: 0.1143}
+    - {task: reach, mode: constrained, carrier: pr2, execution: retimed, planned_imitation: 0.0710, planned_constraint_soft: 0.0104}

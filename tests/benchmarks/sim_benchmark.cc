@@ -13,7 +13,8 @@
 // shared, loaded machine the wall clock also counts time spent waiting for a core); contacts =
 // active contacts in the stepped state; spilled / reached = the episode's outcome (a check that the
 // benchmark runs something meaningful); BM_PourEpisodeBalls repeats the PR-2 pour episode with
-// 100, 200 and 400 balls (one iteration each) and reports data_mb, the size of one mjData.
+// 100, 200 and 400 balls (one iteration each) and reports data_mb, the size of one mjData;
+// BM_RetimePourEpisode times what retimed execution adds to a PR-2 pour episode.
 
 #include <benchmark/benchmark.h>
 
@@ -115,6 +116,29 @@ void BM_StepPourScene(benchmark::State& state) {
   state.counters["balls"] = static_cast<double>(setup.scene->ball_bodies().size());
 }
 BENCHMARK(BM_StepPourScene)->Unit(benchmark::kMicrosecond);
+
+// The retiming of one PR-2 pour episode (RetimeTrajectory: IK along the demonstration, the
+// joint spline, the problem rows from inverse dynamics on the scene's model, two TOPP-RA
+// passes), the part of an episode that retimed execution adds. The demonstration here runs at
+// the plan's speed; a fast plan (time_scale 0.4: the same path in 2 s) makes the retiming
+// work. Compare with BM_Episode/pour/floating:0 (the whole episode).
+void BM_RetimePourEpisode(benchmark::State& state) {
+  const Setup setup(Task::kPour, Carrier::kPr2);
+  MjDataPtr data = setup.scene->MakeStartPose();
+  PoseTrajectory plan = setup.demo;
+  plan.duration_s *= static_cast<double>(state.range(0)) / 10.0;
+  ExecutionOptions options;
+  double duration = 0;
+  for (auto _ : state) {
+    const RetimedPath path = RetimeTrajectory(setup.scene->model(), *data, plan, options);
+    duration = path.duration();
+  }
+  state.counters["grid_points"] =
+      static_cast<double>((plan.poses.rows() - 1) * options.retiming.intervals_per_segment + 1);
+  state.counters["duration_ratio"] = duration / plan.duration_s;
+}
+BENCHMARK(BM_RetimePourEpisode)->ArgName("time_scale_x10")->Arg(10)->Arg(4)->Unit(
+    benchmark::kMillisecond);
 
 // Runs the episode once per benchmark iteration; sets the timing counters (realtime factor per
 // wall and per CPU second, settling time, completed) and returns the last result.

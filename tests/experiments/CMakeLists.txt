@@ -71,8 +71,9 @@ ltldmp_smoke_run(quick_one_shot experiments/paper/quick_one_shot.yaml 1/12)
 ltldmp_smoke_run(table1_one_shot experiments/paper/table1_one_shot.yaml 1/80)
 ltldmp_smoke_run(table1_one_shot_authors experiments/paper/table1_one_shot_authors.yaml 1/240)
 ltldmp_smoke_run(table2_generalized experiments/paper/table2_generalized.yaml 1/60)
-ltldmp_smoke_run(table3_robot experiments/robot/table3_robot.yaml 1/320)
+ltldmp_smoke_run(table3_robot experiments/robot/table3_robot.yaml 1/640)
 ltldmp_smoke_run(quick_pour experiments/robot/quick_pour.yaml 1/3)
+ltldmp_smoke_run(retiming_limits experiments/robot/retiming_limits.yaml 1/240)
 add_test(NAME experiments.smoke.pour_generalized
   COMMAND ltldmp run ${PROJECT_SOURCE_DIR}/experiments/robot/pour_generalized.yaml --list
     --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/pour_generalized)
