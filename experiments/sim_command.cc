@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "experiments/json_output.h"
 #include "experiments/robot/robot_learning.h"
 #include "experiments/robot/scene_config.h"
@@ -338,8 +339,12 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
       ->default_str("retimed")
       ->check(
           [](const std::string& name) -> std::string {
-            if (name == "retimed" || name == "as_planned") return {};
-            return "expected 'retimed' or 'as_planned', got '" + name + "'";
+            try {
+              sim::ParseTiming(name);
+              return {};
+            } catch (const base::InputError& e) {
+              return e.what();
+            }
           },
           "");
   sim_command

@@ -143,11 +143,7 @@ py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
                     const std::string& video, const std::string& camera,
                     const std::string& execution) {
   experiments::SimArgs args;
-  if (execution != "retimed" && execution != "as_planned") {
-    throw py::value_error("execution: expected 'retimed' or 'as_planned', got '" + execution +
-                          "'");
-  }
-  args.execution = sim::ParseTiming(execution);
+  args.execution = Translated([&] { return sim::ParseTiming(execution); });
   args.scene_path = scene_path;
   args.seed = ParseSeed(seed);
   args.carrier = ParseCarrier(carrier);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <sstream>
 
 #include "base/parse_number.h"
@@ -26,10 +27,15 @@ constexpr Named<sim::Carrier> kCarriers[] = {{"pr2", sim::Carrier::kPr2},
 constexpr Named<sim::ArmControl> kControllers[] = {
     {"joint_trajectory", sim::ArmControl::kJointTrajectory},
     {"position_servo", sim::ArmControl::kPositionServo}};
-constexpr Named<sim::Timing> kTimings[] = {{"retimed", sim::Timing::kRetimed},
-                                           {"as_planned", sim::Timing::kAsPlanned}};
+// From sim's own tables (sim/robot/arm_retiming.h), entry by entry.
+constexpr Named<sim::Timing> kTimings[] = {
+    {sim::kTimingNames[0].name, sim::kTimingNames[0].value},
+    {sim::kTimingNames[1].name, sim::kTimingNames[1].value}};
 constexpr Named<sim::AccelerationLimits> kAccelerationLimits[] = {
-    {"none", sim::AccelerationLimits::kNone}, {"pr2_moveit", sim::AccelerationLimits::kPr2MoveIt}};
+    {sim::kAccelerationLimitsNames[0].name, sim::kAccelerationLimitsNames[0].value},
+    {sim::kAccelerationLimitsNames[1].name, sim::kAccelerationLimitsNames[1].value}};
+static_assert(std::size(kTimings) == std::size(sim::kTimingNames) &&
+              std::size(kAccelerationLimits) == std::size(sim::kAccelerationLimitsNames));
 constexpr Named<bool> kInputs[] = {{"ground_truth", false}, {"camera", true}};
 constexpr Named<sim::PourStyle> kPourStyles[] = {{"tip_early", sim::PourStyle::kTipEarly},
                                                  {"careful", sim::PourStyle::kCareful}};
@@ -293,8 +299,9 @@ runner::ExperimentKind RobotKind() {
        "retimed: the share of each motor's effort limit the feed-forward may use (the rest is "
        "the PID's headroom)", {}},
       {"acceleration_limits", SettingType::kString, "none",
-       "retimed: extra joint acceleration (and velocity) limits: none or pr2_moveit (the PR-2 "
-       "MoveIt configuration's)",
+       "retimed: joint acceleration (and velocity) limits besides the URDF's: none (velocity "
+       "and torque limits only) or pr2_moveit (the PR-2 MoveIt configuration's, slower: it "
+       "slows even the scripted demonstrations)",
        NamesOf(kAccelerationLimits)},
       {"retiming_intervals_per_segment", SettingType::kInt, "4",
        "retimed: grid intervals per plan segment", {}},

@@ -14,20 +14,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-struct TimingEntry {
-  const char* name;
-  Timing value;
-};
-constexpr TimingEntry kTimings[] = {{"retimed", Timing::kRetimed},
-                                    {"as_planned", Timing::kAsPlanned}};
-
-struct AccelerationEntry {
-  const char* name;
-  AccelerationLimits value;
-};
-constexpr AccelerationEntry kAccelerationLimits[] = {{"none", AccelerationLimits::kNone},
-                                                     {"pr2_moveit", AccelerationLimits::kPr2MoveIt}};
-
 // The PR-2 MoveIt configuration's left-arm limits (arm_retiming.h names the file).
 constexpr double kMoveItVelocity[7] = {1.5, 1.5, 2.0, 2.0, 2.0, 2.0, 2.0};
 constexpr double kMoveItAcceleration[7] = {1.5, 2.5, 5.0, 10.0, 10.0, 10.0, 10.0};
@@ -69,34 +55,39 @@ Eigen::VectorXd FirstTangentPoints(DynamicsScratch& scratch, Arm arm, const Join
 
 }  // namespace
 
-const char* TimingName(Timing timing) {
-  for (const TimingEntry& entry : kTimings) {
-    if (entry.value == timing) return entry.name;
+// Name lookups over the tables of arm_retiming.h: the name of a value, the value of a name
+// (InputError listing the names otherwise).
+template <typename Table, typename Enum>
+const char* NameIn(const Table& table, Enum value) {
+  for (const auto& entry : table) {
+    if (entry.value == value) return entry.name.data();
   }
   return "?";
 }
 
-Timing ParseTiming(const std::string& name) {
-  for (const TimingEntry& entry : kTimings) {
+template <typename Table>
+auto ValueIn(const Table& table, const std::string& name, const char* what) {
+  std::string names;
+  for (const auto& entry : table) {
     if (name == entry.name) return entry.value;
+    names += (names.empty() ? "" : " or ") + std::string(entry.name);
   }
-  throw base::InputError("unknown execution timing '" + name +
-                         "' (expected retimed or as_planned)");
+  throw base::InputError("unknown " + std::string(what) + " '" + name + "' (expected " + names +
+                         ")");
+}
+
+const char* TimingName(Timing timing) { return NameIn(kTimingNames, timing); }
+
+Timing ParseTiming(const std::string& name) {
+  return ValueIn(kTimingNames, name, "execution timing");
 }
 
 const char* AccelerationLimitsName(AccelerationLimits limits) {
-  for (const AccelerationEntry& entry : kAccelerationLimits) {
-    if (entry.value == limits) return entry.name;
-  }
-  return "?";
+  return NameIn(kAccelerationLimitsNames, limits);
 }
 
 AccelerationLimits ParseAccelerationLimits(const std::string& name) {
-  for (const AccelerationEntry& entry : kAccelerationLimits) {
-    if (name == entry.name) return entry.value;
-  }
-  throw base::InputError("unknown acceleration limits '" + name +
-                         "' (expected none or pr2_moveit)");
+  return ValueIn(kAccelerationLimitsNames, name, "acceleration limits");
 }
 
 void ArmRetimingOptions::Validate() const {

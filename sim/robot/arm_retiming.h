@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <string_view>
 
 #include "sim/robot/dynamics_scratch.h"
 #include "sim/robot/joint_spline.h"
@@ -36,6 +37,14 @@ enum class Timing {
   /// The plan's own timing, whatever the motors can do (torque is clamped and reported).
   kAsPlanned,
 };
+
+/// The one table of the names of Timing, as files, the command line and Python spell them.
+struct TimingName_ {
+  std::string_view name;
+  Timing value;
+};
+inline constexpr TimingName_ kTimingNames[] = {{"retimed", Timing::kRetimed},
+                                               {"as_planned", Timing::kAsPlanned}};
 
 /// "retimed" or "as_planned".
 const char* TimingName(Timing timing);
@@ -53,6 +62,14 @@ enum class AccelerationLimits {
   kPr2MoveIt,
 };
 
+/// The one table of the names of AccelerationLimits.
+struct AccelerationLimitsName_ {
+  std::string_view name;
+  AccelerationLimits value;
+};
+inline constexpr AccelerationLimitsName_ kAccelerationLimitsNames[] = {
+    {"none", AccelerationLimits::kNone}, {"pr2_moveit", AccelerationLimits::kPr2MoveIt}};
+
 /// "none" or "pr2_moveit".
 const char* AccelerationLimitsName(AccelerationLimits limits);
 /// Throws base::InputError listing the names.
@@ -62,6 +79,8 @@ struct ArmRetimingOptions {
   /// eta: the share of each motor's effort limit the retimed feed-forward may ask for, in
   /// (0, 1]; the rest is left for the PID's correction of tracking errors.
   double effort_fraction = 0.8;
+  /// None by default: the motors' own limits. The MoveIt preset slows the scripted
+  /// demonstrations themselves by 7-20% (docs/retiming.md, "Choices").
   AccelerationLimits acceleration = AccelerationLimits::kNone;
   /// Grid intervals per plan segment (>= 1): the grid is the plan's sample times, each
   /// segment cut into this many equal parts. 4 by measurement (docs/retiming.md): on 50 ms

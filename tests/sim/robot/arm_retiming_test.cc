@@ -9,48 +9,18 @@
 #include "base/input_error.h"
 #include "sim/mujoco_model.h"
 #include "sim/robot/execute.h"
+#include "tests/sim/robot/placed_robot.h"
 
 namespace ltldmp::sim {
 namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kTorsoLift = 0.15;  // RobotMjcfOptions' default
+using test::PlacedRobot;
+using test::Robot;
 
-// A minimum-jerk motion of the left tool from the real set-up's start pose over `duration_s`
-// (61 samples): 0.1 m forward, 0.15 m right, 0.1 m up and 0.6 rad of roll.
 PoseTrajectory Motion(double duration_s, int samples = 61) {
-  const XyzRpy start = BaseLinkToTorso(RealLeftGripperStartInBaseLink(), kTorsoLift);
-  XyzRpy delta;
-  delta << 0.1, -0.15, 0.1, 0.6, 0.0, 0.0;
-  PoseTrajectory trajectory;
-  trajectory.duration_s = duration_s;
-  trajectory.poses.resize(samples, 6);
-  for (int t = 0; t < samples; ++t) {
-    const double tau = t / static_cast<double>(samples - 1);
-    const double s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-    trajectory.poses.row(t) = (start + s * delta).transpose();
-  }
-  return trajectory;
-}
-
-struct Robot {
-  MjModelPtr model;
-  MjDataPtr data;
-};
-
-Robot PlacedRobot() {
-  Robot robot{LoadMjcfString(StandalonePr2Mjcf(RobotMjcfOptions()), "pr2"), nullptr};
-  robot.data = MakeData(*robot.model);
-  ExecutionOptions right;
-  right.arm = Arm::kRight;
-  EXPECT_EQ(MoveArmTo(*robot.model, *robot.data,
-                      BaseLinkToTorso(RealRightGripperInBaseLink(), kTorsoLift), right),
-            std::nullopt);
-  EXPECT_EQ(MoveArmTo(*robot.model, *robot.data, Motion(3.0).poses.row(0).transpose(),
-                      ExecutionOptions()),
-            std::nullopt);
-  return robot;
+  return test::MinimumJerkMotion(duration_s, samples);
 }
 
 // The joint spline ExecuteTrajectory follows (knots at the plan's sample times).
@@ -117,14 +87,30 @@ TEST(RetimeArmPath, LooseLimitsKeepThePlansTimingExactly) {
 // the experiments' plans), several times what the shoulder motors give.
 PoseTrajectory FastPlan() { return Motion(0.3, 7); }
 
+// The fast plan retimed with the default options, and what the checks need.
+struct FastRetiming {
+  Robot robot = PlacedRobot();
+  JointSpline spline = SplineOf(robot, FastPlan());
+  ArmRetimingOptions options;
+  RetimedPath path;
+  ArmLimits limits;
+  FastRetiming() {
+    // Torque and velocity limits only, so that the torque is what binds.
+    options.acceleration = AccelerationLimits::kNone;
+    DynamicsScratch scratch(*robot.model);
+    scratch.CopyPositions(*robot.data);
+    path = RetimeArmPath(scratch, Arm::kLeft, spline, options);
+    limits = ReadArmLimits(*robot.model, Arm::kLeft, options.acceleration);
+  }
+};
+
 TEST(RetimeArmPath, AFastPlanIsSlowedIntoEveryLimitAsARecheckByMjInverseConfirms) {
-  const Robot robot = PlacedRobot();
-  const JointSpline spline = SplineOf(robot, FastPlan());
-  DynamicsScratch scratch(*robot.model);
-  scratch.CopyPositions(*robot.data);
-  const ArmRetimingOptions options;
-  const RetimedPath path = RetimeArmPath(scratch, Arm::kLeft, spline, options);
-  const ArmLimits limits = ReadArmLimits(*robot.model, Arm::kLeft, options.acceleration);
+  const FastRetiming fast;
+  const Robot& robot = fast.robot;
+  const JointSpline& spline = fast.spline;
+  const ArmRetimingOptions& options = fast.options;
+  const RetimedPath& path = fast.path;
+  const ArmLimits& limits = fast.limits;
   EXPECT_GT(path.duration(), 0.4);  // 0.3 s asks more than the motors' torque
   // Time is strictly increasing and s-dot never exceeds the plan's.
   for (Eigen::Index i = 1; i < path.t.size(); ++i) EXPECT_GT(path.t(i), path.t(i - 1));
@@ -149,13 +135,12 @@ TEST(RetimeArmPath, AFastPlanIsSlowedIntoEveryLimitAsARecheckByMjInverseConfirms
 TEST(RetimeArmPath, IsNoSlowerThanTheBestUniformSlowDown) {
   // Bisection on a uniform time scale c (s = c t, x = c^2, u = 0) against the true torque and
   // velocity at the grid points: the retiming must not take longer than 0.3 s / c.
-  const Robot robot = PlacedRobot();
-  const JointSpline spline = SplineOf(robot, FastPlan());
-  DynamicsScratch scratch(*robot.model);
-  scratch.CopyPositions(*robot.data);
-  const ArmRetimingOptions options;
-  const RetimedPath path = RetimeArmPath(scratch, Arm::kLeft, spline, options);
-  const ArmLimits limits = ReadArmLimits(*robot.model, Arm::kLeft, options.acceleration);
+  const FastRetiming fast;
+  const Robot& robot = fast.robot;
+  const JointSpline& spline = fast.spline;
+  const ArmRetimingOptions& options = fast.options;
+  const RetimedPath& path = fast.path;
+  const ArmLimits& limits = fast.limits;
   const Eigen::VectorXd grid = ArmRetimingGrid(spline, options.intervals_per_segment);
   auto feasible = [&](double c) {
     RetimedPath uniform;

@@ -8,51 +8,19 @@
 #include <stdexcept>
 
 #include "sim/mujoco_model.h"
+#include "tests/sim/robot/placed_robot.h"
 
 namespace ltldmp::sim {
 namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kTorsoLift = 0.15;  // RobotMjcfOptions' default
+using test::kTorsoLift;
+using test::PlacedRobot;
+using test::Robot;
 
-// A smooth (minimum-jerk) 3 s, 61-sample motion of the left tool from the real set-up's start
-// pose: 0.1 m forward, 0.15 m right, 0.1 m up, and 0.6 rad of roll.
-PoseTrajectory SmoothTrajectory() {
-  const XyzRpy start = BaseLinkToTorso(RealLeftGripperStartInBaseLink(), kTorsoLift);
-  XyzRpy delta;
-  delta << 0.1, -0.15, 0.1, 0.6, 0.0, 0.0;
-  PoseTrajectory trajectory;
-  trajectory.duration_s = 3.0;
-  trajectory.poses.resize(61, 6);
-  for (int t = 0; t < 61; ++t) {
-    const double tau = t / 60.0;
-    const double s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-    trajectory.poses.row(t) = (start + s * delta).transpose();
-  }
-  return trajectory;
-}
-
-struct Robot {
-  MjModelPtr model;
-  MjDataPtr data;
-};
-
-// The bare robot with both arms placed at the real set-up's poses.
-Robot PlacedRobot() {
-  Robot robot{LoadMjcfString(StandalonePr2Mjcf(RobotMjcfOptions()), "pr2"), nullptr};
-  robot.data = MakeData(*robot.model);
-  ExecutionOptions right;
-  right.arm = Arm::kRight;
-  EXPECT_EQ(MoveArmTo(*robot.model, *robot.data,
-                      BaseLinkToTorso(RealRightGripperInBaseLink(), kTorsoLift), right),
-            std::nullopt);
-  const PoseTrajectory trajectory = SmoothTrajectory();
-  EXPECT_EQ(
-      MoveArmTo(*robot.model, *robot.data, trajectory.poses.row(0).transpose(), ExecutionOptions()),
-      std::nullopt);
-  return robot;
-}
+// A smooth (minimum-jerk) 3 s, 61-sample motion of the left tool (placed_robot.h).
+PoseTrajectory SmoothTrajectory() { return test::MinimumJerkMotion(3.0, 61); }
 
 TEST(ExecuteTrajectory, TracksASmoothTrajectoryWithoutWarnings) {
   Robot robot = PlacedRobot();
