@@ -27,32 +27,6 @@ constexpr const char* kRowKinds[4] = {"velocity limit", "acceleration limit",
 
 std::string Num(double value) { return base::FormatSignificant(value, 6); }
 
-// Where the first pass's tangents touch: x = 1 (the plan's speed) unless the velocity limits
-// or the damping alone allow less there. Capping at the damping's own bound (d sqrt(x) <= eta
-// effort) keeps the tangent's constant d sqrt(x_ref) / 2 at most half the effort, so a very
-// fast plan is slowed down instead of being found infeasible at every speed.
-Eigen::VectorXd FirstTangentPoints(DynamicsScratch& scratch, Arm arm, const JointSpline& spline,
-                                   const ArmRetimingOptions& options) {
-  const Eigen::VectorXd grid = ArmRetimingGrid(spline, options.intervals_per_segment);
-  const ArmLimits limits = ReadArmLimits(scratch.model(), arm, options.acceleration);
-  ArmFeedforward feedforward(scratch, arm);
-  Eigen::VectorXd q(7), dq(7), ddq(7), damping(7);
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
-  Eigen::VectorXd x_ref = Eigen::VectorXd::Ones(grid.size());
-  for (Eigen::Index i = 0; i < grid.size(); ++i) {
-    spline.Evaluate(grid(i), q, dq, ddq);
-    feedforward.MotorTorques(q, dq, zero, damping);
-    for (int j = 0; j < 7; ++j) {
-      const double speed = std::abs(dq(j)), d = std::abs(damping(j));
-      const double effort = options.effort_fraction * limits.effort(j);
-      if (speed > 0.0) x_ref(i) = std::min(x_ref(i), std::pow(limits.velocity(j) / speed, 2));
-      if (d > 0.0) x_ref(i) = std::min(x_ref(i), std::pow(effort / d, 2));
-    }
-    x_ref(i) = std::max(x_ref(i), kMinTangentX);
-  }
-  return x_ref;
-}
-
 }  // namespace
 
 // Name lookups over the tables of arm_retiming.h: the name of a value, the value of a name
@@ -148,61 +122,92 @@ Eigen::VectorXd ArmRetimingGrid(const JointSpline& spline, int intervals_per_seg
   return grid;
 }
 
-RetimingProblem ArmRetimingProblem(DynamicsScratch& scratch, Arm arm, const JointSpline& spline,
+ArmPathDynamics ComputeArmPathDynamics(DynamicsScratch& scratch, Arm arm,
+                                       const JointSpline& spline, int intervals_per_segment) {
+  if (spline.joints() != 7) {
+    throw base::InputError("ComputeArmPathDynamics: expected a spline of 7 joints, got " +
+                           std::to_string(spline.joints()));
+  }
+  ArmPathDynamics out;
+  out.grid = ArmRetimingGrid(spline, intervals_per_segment);
+  const Eigen::Index points = out.grid.size();
+  for (Eigen::MatrixXd* m : {&out.dq, &out.ddq, &out.torque_u, &out.torque_x, &out.damping}) {
+    m->resize(points, 7);
+  }
+  ArmFeedforward feedforward(scratch, arm);
+  Eigen::VectorXd q(7), dq(7), ddq(7), torque(7);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+  for (Eigen::Index i = 0; i < points; ++i) {
+    spline.Evaluate(out.grid(i), q, dq, ddq);  // at s-dot = 1 the time derivatives are q', q''
+    // Evaluate holds the end points with zero acceleration; the spline's own is wanted there.
+    if (i == 0) ddq = spline.knot_accelerations().row(0).transpose();
+    if (i == points - 1) ddq = spline.knot_accelerations().bottomRows(1).transpose();
+    out.dq.row(i) = dq.transpose();
+    out.ddq.row(i) = ddq.transpose();
+    // MotorTorques is linear in the velocity and in the acceleration at fixed q.
+    feedforward.MotorTorques(q, zero, dq, torque);
+    out.torque_u.row(i) = torque.transpose();
+    feedforward.MotorTorques(q, zero, ddq, torque);
+    out.torque_x.row(i) = torque.transpose();
+    feedforward.MotorTorques(q, dq, zero, torque);
+    out.damping.row(i) = torque.transpose();
+  }
+  return out;
+}
+
+Eigen::VectorXd FirstTangentPoints(const ArmPathDynamics& dynamics, const ArmLimits& limits,
+                                   const ArmRetimingOptions& options) {
+  Eigen::VectorXd x_ref = Eigen::VectorXd::Ones(dynamics.grid.size());
+  for (Eigen::Index i = 0; i < x_ref.size(); ++i) {
+    for (int j = 0; j < 7; ++j) {
+      const double speed = std::abs(dynamics.dq(i, j)), d = std::abs(dynamics.damping(i, j));
+      const double effort = options.effort_fraction * limits.effort(j);
+      if (speed > 0.0) x_ref(i) = std::min(x_ref(i), std::pow(limits.velocity(j) / speed, 2));
+      if (d > 0.0) x_ref(i) = std::min(x_ref(i), std::pow(effort / d, 2));
+    }
+    x_ref(i) = std::max(x_ref(i), kMinTangentX);
+  }
+  return x_ref;
+}
+
+RetimingProblem ArmRetimingProblem(const ArmPathDynamics& dynamics, const ArmLimits& limits,
                                    const ArmRetimingOptions& options,
                                    const Eigen::VectorXd& x_ref) {
   options.Validate();
-  if (spline.joints() != 7) {
-    throw base::InputError("ArmRetimingProblem: expected a spline of 7 joints, got " +
-                           std::to_string(spline.joints()));
-  }
-  const Eigen::VectorXd grid = ArmRetimingGrid(spline, options.intervals_per_segment);
-  const Eigen::Index points = grid.size();
+  const Eigen::Index points = dynamics.grid.size();
   if (x_ref.size() != points || !(x_ref.array() > 0.0).all() || !x_ref.allFinite()) {
     throw base::InputError("ArmRetimingProblem: expected " + std::to_string(points) +
                            " positive finite tangent points x_ref, got " +
                            std::to_string(x_ref.size()));
   }
-  const ArmLimits limits = ReadArmLimits(scratch.model(), arm, options.acceleration);
-  ArmFeedforward feedforward(scratch, arm);
-
   RetimingProblem p;
-  p.s = grid;
+  p.s = dynamics.grid;
   p.a = Eigen::MatrixXd::Zero(points, kArmRetimingRows);
   p.b = Eigen::MatrixXd::Zero(points, kArmRetimingRows);
   p.c = Eigen::MatrixXd::Zero(points, kArmRetimingRows);
   p.lower = Eigen::MatrixXd::Constant(points, kArmRetimingRows, -kInf);
   p.upper = Eigen::MatrixXd::Constant(points, kArmRetimingRows, kInf);
-  Eigen::VectorXd q(7), dq(7), ddq(7), torque_u(7), torque_x(7), damping(7);
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
   for (Eigen::Index i = 0; i < points; ++i) {
-    spline.Evaluate(grid(i), q, dq, ddq);  // at s-dot = 1, the time derivatives are q', q''
-    // Evaluate holds the end points with zero acceleration; the spline's own is wanted there.
-    if (i == 0) ddq = spline.knot_accelerations().row(0).transpose();
-    if (i == points - 1) ddq = spline.knot_accelerations().bottomRows(1).transpose();
-    // The motors' torque at (q, q' s-dot, q' u + q'' x) is torque_u u + torque_x x +
-    // damping s-dot (MotorTorques is linear in the velocity and in the acceleration).
-    feedforward.MotorTorques(q, zero, dq, torque_u);
-    feedforward.MotorTorques(q, zero, ddq, torque_x);
-    feedforward.MotorTorques(q, dq, zero, damping);
     const double root = std::sqrt(x_ref(i));
     for (int j = 0; j < 7; ++j) {
-      p.b(i, j) = dq(j) * dq(j);
+      const double dq = dynamics.dq(i, j), ddq = dynamics.ddq(i, j);
+      p.b(i, j) = dq * dq;
       p.upper(i, j) = limits.velocity(j) * limits.velocity(j);
       if (std::isfinite(limits.acceleration(j))) {
-        p.a(i, 7 + j) = dq(j);
-        p.b(i, 7 + j) = ddq(j);
+        p.a(i, 7 + j) = dq;
+        p.b(i, 7 + j) = ddq;
         p.lower(i, 7 + j) = -limits.acceleration(j);
         p.upper(i, 7 + j) = limits.acceleration(j);
       }
       // |damping| sqrt(x) <= |damping| (x + x_ref) / (2 sqrt(x_ref)) on each side.
-      const double d = std::abs(damping(j)), effort = options.effort_fraction * limits.effort(j);
-      p.a(i, 14 + j) = torque_u(j);
-      p.b(i, 14 + j) = torque_x(j) + d / (2.0 * root);
+      const double d = std::abs(dynamics.damping(i, j));
+      const double effort = options.effort_fraction * limits.effort(j);
+      p.a(i, 14 + j) = dynamics.torque_u(i, j);
+      p.b(i, 14 + j) = dynamics.torque_x(i, j) + d / (2.0 * root);
       p.c(i, 14 + j) = 0.5 * d * root;
       p.upper(i, 14 + j) = effort;
-      p.a(i, 21 + j) = torque_u(j);
-      p.b(i, 21 + j) = torque_x(j) - d / (2.0 * root);
+      p.a(i, 21 + j) = dynamics.torque_u(i, j);
+      p.b(i, 21 + j) = dynamics.torque_x(i, j) - d / (2.0 * root);
       p.c(i, 21 + j) = -0.5 * d * root;
       p.lower(i, 21 + j) = -effort;
     }
@@ -218,11 +223,14 @@ RetimingProblem ArmRetimingProblem(DynamicsScratch& scratch, Arm arm, const Join
 RetimedPath RetimeArmPath(DynamicsScratch& scratch, Arm arm, const JointSpline& spline,
                           const ArmRetimingOptions& options) {
   options.Validate();
-  Eigen::VectorXd x_ref = FirstTangentPoints(scratch, arm, spline, options);
+  const ArmLimits limits = ReadArmLimits(scratch.model(), arm, options.acceleration);
+  const ArmPathDynamics dynamics =
+      ComputeArmPathDynamics(scratch, arm, spline, options.intervals_per_segment);
+  Eigen::VectorXd x_ref = FirstTangentPoints(dynamics, limits, options);
   RetimedPath path;
   for (int pass = 0; pass < 2; ++pass) {
     const RetimingProblem problem =
-        WithNextPointRows(ArmRetimingProblem(scratch, arm, spline, options, x_ref));
+        WithNextPointRows(ArmRetimingProblem(dynamics, limits, options, x_ref));
     try {
       path = RetimePath(problem);
     } catch (const RetimingInfeasible& e) {

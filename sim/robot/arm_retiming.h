@@ -107,14 +107,28 @@ ArmLimits ReadArmLimits(const mjModel& model, Arm arm, AccelerationLimits accele
 /// 7 acceleration rows, 7 upper and 7 lower torque rows (row = 7 * kind + joint).
 inline constexpr int kArmRetimingRows = 28;
 
-/// The retiming problem of `spline` (knots at plan times, 7 joints of `arm`) on `scratch`, whose
-/// positions must be those of the simulation (the held object's pose matters for the
-/// dynamics): grid = the knot times cut by options.intervals_per_segment, x_max = 1, start at
-/// the fastest admissible speed (x_start = 1 as an upper bound: the clamped spline starts at
-/// rest whatever s-dot is), end free in [0, 1]. `x_ref` (one value per grid point, > 0) is
-/// where the damping term's tangent touches sqrt(x). Changes the scratch's velocities and
-/// accelerations (positions of the arm too).
-RetimingProblem ArmRetimingProblem(DynamicsScratch& scratch, Arm arm, const JointSpline& spline,
+/// The path's kinematics and the motors' torque coefficients on the retiming grid, computed
+/// once (three inverse-dynamics calls per point) for both passes: points x 7 each.
+struct ArmPathDynamics {
+  Eigen::VectorXd grid;      ///< plan times (s): ArmRetimingGrid
+  Eigen::MatrixXd dq;        ///< q' (rad / s of plan time)
+  Eigen::MatrixXd ddq;       ///< q'' (rad / s^2); the spline's own at the clamped ends
+  Eigen::MatrixXd torque_u;  ///< A = (M + h D) q' (N m per unit s-ddot)
+  Eigen::MatrixXd torque_x;  ///< B = (M + h D) q'' (N m per unit s-dot^2)
+  Eigen::MatrixXd damping;   ///< D q' (N m per unit s-dot)
+};
+
+/// ArmPathDynamics of `spline` (knots at plan times, 7 joints of `arm`) on `scratch`, whose
+/// positions must be those of the simulation (the held object's pose matters). Changes the
+/// scratch's arm positions, velocities and accelerations.
+ArmPathDynamics ComputeArmPathDynamics(DynamicsScratch& scratch, Arm arm,
+                                       const JointSpline& spline, int intervals_per_segment);
+
+/// The retiming problem (kArmRetimingRows rows per point, before WithNextPointRows): x_max = 1,
+/// start at the fastest admissible speed (x_start = 1 as an upper bound: the clamped spline
+/// starts at rest whatever s-dot is), end free in [0, 1]. `x_ref` (one value per grid point,
+/// > 0) is where the damping term's tangent touches sqrt(x).
+RetimingProblem ArmRetimingProblem(const ArmPathDynamics& dynamics, const ArmLimits& limits,
                                    const ArmRetimingOptions& options, const Eigen::VectorXd& x_ref);
 
 /// The grid of ArmRetimingProblem: knot times with each segment cut in equal parts.
