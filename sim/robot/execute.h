@@ -2,8 +2,10 @@
 // Executes a 6-D tool-frame trajectory (xyz + rpy in the torso frame, sim/robot/pose.h) with one
 // PR-2 arm on any compiled model that contains the generated robot (bare or a full scene):
 // damped-least-squares IK per sample warm-started along the path (on a DynamicsScratch, never
-// on the simulation's data), then by default a joint trajectory controller: a C2 cubic spline
-// through the IK solutions (sim/robot/joint_spline.h) gives q, qd, qdd at every physics step,
+// on the simulation's data), then the spline's timing re-timed within the arm's velocity and
+// torque limits by default (sim/robot/arm_retiming.h; Timing::kAsPlanned keeps the plan's),
+// then by default a joint trajectory controller: a C2 cubic spline through the IK solutions
+// (sim/robot/joint_spline.h) at the path parameter s(t) gives q, qd, qdd at every physics step,
 // the arm's inverse dynamics along it is fed forward and PID feedback with the real PR-2's
 // gains closes the loop, torques clamped to the URDF's effort limits (sim/robot/
 // arm_controller.h). The other arm holds its target. Simulation trouble (MuJoCo warnings and
