@@ -10,6 +10,7 @@ add_library(ltldmp_experiments
   figures/results_folder.cc
   json_output.cc
   learning_settings.cc
+  learning_wiring.cc
   let_constant.cc
   sim_command.cc
   trace_csv.cc

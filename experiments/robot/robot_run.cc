@@ -6,6 +6,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "experiments/learning_wiring.h"
 #include "experiments/robot/camera_inputs.h"
 #include "render/episode_video.h"
 #include "learn/ltl/compile.h"
@@ -119,15 +120,14 @@ RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress) {
   std::vector<train::Example> train_set, test_set;
   for (const SceneData& scene : train_scenes) train_set.push_back(scene.example);
   for (const SceneData& scene : test_scenes) test_set.push_back(scene.example);
-  std::mt19937_64 init_rng(config.seed ^ 0x9e3779b97f4a7c15ULL);
+  std::mt19937_64 init_rng = InitialisationRng(config.seed);
   train::Model model(layout, config.dmp, config.hidden, init_rng);
   const double learn_share = config.mode == RobotMode::kDemo ? 0.0 : 0.6;
   if (config.mode != RobotMode::kDemo) {
-    train::TrainOptions options = config.train;
-    options.seed = config.seed + 1;
-    options.mode = config.mode == RobotMode::kUnconstrained ? train::TrainMode::kUnconstrained
-                   : config.mode == RobotMode::kAdversarial ? train::TrainMode::kAdversarial
-                                                            : train::TrainMode::kTrain;
+    const Learning learning = config.mode == RobotMode::kUnconstrained ? Learning::kImitationOnly
+                              : config.mode == RobotMode::kAdversarial ? Learning::kAdversarial
+                                                                       : Learning::kWithSpec;
+    const train::TrainOptions options = TrainingOptions(config.train, learning, config.seed);
     result.training = train::Train(&model, result.spec, train_set, test_set, options,
                                    [&](int epoch, int epochs) {
                                      report(learn_share * epoch / epochs,
@@ -159,17 +159,13 @@ RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress) {
       Eigen::MatrixXd weights = model.Weights(scene.example.inputs);
       if (config.mode == RobotMode::kRefined) {
         report(learn_share, "refining");
-        train::RefineOptions refine = config.refine;
-        refine.imitation = config.train.imitation;
-        refine.ltl = config.train.ltl;
+        const train::RefineOptions refine = RefineOptionsFor(config.refine, config.train);
         const train::RefineReport refined =
             train::Refine(model.dmp(), layout, result.spec, scene.example.inputs,
                           scene.example.demonstration, refine, &weights);
         result.refine_seconds += refined.seconds;
       }
-      learned = model.dmp().Rollout<double>(scene.example.inputs.segment(layout.start().offset, 6),
-                                            scene.example.inputs.segment(layout.goal().offset, 6),
-                                            weights);
+      learned = model.Rollout(scene.example.inputs, weights);
     }
     out.imitation = train::Imitation<double>(learned, scene.example.demonstration,
                                              config.train.imitation);

@@ -5,6 +5,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "experiments/learning_wiring.h"
+
 namespace ltldmp::experiments {
 
 namespace demos = learn::demos;
@@ -54,8 +56,7 @@ train::SetMetrics RefineSet(const train::Model& model, const std::string& spec,
   train::SetMetrics metrics;
   metrics.count = static_cast<int>(examples.size());
   if (examples.empty()) return metrics;
-  refine.imitation = options.imitation;
-  refine.ltl = options.ltl;
+  refine = RefineOptionsFor(refine, options);
   for (const train::Example& example : examples) {
     Eigen::MatrixXd weights = model.Weights(example.inputs);
     const train::RefineReport report = train::Refine(model.dmp(), model.layout(), spec,
@@ -85,16 +86,13 @@ TwoDResult RunTwoD(const TwoDConfig& config, const TwoDProgress& progress) {
       demos::GenerateDemonstrations(config.task, config.train_count, config.dmp.samples, data_rng));
   const std::vector<train::Example> test_set = ToExamples(
       demos::GenerateDemonstrations(config.task, config.test_count, config.dmp.samples, data_rng));
-  std::mt19937_64 init_rng(config.seed ^ 0x9e3779b97f4a7c15ULL);
+  std::mt19937_64 init_rng = InitialisationRng(config.seed);
   train::Model model(TwoDLayout(), config.dmp, config.hidden, init_rng);
 
-  train::TrainOptions options = config.train;
-  options.seed = config.seed + 1;
-  switch (config.mode) {
-    case TwoDMode::kUnconstrained: options.mode = train::TrainMode::kUnconstrained; break;
-    case TwoDMode::kAdversarial: options.mode = train::TrainMode::kAdversarial; break;
-    default: options.mode = train::TrainMode::kTrain; break;
-  }
+  const Learning learning = config.mode == TwoDMode::kUnconstrained ? Learning::kImitationOnly
+                            : config.mode == TwoDMode::kAdversarial ? Learning::kAdversarial
+                                                                    : Learning::kWithSpec;
+  const train::TrainOptions options = TrainingOptions(config.train, learning, config.seed);
   const double refine_share = config.mode == TwoDMode::kRefine ? 0.2 : 0.0;
   std::vector<Eigen::MatrixXd> train_weights, test_weights;  // refined, in the refine mode
   result.training = train::Train(&model, result.spec, train_set, test_set, options,
@@ -125,10 +123,7 @@ TwoDResult RunTwoD(const TwoDConfig& config, const TwoDProgress& progress) {
         const Eigen::VectorXd& inputs = examples[i].inputs;
         const Eigen::MatrixXd weights = refined.empty() ? model.Weights(inputs) : refined[i];
         result.saved.push_back(
-            {set, i, inputs, examples[i].demonstration,
-             model.dmp().Rollout<double>(inputs.segment(model.layout().start().offset, 2),
-                                         inputs.segment(model.layout().goal().offset, 2),
-                                         weights)});
+            {set, i, inputs, examples[i].demonstration, model.Rollout(inputs, weights)});
       }
     };
     save("train", train_set, train_weights);

@@ -27,9 +27,14 @@ Eigen::MatrixXd Model::Weights(const Eigen::VectorXd& inputs) const {
 }
 
 Eigen::MatrixXd Model::Rollout(const Eigen::VectorXd& inputs) const {
+  return Rollout(inputs, Weights(inputs));
+}
+
+Eigen::MatrixXd Model::Rollout(const Eigen::VectorXd& inputs,
+                               const Eigen::MatrixXd& weights) const {
   const Eigen::VectorXd y0 = inputs.segment(layout_.start().offset, layout_.dims());
   const Eigen::VectorXd g = inputs.segment(layout_.goal().offset, layout_.dims());
-  return dmp_.Rollout<double>(y0, g, Weights(inputs));
+  return dmp_.Rollout<double>(y0, g, weights);
 }
 
 }  // namespace ltldmp::learn::train

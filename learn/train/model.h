@@ -29,6 +29,8 @@ class Model {
   // Weights (N x D) and rollout (T x D) for one scene's inputs.
   Eigen::MatrixXd Weights(const Eigen::VectorXd& inputs) const;
   Eigen::MatrixXd Rollout(const Eigen::VectorXd& inputs) const;
+  // The rollout of other weights (N x D, e.g. refined ones) from the inputs' start to goal.
+  Eigen::MatrixXd Rollout(const Eigen::VectorXd& inputs, const Eigen::MatrixXd& weights) const;
 
  private:
   InputLayout layout_;

@@ -6,6 +6,7 @@
 #include <random>
 #include <sstream>
 
+#include "base/seed_streams.h"
 #include "sim/data_dir.h"
 #include "sim/mjcf_writer.h"
 #include "sim/mujoco_model.h"
@@ -277,7 +278,7 @@ std::string SceneMjcfPath(Task task) {
 }
 
 std::vector<Eigen::Vector3d> BallLattice(const PourSpec& p, std::uint64_t seed) {
-  std::mt19937_64 gen(seed ^ 0x9e3779b97f4a7c15ULL);
+  std::mt19937_64 gen(base::DecorrelatedSeed(seed));  // not the layout's stream
   const double r = p.ball_radius_m;
   const double pitch = 2.0 * r * 1.08;
   const double limit = p.cup_inner_radius_m - r * 1.1;

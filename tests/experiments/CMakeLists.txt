@@ -7,6 +7,7 @@ add_executable(ltldmp_experiments_test
   examples_test.cc
   json_output_test.cc
   learning_settings_test.cc
+  learning_wiring_test.cc
   let_constant_test.cc
   sim_command_test.cc
   trace_csv_test.cc

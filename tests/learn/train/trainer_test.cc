@@ -189,6 +189,20 @@ TEST_F(TrainerTest, EvaluateMeasuresTheModelsRollouts) {
   EXPECT_EQ(empty.imitation, 0.0);
 }
 
+TEST_F(TrainerTest, RolloutOfGivenWeightsRunsFromTheInputsStartToTheirGoal) {
+  const Model model = MakeModel(4);
+  const Example& example = train_[0];
+  const Eigen::MatrixXd weights = model.Weights(example.inputs);
+  EXPECT_EQ(model.Rollout(example.inputs, weights), model.Rollout(example.inputs));
+  // Other weights (a refinement's) change the motion but not where it starts.
+  const Eigen::MatrixXd other = weights + Eigen::MatrixXd::Constant(weights.rows(),
+                                                                     weights.cols(), 5.0);
+  const Eigen::MatrixXd moved = model.Rollout(example.inputs, other);
+  EXPECT_GT((moved - model.Rollout(example.inputs)).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_EQ(moved.row(0).transpose(),
+            example.inputs.segment(model.layout().start().offset, model.layout().dims()));
+}
+
 TEST_F(TrainerTest, UnconstrainedTrainingLowersTheImitationLoss) {
   Model model = MakeModel(3);
   const TrainOptions options = SmallOptions(TrainMode::kUnconstrained);
