@@ -8,6 +8,8 @@
 #include <utility>
 
 #include "base/format_number.h"
+#include "base/name_table.h"
+#include "experiments/enum_option.h"
 #include "experiments/json_output.h"
 #include "experiments/let_constant.h"
 #include "experiments/trace_csv.h"
@@ -22,8 +24,8 @@ namespace ltl = learn::ltl;
 // "0.50000000000000000").
 std::string Shortest(double value) { return base::FormatShortest(value); }
 
-const char* NormalizationName(ltl::SoftNormalization normalization) {
-  return normalization == ltl::SoftNormalization::kSum ? "sum" : "mean";
+std::string NormalizationName(ltl::SoftNormalization normalization) {
+  return std::string(base::NameOf(ltl::kSoftNormalizationNames, normalization));
 }
 
 // LossOptions::Validate names struct fields ("LossOptions.false_loss: ..."); on the command
@@ -175,23 +177,10 @@ void AddCheckCommand(CLI::App& app, CommandRunner* runner) {
                    "Temperature of the soft max/min, >= 0; 0 gives the exact max/min.")
       ->type_name("G")
       ->default_str(Shortest(defaults.gamma));
-  check
-      ->add_option_function<std::string>(
-          "--soft",
-          [args](const std::string& name) {
-            args->options.normalization =
-                name == "sum" ? ltl::SoftNormalization::kSum : ltl::SoftNormalization::kMean;
-          },
-          "Soft max normalisation: 'sum' = gamma*ln(sum exp(x/gamma)) (paper eq. 11-12), "
-          "'mean' = gamma*ln(mean exp(x/gamma)) (the authors' code; a soft max of zeros is 0).")
-      ->type_name("sum|mean")
-      ->default_str(NormalizationName(defaults.normalization))
-      ->check(
-          [](const std::string& name) -> std::string {
-            if (name == "sum" || name == "mean") return {};
-            return "expected 'sum' or 'mean', got '" + name + "'";
-          },
-          "");
+  AddEnumOption(check, "--soft", &args->options.normalization, ltl::kSoftNormalizationNames,
+                "Soft max normalisation: 'sum' = gamma*ln(sum exp(x/gamma)) (paper eq. 11-12), "
+                "'mean' = gamma*ln(mean exp(x/gamma)) (the authors' code; a soft max of zeros "
+                "is 0).");
   check
       ->add_option("--zeta", args->options.zeta,
                    "Loss of a violated '!=' and of equality in '<' and '>', > 0.")

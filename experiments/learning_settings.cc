@@ -20,8 +20,7 @@ using runner::SettingType;
 constexpr Named<learn::train::ImitationLoss> kImitationLosses[] = {
     {"squared", learn::train::ImitationLoss::kSquared},
     {"mean_distance", learn::train::ImitationLoss::kMeanDistance}};
-constexpr Named<learn::ltl::SoftNormalization> kSoftNormalizations[] = {
-    {"mean", learn::ltl::SoftNormalization::kMean}, {"sum", learn::ltl::SoftNormalization::kSum}};
+constexpr const auto& kSoftNormalizations = learn::ltl::kSoftNormalizationNames;
 constexpr Named<learn::train::Adversary> kAdversaries[] = {
     {"pgd", learn::train::Adversary::kProjectedGradient},
     {"ascent", learn::train::Adversary::kConstraintAscent},

@@ -12,9 +12,15 @@ learn::train::TrainOptions TrainingOptions(learn::train::TrainOptions options, L
                                            std::uint64_t seed) {
   options.seed = base::TrainingSeed(seed);
   switch (learning) {
-    case Learning::kImitationOnly: options.mode = learn::train::TrainMode::kUnconstrained; break;
-    case Learning::kWithSpec: options.mode = learn::train::TrainMode::kTrain; break;
-    case Learning::kAdversarial: options.mode = learn::train::TrainMode::kAdversarial; break;
+    case Learning::kImitationOnly:
+      options.mode = learn::train::TrainMode::kUnconstrained;
+      break;
+    case Learning::kWithSpec:
+      options.mode = learn::train::TrainMode::kTrain;
+      break;
+    case Learning::kAdversarial:
+      options.mode = learn::train::TrainMode::kAdversarial;
+      break;
   }
   return options;
 }

@@ -5,10 +5,9 @@
 // drift apart (a run of either kind with the same seed and settings initialises and trains the
 // same network the same way).
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <random>
-
-#include <Eigen/Core>
 
 #include "learn/train/model.h"
 #include "learn/train/refine.h"

@@ -9,6 +9,8 @@
 
 #include "base/format_number.h"
 #include "base/input_error.h"
+#include "base/name_table.h"
+#include "experiments/enum_option.h"
 #include "experiments/json_output.h"
 #include "experiments/robot/robot_learning.h"
 #include "experiments/robot/scene_config.h"
@@ -29,13 +31,14 @@ int Fail(std::ostream& err, const std::string& message, int code) {
 // Four significant digits: enough to read, metrics differ in the first two.
 std::string Readable(double value) { return base::FormatSignificant(value, 4); }
 
-const char* CarrierName(sim::Carrier carrier) {
-  return carrier == sim::Carrier::kPr2 ? "pr2" : "floating_hands";
+std::string CarrierName(sim::Carrier carrier) {
+  return std::string(base::NameOf(sim::kCarrierNames, carrier));
 }
 
-const char* StyleName(sim::PourStyle style) {
-  return style == sim::PourStyle::kTipEarly ? "tip_early" : "careful";
+std::string StyleName(sim::PourStyle style) {
+  return std::string(base::NameOf(sim::kPourStyleNames, style));
 }
+
 
 double StartOffset(const sim::SceneLayout& layout, const sim::PoseTrajectory& trajectory) {
   return (trajectory.poses.row(0).head<3>().transpose() - layout.left_start.head<3>()).norm();
@@ -112,7 +115,7 @@ std::vector<EpisodeField> EpisodeSummary(const sim::SceneSpec& spec, const sim::
   const auto count = [](auto value) -> EpisodeValue { return static_cast<std::int64_t>(value); };
   std::vector<EpisodeField> fields = {{"task", sim::TaskName(spec.task)},
                                       {"seed", layout.seed},
-                                      {"carrier", std::string(CarrierName(carrier))},
+                                      {"carrier", CarrierName(carrier)},
                                       {"samples", count(trajectory.poses.rows())},
                                       {"duration_s", number(trajectory.duration_s)}};
   if (spec.task == sim::Task::kPour) {
@@ -291,62 +294,22 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
   sim_command->add_option("--seed", sim_args->seed, "Seed of the scene layout.")
       ->type_name("S")
       ->default_str("0");
-  sim_command
-      ->add_option_function<std::string>(
-          "--carrier",
-          [sim_args](const std::string& name) {
-            sim_args->carrier = name == "pr2" ? sim::Carrier::kPr2 : sim::Carrier::kFloatingHands;
-          },
-          "What carries the tool: 'pr2' (the left arm through IK and its joint trajectory "
-          "controller) or "
-          "'floating_hands' (a mocap hand that follows the trajectory exactly).")
-      ->type_name("pr2|floating_hands")
-      ->default_str("pr2")
-      ->check(
-          [](const std::string& name) -> std::string {
-            if (name == "pr2" || name == "floating_hands") return {};
-            return "expected 'pr2' or 'floating_hands', got '" + name + "'";
-          },
-          "");
-  sim_command
-      ->add_option_function<std::string>(
-          "--controller",
-          [sim_args](const std::string& name) {
-            sim_args->controller = name == "position_servo" ? sim::ArmControl::kPositionServo
-                                                            : sim::ArmControl::kJointTrajectory;
-          },
-          "How the PR-2 arm follows the plan: 'joint_trajectory' (cubic spline through the IK "
-          "solutions, inverse-dynamics feed-forward, PID with the real PR-2's gains, torques "
-          "within the URDF's effort limits) or 'position_servo' (a simpler executor: a PD servo "
-          "to the planned joint positions, no inertial feed-forward; for comparison).")
-      ->type_name("joint_trajectory|position_servo")
-      ->default_str("joint_trajectory")
-      ->check(
-          [](const std::string& name) -> std::string {
-            if (name == "joint_trajectory" || name == "position_servo") return {};
-            return "expected 'joint_trajectory' or 'position_servo', got '" + name + "'";
-          },
-          "");
-  sim_command
-      ->add_option_function<std::string>(
-          "--execution",
-          [sim_args](const std::string& name) { sim_args->execution = sim::ParseTiming(name); },
-          "How the plan's timing reaches the motors: 'retimed' (the path re-timed within the "
-          "arm's velocity and torque limits, never faster than planned, as a real robot stack "
-          "does; floating hands run the same timing) or 'as_planned' (the plan's own timing; "
-          "torques beyond the limits are clamped and reported).")
-      ->type_name("retimed|as_planned")
-      ->default_str("retimed")
-      ->check(
-          [](const std::string& name) -> std::string {
-            try {
-              sim::ParseTiming(name);
-              return {};
-            } catch (const base::InputError& e) {
-              return e.what();
-            }
-          },
-          "");
+  AddEnumOption(sim_command, "--carrier", &sim_args->carrier, sim::kCarrierNames,
+                "What carries the tool: 'pr2' (the left arm through IK and its joint trajectory "
+                "controller) or "
+                "'floating_hands' (a mocap hand that follows the trajectory exactly).");
+  AddEnumOption(
+      sim_command, "--controller", &sim_args->controller, sim::kArmControlNames,
+      "How the PR-2 arm follows the plan: 'joint_trajectory' (cubic spline through the IK "
+      "solutions, inverse-dynamics feed-forward, PID with the real PR-2's gains, torques "
+      "within the URDF's effort limits) or 'position_servo' (a simpler executor: a PD servo "
+      "to the planned joint positions, no inertial feed-forward; for comparison).");
+  AddEnumOption(
+      sim_command, "--execution", &sim_args->execution, sim::kTimingNames,
+      "How the plan's timing reaches the motors: 'retimed' (the path re-timed within the "
+      "arm's velocity and torque limits, never faster than planned, as a real robot stack "
+      "does; floating hands run the same timing) or 'as_planned' (the plan's own timing; "
+      "torques beyond the limits are clamped and reported).");
   sim_command
       ->add_option("--hold", sim_args->hold_s,
                    "Time the last pose is held before the metrics, s >= 0 (lets flying balls "
@@ -391,23 +354,10 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
       ->add_option("--seed", demo_args->seed, "Seed of the scene layout and of the demonstrator.")
       ->type_name("S")
       ->default_str("0");
-  demo_command
-      ->add_option_function<std::string>(
-          "--style",
-          [demo_args](const std::string& name) {
-            demo_args->style =
-                name == "careful" ? sim::PourStyle::kCareful : sim::PourStyle::kTipEarly;
-          },
-          "Pour: 'tip_early' tips the cup before it is over the container (balls spill, the "
-          "paper's failure case); 'careful' tips only over the container. Ignored for reach.")
-      ->type_name("tip_early|careful")
-      ->default_str("tip_early")
-      ->check(
-          [](const std::string& name) -> std::string {
-            if (name == "tip_early" || name == "careful") return {};
-            return "expected 'tip_early' or 'careful', got '" + name + "'";
-          },
-          "");
+  AddEnumOption(
+      demo_command, "--style", &demo_args->style, sim::kPourStyleNames,
+      "Pour: 'tip_early' tips the cup before it is over the container (balls spill, the "
+      "paper's failure case); 'careful' tips only over the container. Ignored for reach.");
   CLI::Option* authors_dir =
       demo_command
           ->add_option("--authors-dir", demo_args->authors_dir,

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "base/name_table.h"
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
 #include "learn/ltl/parser.h"
@@ -320,10 +321,11 @@ class Formula {
 
   static ltl::SoftNormalization Normalization(const py::handle& value) {
     const std::string text = py::isinstance<py::str>(value) ? value.cast<std::string>() : "";
-    if (text == "mean") return ltl::SoftNormalization::kMean;
-    if (text == "sum") return ltl::SoftNormalization::kSum;
-    throw py::value_error("soft: expected 'mean' (the authors' code) or 'sum' (the paper's "
-                          "eq. 11-12), got " +
+    if (const auto* entry = base::FindNamed(ltl::kSoftNormalizationNames, text)) {
+      return entry->value;
+    }
+    throw py::value_error("soft: expected " + base::QuotedNames(ltl::kSoftNormalizationNames) +
+                          " (the authors' code's mean or the paper's eq. 11-12 sum), got " +
                           py::repr(value).cast<std::string>());
   }
 

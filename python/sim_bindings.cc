@@ -23,6 +23,7 @@
 #include "experiments/sim_command.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
+#include "base/name_table.h"
 #include "render/renderer.h"
 #include "sim/data_dir.h"
 #include "sim/mujoco_model.h"
@@ -50,26 +51,14 @@ auto Translated(Work&& work) -> decltype(work()) {
   }
 }
 
+// An enum's name from Python, through the enum's own table (ValueError listing the names).
+template <typename Enum, std::size_t N>
+Enum ParseName(const base::Named<Enum> (&table)[N], const std::string& name, const char* what) {
+  return Translated([&] { return base::ValueOf(table, name, what); });
+}
+
 sim::Carrier ParseCarrier(const std::string& name) {
-  if (name == "pr2") return sim::Carrier::kPr2;
-  if (name == "floating_hands") return sim::Carrier::kFloatingHands;
-  throw py::value_error(
-      "carrier: expected 'pr2' (the left arm through IK and its joint trajectory controller) or "
-      "'floating_hands' (a mocap hand that follows the trajectory exactly), got '" +
-      name + "'");
-}
-
-sim::ArmControl ParseController(const std::string& name) {
-  if (name == "joint_trajectory") return sim::ArmControl::kJointTrajectory;
-  if (name == "position_servo") return sim::ArmControl::kPositionServo;
-  throw py::value_error("controller: expected 'joint_trajectory' or 'position_servo', got '" +
-                        name + "'");
-}
-
-sim::PourStyle ParseStyle(const std::string& name) {
-  if (name == "tip_early") return sim::PourStyle::kTipEarly;
-  if (name == "careful") return sim::PourStyle::kCareful;
-  throw py::value_error("style: expected 'tip_early' or 'careful', got '" + name + "'");
+  return ParseName(sim::kCarrierNames, name, "carrier");
 }
 
 std::uint64_t ParseSeed(long long seed) {
@@ -143,11 +132,11 @@ py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
                     const std::string& video, const std::string& camera,
                     const std::string& execution) {
   experiments::SimArgs args;
-  args.execution = Translated([&] { return sim::ParseTiming(execution); });
+  args.execution = ParseName(sim::kTimingNames, execution, "execution");
   args.scene_path = scene_path;
   args.seed = ParseSeed(seed);
   args.carrier = ParseCarrier(carrier);
-  args.controller = ParseController(controller);
+  args.controller = ParseName(sim::kArmControlNames, controller, "controller");
   args.hold_s = hold_s;
   args.video_path = video;
   args.camera = camera;
@@ -178,7 +167,7 @@ py::tuple Demonstration(const std::string& scene_path, long long seed, const std
   experiments::DemoArgs args;
   args.scene_path = scene_path;
   args.seed = ParseSeed(seed);
-  args.style = ParseStyle(style);
+  args.style = ParseName(sim::kPourStyleNames, style, "style");
   const sim::PoseTrajectory demo = Translated([&] { return experiments::DemonstrationOf(args); });
   return py::make_tuple(ArrayOf(demo.poses), demo.duration_s);
 }

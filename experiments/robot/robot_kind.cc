@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <iterator>
 #include <sstream>
 
 #include "base/parse_number.h"
@@ -22,23 +21,13 @@ using runner::NamesOf;
 using runner::NumberRange;
 using runner::SettingType;
 
-constexpr Named<sim::Carrier> kCarriers[] = {{"pr2", sim::Carrier::kPr2},
-                                             {"floating_hands", sim::Carrier::kFloatingHands}};
-constexpr Named<sim::ArmControl> kControllers[] = {
-    {"joint_trajectory", sim::ArmControl::kJointTrajectory},
-    {"position_servo", sim::ArmControl::kPositionServo}};
-// From sim's own tables (sim/robot/arm_retiming.h), entry by entry.
-constexpr Named<sim::Timing> kTimings[] = {
-    {sim::kTimingNames[0].name, sim::kTimingNames[0].value},
-    {sim::kTimingNames[1].name, sim::kTimingNames[1].value}};
-constexpr Named<sim::AccelerationLimits> kAccelerationLimits[] = {
-    {sim::kAccelerationLimitsNames[0].name, sim::kAccelerationLimitsNames[0].value},
-    {sim::kAccelerationLimitsNames[1].name, sim::kAccelerationLimitsNames[1].value}};
-static_assert(std::size(kTimings) == std::size(sim::kTimingNames) &&
-              std::size(kAccelerationLimits) == std::size(sim::kAccelerationLimitsNames));
+// sim's own tables, next to its enums.
+constexpr const auto& kCarriers = sim::kCarrierNames;
+constexpr const auto& kControllers = sim::kArmControlNames;
+constexpr const auto& kTimings = sim::kTimingNames;
+constexpr const auto& kAccelerationLimits = sim::kAccelerationLimitsNames;
+constexpr const auto& kPourStyles = sim::kPourStyleNames;
 constexpr Named<bool> kInputs[] = {{"ground_truth", false}, {"camera", true}};
-constexpr Named<sim::PourStyle> kPourStyles[] = {{"tip_early", sim::PourStyle::kTipEarly},
-                                                 {"careful", sim::PourStyle::kCareful}};
 
 // Maxima beyond which a value is a typo: 10 to 100 times the committed files' largest
 // (train_scenes 50, test_scenes 20, hold_after_s 1); seeds as every kind's.
@@ -66,7 +55,7 @@ RobotConfig ToConfig(const runner::Settings& s) {
       s.GetEnum("acceleration_limits", kAccelerationLimits);
   config.episode.execution.retiming.intervals_per_segment =
       static_cast<int>(s.GetInt("retiming_intervals_per_segment"));
-  config.mode = ParseRobotMode(s.GetString("mode"));
+  config.mode = s.GetEnum("mode", kRobotModeNames);
   config.seed = static_cast<std::uint64_t>(s.GetInt("seed"));
   config.train_scenes = static_cast<int>(s.GetInt("train_scenes"));
   config.test_scenes = static_cast<int>(s.GetInt("test_scenes"));
@@ -276,7 +265,7 @@ runner::ExperimentKind RobotKind() {
   kind.settings = {
       {"task", SettingType::kString, "pour", "robot task", {"pour", "reach"}},
       {"mode", SettingType::kString, "constrained", "what is executed",
-       {"demo", "unconstrained", "constrained", "adversarial", "refined"}},
+       NamesOf(kRobotModeNames)},
       {"seed", SettingType::kInt, "0", "seed of the scenes, demonstrations and training", {}},
       {"scene", SettingType::kString, "",
        "scene file (YAML); empty: scenes/<task>.yaml of the data folder (installed or built)", {}},

@@ -60,24 +60,15 @@ SceneData MakeScene(const RobotConfig& config, std::uint64_t layout_seed) {
 }  // namespace
 
 std::string RobotModeName(RobotMode mode) {
-  switch (mode) {
-    case RobotMode::kDemo: return "demo";
-    case RobotMode::kUnconstrained: return "unconstrained";
-    case RobotMode::kConstrained: return "constrained";
-    case RobotMode::kAdversarial: return "adversarial";
-    case RobotMode::kRefined: return "refined";
-  }
-  return "?";
+  return std::string(base::NameOf(kRobotModeNames, mode));
 }
 
 RobotMode ParseRobotMode(const std::string& name) {
-  for (RobotMode mode : {RobotMode::kDemo, RobotMode::kUnconstrained, RobotMode::kConstrained,
-                         RobotMode::kAdversarial, RobotMode::kRefined}) {
-    if (name == RobotModeName(mode)) return mode;
+  if (const base::Named<RobotMode>* entry = base::FindNamed(kRobotModeNames, name)) {
+    return entry->value;
   }
-  throw std::invalid_argument("unknown robot mode '" + name +
-                              "' (expected demo, unconstrained, constrained, adversarial or "
-                              "refined)");
+  throw std::invalid_argument("unknown robot mode '" + name + "' (expected " +
+                              base::OneOfNames(kRobotModeNames) + ")");
 }
 
 std::vector<std::pair<std::string, Eigen::Vector3d>> SceneObjects(RobotTask task,

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "base/name_table.h"
 #include "experiments/robot/robot_learning.h"
 #include "learn/dmp/dmp.h"
 #include "learn/train/refine.h"
@@ -31,6 +32,14 @@ enum class RobotMode {
   kAdversarial,    // + adversarial inputs (Algorithm 1)
   kRefined,        // kConstrained, then Ceres refinement of the executed scene's weights
 };
+
+/// The mode names of the robot kind (files, `ltldmp run --help`, results, video captions).
+inline constexpr base::Named<RobotMode> kRobotModeNames[] = {
+    {"demo", RobotMode::kDemo},
+    {"unconstrained", RobotMode::kUnconstrained},
+    {"constrained", RobotMode::kConstrained},
+    {"adversarial", RobotMode::kAdversarial},
+    {"refined", RobotMode::kRefined}};
 
 std::string RobotModeName(RobotMode mode);
 /// Throws std::invalid_argument listing the modes.

@@ -72,8 +72,7 @@ Field Range(sim::Box3& b, const NumberRange& range) {
   return field;
 }
 
-constexpr runner::Named<sim::Task> kTasks[] = {{"pour", sim::Task::kPour},
-                                               {"reach", sim::Task::kReach}};
+constexpr const auto& kTasks = sim::kTaskNames;
 
 class Reader {
  public:

@@ -28,7 +28,7 @@ TwoDConfig ToConfig(const runner::Settings& s) {
   TwoDConfig config;
   config.task = learn::demos::ParseTask(s.GetString("task"));
   config.variant = learn::demos::ParseSpecVariant(s.GetString("spec_variant"));
-  config.mode = ParseTwoDMode(s.GetString("mode"));
+  config.mode = s.GetEnum("mode", kTwoDModeNames);
   config.train_count = static_cast<int>(s.GetInt("train_count"));
   config.test_count = static_cast<int>(s.GetInt("test_count"));
   config.seed = static_cast<std::uint64_t>(s.GetInt("seed"));
@@ -133,7 +133,7 @@ runner::ExperimentKind TwoDKind() {
   kind.settings = {
       {"task", SettingType::kString, "avoid", "2-D task", {"avoid", "patrol", "steady", "slow"}},
       {"mode", SettingType::kString, "train", "training mode",
-       {"unconstrained", "train", "adversarial", "refine"}},
+       runner::NamesOf(kTwoDModeNames)},
       {"spec_variant", SettingType::kString, "paper",
        "the paper's formulas or the authors' code's (avoid: distance > 0.1; slow: < 0.01)",
        {"paper", "authors"}},

@@ -12,23 +12,14 @@ namespace ltldmp::experiments {
 namespace demos = learn::demos;
 namespace train = learn::train;
 
-std::string_view TwoDModeName(TwoDMode mode) {
-  switch (mode) {
-    case TwoDMode::kUnconstrained: return "unconstrained";
-    case TwoDMode::kTrain: return "train";
-    case TwoDMode::kAdversarial: return "adversarial";
-    case TwoDMode::kRefine: return "refine";
-  }
-  return "?";
-}
+std::string_view TwoDModeName(TwoDMode mode) { return base::NameOf(kTwoDModeNames, mode); }
 
 TwoDMode ParseTwoDMode(std::string_view name) {
-  for (TwoDMode mode : {TwoDMode::kUnconstrained, TwoDMode::kTrain, TwoDMode::kAdversarial,
-                        TwoDMode::kRefine}) {
-    if (name == TwoDModeName(mode)) return mode;
+  if (const base::Named<TwoDMode>* entry = base::FindNamed(kTwoDModeNames, name)) {
+    return entry->value;
   }
-  throw std::invalid_argument("unknown mode '" + std::string(name) +
-                              "' (expected unconstrained, train, adversarial or refine)");
+  throw std::invalid_argument("unknown mode '" + std::string(name) + "' (expected " +
+                              base::OneOfNames(kTwoDModeNames) + ")");
 }
 
 train::InputLayout TwoDLayout() {

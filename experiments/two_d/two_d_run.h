@@ -14,6 +14,8 @@
 #include "learn/train/refine.h"
 #include "learn/train/trainer.h"
 
+#include "base/name_table.h"
+
 namespace ltldmp::experiments {
 
 enum class TwoDMode {
@@ -22,6 +24,13 @@ enum class TwoDMode {
   kAdversarial,    // + adversarial inputs (Algorithm 1)
   kRefine,         // kTrain, then Ceres refinement of every scene's weights
 };
+
+/// The mode names of the two_d kind (files, `ltldmp run --help`, results).
+inline constexpr base::Named<TwoDMode> kTwoDModeNames[] = {
+    {"unconstrained", TwoDMode::kUnconstrained},
+    {"train", TwoDMode::kTrain},
+    {"adversarial", TwoDMode::kAdversarial},
+    {"refine", TwoDMode::kRefine}};
 
 std::string_view TwoDModeName(TwoDMode mode);
 // Throws std::invalid_argument listing the valid names.

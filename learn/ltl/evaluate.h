@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "base/name_table.h"
 #include "learn/ltl/compile.h"
 
 namespace ltldmp::learn::ltl {
@@ -17,6 +18,9 @@ enum class SoftNormalization {
   kSum,   // gamma * ln(sum_i exp(x_i / gamma)): the paper's eq. 11-12
   kMean,  // gamma * ln(mean_i exp(x_i / gamma)): the authors' code; soft max of zeros is 0
 };
+// The names of SoftNormalization in files, on the command line and in Python.
+inline constexpr base::Named<SoftNormalization> kSoftNormalizationNames[] = {
+    {"mean", SoftNormalization::kMean}, {"sum", SoftNormalization::kSum}};
 
 struct LossOptions {
   double gamma = 0.005;  // temperature; 0 gives the exact max/min

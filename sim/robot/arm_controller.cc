@@ -30,7 +30,7 @@ void CheckSize(const Eigen::Ref<const Eigen::VectorXd>& v, const char* who, cons
 }  // namespace
 
 const char* ArmControlName(ArmControl control) {
-  return control == ArmControl::kJointTrajectory ? "joint_trajectory" : "position_servo";
+  return base::NameOf(kArmControlNames, control).data();
 }
 
 ArmGains Pr2ArmGains() {

@@ -19,6 +19,7 @@
 #include <array>
 #include <string>
 
+#include "base/name_table.h"
 #include "sim/robot/dynamics_scratch.h"
 #include "sim/robot/pr2_mjcf.h"
 
@@ -34,6 +35,11 @@ enum class ArmControl {
   /// inertial feed-forward (it lags fast plans by centimetres).
   kPositionServo,
 };
+
+/// The names of ArmControl in files, on the command line and in Python.
+inline constexpr base::Named<ArmControl> kArmControlNames[] = {
+    {"joint_trajectory", ArmControl::kJointTrajectory},
+    {"position_servo", ArmControl::kPositionServo}};
 
 /// "joint_trajectory" or "position_servo".
 const char* ArmControlName(ArmControl control);

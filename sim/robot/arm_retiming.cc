@@ -29,39 +29,18 @@ std::string Num(double value) { return base::FormatSignificant(value, 6); }
 
 }  // namespace
 
-// Name lookups over the tables of arm_retiming.h: the name of a value, the value of a name
-// (InputError listing the names otherwise).
-template <typename Table, typename Enum>
-const char* NameIn(const Table& table, Enum value) {
-  for (const auto& entry : table) {
-    if (entry.value == value) return entry.name.data();
-  }
-  return "?";
-}
-
-template <typename Table>
-auto ValueIn(const Table& table, const std::string& name, const char* what) {
-  std::string names;
-  for (const auto& entry : table) {
-    if (name == entry.name) return entry.value;
-    names += (names.empty() ? "" : " or ") + std::string(entry.name);
-  }
-  throw base::InputError("unknown " + std::string(what) + " '" + name + "' (expected " + names +
-                         ")");
-}
-
-const char* TimingName(Timing timing) { return NameIn(kTimingNames, timing); }
+const char* TimingName(Timing timing) { return base::NameOf(kTimingNames, timing).data(); }
 
 Timing ParseTiming(const std::string& name) {
-  return ValueIn(kTimingNames, name, "execution timing");
+  return base::ValueOf(kTimingNames, name, "execution");
 }
 
 const char* AccelerationLimitsName(AccelerationLimits limits) {
-  return NameIn(kAccelerationLimitsNames, limits);
+  return base::NameOf(kAccelerationLimitsNames, limits).data();
 }
 
 AccelerationLimits ParseAccelerationLimits(const std::string& name) {
-  return ValueIn(kAccelerationLimitsNames, name, "acceleration limits");
+  return base::ValueOf(kAccelerationLimitsNames, name, "acceleration_limits");
 }
 
 void ArmRetimingOptions::Validate() const {

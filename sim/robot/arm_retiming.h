@@ -23,6 +23,7 @@
 #include <string>
 #include <string_view>
 
+#include "base/name_table.h"
 #include "sim/robot/dynamics_scratch.h"
 #include "sim/robot/joint_spline.h"
 #include "sim/robot/path_retiming.h"
@@ -38,13 +39,9 @@ enum class Timing {
   kAsPlanned,
 };
 
-/// The one table of the names of Timing, as files, the command line and Python spell them.
-struct TimingName_ {
-  std::string_view name;
-  Timing value;
-};
-inline constexpr TimingName_ kTimingNames[] = {{"retimed", Timing::kRetimed},
-                                               {"as_planned", Timing::kAsPlanned}};
+/// The names of Timing in files, on the command line and in Python.
+inline constexpr base::Named<Timing> kTimingNames[] = {{"retimed", Timing::kRetimed},
+                                                       {"as_planned", Timing::kAsPlanned}};
 
 /// "retimed" or "as_planned".
 const char* TimingName(Timing timing);
@@ -62,12 +59,8 @@ enum class AccelerationLimits {
   kPr2MoveIt,
 };
 
-/// The one table of the names of AccelerationLimits.
-struct AccelerationLimitsName_ {
-  std::string_view name;
-  AccelerationLimits value;
-};
-inline constexpr AccelerationLimitsName_ kAccelerationLimitsNames[] = {
+/// The names of AccelerationLimits.
+inline constexpr base::Named<AccelerationLimits> kAccelerationLimitsNames[] = {
     {"none", AccelerationLimits::kNone}, {"pr2_moveit", AccelerationLimits::kPr2MoveIt}};
 
 /// "none" or "pr2_moveit".

@@ -9,12 +9,16 @@
 
 #include <cstdint>
 
+#include "base/name_table.h"
 #include "sim/robot/execute.h"
 #include "sim/tasks/scene_spec.h"
 
 namespace ltldmp::sim {
 
 enum class PourStyle { kTipEarly, kCareful };
+/// The names of PourStyle in files, on the command line and in Python.
+inline constexpr base::Named<PourStyle> kPourStyleNames[] = {{"tip_early", PourStyle::kTipEarly},
+                                                             {"careful", PourStyle::kCareful}};
 
 struct DemonstratorOptions {
   PourStyle pour_style = PourStyle::kTipEarly;

@@ -57,7 +57,7 @@ Eigen::Vector3d Draw(std::mt19937_64& gen, const Box3& box) {
 
 }  // namespace
 
-std::string TaskName(Task task) { return task == Task::kPour ? "pour" : "reach"; }
+std::string TaskName(Task task) { return std::string(base::NameOf(kTaskNames, task)); }
 
 void SceneSpec::Validate() const {
   if (!(torso_lift_m >= 0 && torso_lift_m <= kTorsoLiftMax)) {

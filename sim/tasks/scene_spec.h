@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/name_table.h"
 #include "sim/robot/pose.h"
 
 namespace ltldmp::sim {
@@ -25,8 +26,12 @@ enum class Task { kPour, kReach };
 
 /// What holds the tools: the PR-2, or floating hands (no robot; scene.h).
 enum class Carrier { kPr2, kFloatingHands };
+/// The names of Carrier in files, on the command line and in Python.
+inline constexpr base::Named<Carrier> kCarrierNames[] = {{"pr2", Carrier::kPr2},
+                                                         {"floating_hands", Carrier::kFloatingHands}};
 
 /// "pour" / "reach".
+inline constexpr base::Named<Task> kTaskNames[] = {{"pour", Task::kPour}, {"reach", Task::kReach}};
 std::string TaskName(Task task);
 
 /// A closed interval [lo, hi] per coordinate; lo == hi fixes the coordinate.

@@ -336,7 +336,7 @@ TEST_F(CheckCommandTest, BadSoftValueIsAUsageError) {
   const CliResult result = Check("true", ScalarTrace(), {"--soft", "max"});
   EXPECT_EQ(result.exit_code, kExitUsageError);
   EXPECT_THAT(result.err,
-              AllOf(StartsWith("error: --soft"), HasSubstr("expected 'sum' or 'mean', got 'max'")));
+              AllOf(StartsWith("error: --soft"), HasSubstr("expected 'mean' or 'sum', got 'max'")));
 }
 
 TEST_F(CheckCommandTest, NegativeGammaIsAUsageError) {

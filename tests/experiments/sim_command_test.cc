@@ -395,8 +395,7 @@ TEST(SimCommand, UnknownExecutionIsAUsageError) {
   const CliResult result = RunCli(
       {"sim", "--scene", kReachScene, "--trajectory", "t.csv", "--execution", "fast"});
   EXPECT_EQ(result.exit_code, kExitUsageError);
-  EXPECT_THAT(result.err,
-              HasSubstr("unknown execution timing 'fast' (expected retimed or as_planned)"));
+  EXPECT_THAT(result.err, HasSubstr("expected 'retimed' or 'as_planned', got 'fast'"));
 }
 
 TEST(SimCommand, ThePositionServoLagsTheJointTrajectoryController) {

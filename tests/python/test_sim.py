@@ -141,9 +141,12 @@ def test_bad_input_is_a_value_error_with_a_message(source_dir, tmp_path):
         ltldmp.sim.run_episode(pour, bad)
     with pytest.raises(ValueError, match="trajectory: expected a float64 array, got dtype float32"):
         ltldmp.sim.run_episode(pour, demo.astype(np.float32))
-    with pytest.raises(ValueError, match="carrier: expected 'pr2' .* or 'floating_hands' .*, "
+    with pytest.raises(ValueError, match="carrier: expected 'pr2' or 'floating_hands', "
                                          "got 'hands'"):
         ltldmp.sim.run_episode(pour, demo, carrier="hands")
+    with pytest.raises(ValueError, match="execution: expected 'retimed' or 'as_planned', "
+                                         "got 'fast'"):
+        ltldmp.sim.run_episode(pour, demo, execution="fast")
     with pytest.raises(ValueError, match="duration_s: expected a time > 0 s"):
         ltldmp.sim.run_episode(pour, demo, duration_s=-1)
     with pytest.raises(ValueError, match="hold_after_s: expected >= 0"):

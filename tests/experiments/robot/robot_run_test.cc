@@ -119,7 +119,7 @@ TEST(RunRobot, CameraInputsFindTheReachObjectsWithinACentimetre) {
 TEST(ParseRobotMode, ListsTheModesForAnUnknownOne) {
   EXPECT_EQ(ParseRobotMode("refined"), RobotMode::kRefined);
   EXPECT_THAT([] { ParseRobotMode("careful"); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("expected demo, unconstrained")));
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("expected one of demo, unconstrained")));
 }
 
 std::string ReadFile(const std::filesystem::path& path) {
