@@ -29,20 +29,6 @@ std::string Num(double value) { return base::FormatSignificant(value, 6); }
 
 }  // namespace
 
-const char* TimingName(Timing timing) { return base::NameOf(kTimingNames, timing).data(); }
-
-Timing ParseTiming(const std::string& name) {
-  return base::ValueOf(kTimingNames, name, "execution");
-}
-
-const char* AccelerationLimitsName(AccelerationLimits limits) {
-  return base::NameOf(kAccelerationLimitsNames, limits).data();
-}
-
-AccelerationLimits ParseAccelerationLimits(const std::string& name) {
-  return base::ValueOf(kAccelerationLimitsNames, name, "acceleration_limits");
-}
-
 void ArmRetimingOptions::Validate() const {
   if (!std::isfinite(effort_fraction) || effort_fraction <= 0.0 || effort_fraction > 1.0) {
     throw base::InputError("ArmRetimingOptions.effort_fraction: expected a value in (0, 1], got " +
@@ -213,7 +199,8 @@ RetimedPath RetimeArmPath(DynamicsScratch& scratch, Arm arm, const JointSpline& 
     try {
       path = RetimePath(problem);
     } catch (const RetimingInfeasible& e) {
-      if (pass == 1) return path;  // cannot happen (pass 0's answer is feasible); keep pass 0
+      // Pass 1's answer is feasible for pass 2's rows, so pass 2 fails only on rounding; it
+      // is reported like pass 1's failure, never replaced by pass 1's answer in silence.
       std::string where = "retiming the " + std::string(ArmPrefix(arm)) + " arm at plan time " +
                           Num(problem.s(e.grid_index())) + " s (grid point " +
                           std::to_string(e.grid_index()) + ")";

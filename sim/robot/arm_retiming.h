@@ -43,10 +43,6 @@ enum class Timing {
 inline constexpr base::Named<Timing> kTimingNames[] = {{"retimed", Timing::kRetimed},
                                                        {"as_planned", Timing::kAsPlanned}};
 
-/// "retimed" or "as_planned".
-const char* TimingName(Timing timing);
-/// Throws base::InputError listing the names.
-Timing ParseTiming(const std::string& name);
 
 /// Joint acceleration limits of the retiming.
 enum class AccelerationLimits {
@@ -63,10 +59,6 @@ enum class AccelerationLimits {
 inline constexpr base::Named<AccelerationLimits> kAccelerationLimitsNames[] = {
     {"none", AccelerationLimits::kNone}, {"pr2_moveit", AccelerationLimits::kPr2MoveIt}};
 
-/// "none" or "pr2_moveit".
-const char* AccelerationLimitsName(AccelerationLimits limits);
-/// Throws base::InputError listing the names.
-AccelerationLimits ParseAccelerationLimits(const std::string& name);
 
 struct ArmRetimingOptions {
   /// eta: the share of each motor's effort limit the retimed feed-forward may ask for, in

@@ -230,9 +230,10 @@ class Setpoints {
     qdd = qdd * (st.s_dot * st.s_dot) + qd * st.s_ddot;
     qd *= st.s_dot;
   }
-  // The plan time s at executed time t.
-  double PathTime(double t) const { return timing_ ? SamplePathTime(*timing_, t).s : t; }
-  double PathRate(double t) const { return timing_ ? SamplePathTime(*timing_, t).s_dot : 1.0; }
+  // The path parameter, its rate and acceleration at executed time t (s = t as planned).
+  PathTimeSample PathAt(double t) const {
+    return timing_ ? SamplePathTime(*timing_, t) : PathTimeSample{t, 1.0, 0.0};
+  }
 
  private:
   const JointSpline& spline_;
@@ -438,9 +439,9 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
         const double t = static_cast<double>(step_index) * dt;
         if (servo) {
           // Retimed servo: the linear target at the end of the step, at s(t + dt).
-          q = LinearTarget(knot_times, result.joint_targets, setpoints.PathTime(t + dt),
-                           &velocity);
-          velocity *= setpoints.PathRate(t + dt);
+          const PathTimeSample at = setpoints.PathAt(t + dt);
+          q = LinearTarget(knot_times, result.joint_targets, at.s, &velocity);
+          velocity *= at.s_dot;
           torque = damping.cwiseProduct(velocity);
           ok = step([&] { return controller.Apply(q, velocity, torque, data); });
         } else {

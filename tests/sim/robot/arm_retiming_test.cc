@@ -88,7 +88,8 @@ TEST(RetimeArmPath, LooseLimitsKeepThePlansTimingExactly) {
 PoseTrajectory FastPlan() { return Motion(0.3, 7); }
 
 // The fast plan retimed with the default options, and what the checks need.
-struct FastRetiming {
+class FastRetiming : public ::testing::Test {
+ protected:
   Robot robot = PlacedRobot();
   JointSpline spline = SplineOf(robot, FastPlan());
   ArmRetimingOptions options;
@@ -104,13 +105,7 @@ struct FastRetiming {
   }
 };
 
-TEST(RetimeArmPath, AFastPlanIsSlowedIntoEveryLimitAsARecheckByMjInverseConfirms) {
-  const FastRetiming fast;
-  const Robot& robot = fast.robot;
-  const JointSpline& spline = fast.spline;
-  const ArmRetimingOptions& options = fast.options;
-  const RetimedPath& path = fast.path;
-  const ArmLimits& limits = fast.limits;
+TEST_F(FastRetiming, IsSlowedIntoEveryLimitAsARecheckByMjInverseConfirms) {
   EXPECT_GT(path.duration(), 0.4);  // 0.3 s asks more than the motors' torque
   // Time is strictly increasing and s-dot never exceeds the plan's.
   for (Eigen::Index i = 1; i < path.t.size(); ++i) EXPECT_GT(path.t(i), path.t(i - 1));
@@ -132,15 +127,9 @@ TEST(RetimeArmPath, AFastPlanIsSlowedIntoEveryLimitAsARecheckByMjInverseConfirms
   RecordProperty("worst_effort_ratio", std::to_string(worst_torque));
 }
 
-TEST(RetimeArmPath, IsNoSlowerThanTheBestUniformSlowDown) {
+TEST_F(FastRetiming, IsNoSlowerThanTheBestUniformSlowDown) {
   // Bisection on a uniform time scale c (s = c t, x = c^2, u = 0) against the true torque and
   // velocity at the grid points: the retiming must not take longer than 0.3 s / c.
-  const FastRetiming fast;
-  const Robot& robot = fast.robot;
-  const JointSpline& spline = fast.spline;
-  const ArmRetimingOptions& options = fast.options;
-  const RetimedPath& path = fast.path;
-  const ArmLimits& limits = fast.limits;
   const Eigen::VectorXd grid = ArmRetimingGrid(spline, options.intervals_per_segment);
   auto feasible = [&](double c) {
     RetimedPath uniform;
@@ -216,10 +205,11 @@ TEST(RetimeArmPath, RejectsBadOptionsByName) {
   options = ArmRetimingOptions();
   options.intervals_per_segment = 0;
   EXPECT_THROW(options.Validate(), base::InputError);
-  EXPECT_THROW(ParseTiming("fast"), base::InputError);
-  EXPECT_EQ(ParseTiming("as_planned"), Timing::kAsPlanned);
-  EXPECT_STREQ(TimingName(Timing::kRetimed), "retimed");
-  EXPECT_EQ(ParseAccelerationLimits("pr2_moveit"), AccelerationLimits::kPr2MoveIt);
+  EXPECT_THROW(base::ValueOf(kTimingNames, "fast", "execution"), base::InputError);
+  EXPECT_EQ(base::ValueOf(kTimingNames, "as_planned", "execution"), Timing::kAsPlanned);
+  EXPECT_EQ(base::NameOf(kTimingNames, Timing::kRetimed), "retimed");
+  EXPECT_EQ(base::ValueOf(kAccelerationLimitsNames, "pr2_moveit", "acceleration_limits"),
+            AccelerationLimits::kPr2MoveIt);
 }
 
 TEST(RetimeArmPath, IsBitIdenticalOnRerun) {
@@ -270,7 +260,7 @@ TEST(ExecuteRetimed, AFastPlanRunsWithinTheMotorsRetimedAndSaturatesAsPlanned) {
   RecordProperty("retimed_duration_s", std::to_string(retimed.executed_duration_s));
 }
 
-TEST(ExecuteRetimed, APlanWithinTheLimitsRunsBitIdenticallyToAsPlanned) {
+TEST(ExecuteRetimed, APlanWithinTheLimitsRunsAsItDoesAsPlanned) {
   Robot a = PlacedRobot();
   Robot b = PlacedRobot();
   ExecutionOptions as_planned;
@@ -282,6 +272,26 @@ TEST(ExecuteRetimed, APlanWithinTheLimitsRunsBitIdenticallyToAsPlanned) {
   // s-dot = 1 to 1e-9 gives setpoints within rounding: the runs agree to a micrometre.
   EXPECT_LT((planned.executed - retimed.executed).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_NEAR(retimed.executed_duration_s, 3.0, 1e-9);
+}
+
+TEST(ExecuteRetimed, ThePositionServoFollowsTheSameTiming) {
+  // The servo as planned lags the 0.3 s plan; retimed it runs the slower s(t) and lags less.
+  Robot planned_robot = PlacedRobot();
+  Robot retimed_robot = PlacedRobot();
+  const PoseTrajectory trajectory = Motion(0.3);
+  ExecutionOptions servo;
+  servo.control.mode = ArmControl::kPositionServo;
+  ExecutionOptions as_planned = servo;
+  as_planned.timing = Timing::kAsPlanned;
+  const ExecutionResult planned =
+      ExecuteTrajectory(*planned_robot.model, *planned_robot.data, trajectory, as_planned);
+  const ExecutionResult retimed =
+      ExecuteTrajectory(*retimed_robot.model, *retimed_robot.data, trajectory, servo);
+  EXPECT_TRUE(retimed.completed);
+  EXPECT_GT(retimed.executed_duration_s, 2.0 * retimed.planned_duration_s);
+  EXPECT_LT(retimed.max_tracking_error_m, planned.max_tracking_error_m);
+  RecordProperty("servo_planned_tracking_m", std::to_string(planned.max_tracking_error_m));
+  RecordProperty("servo_retimed_tracking_m", std::to_string(retimed.max_tracking_error_m));
 }
 
 }  // namespace
