@@ -8,11 +8,13 @@ add_library(ltldmp_experiments
   figures/figures_command.cc
   figures/figures_config.cc
   figures/results_folder.cc
+  episode_metrics.cc
   json_output.cc
   learning_settings.cc
   learning_wiring.cc
   let_constant.cc
   sim_command.cc
+  sim_episode.cc
   trace_csv.cc
   two_d/two_d_kind.cc
   two_d/two_d_run.cc

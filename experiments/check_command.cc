@@ -89,9 +89,9 @@ void PrintText(const CheckArgs& args, const ltl::CompiledFormula& formula, const
 }  // namespace
 
 std::string FormatEvaluationJson(const ltl::Evaluation& evaluation) {
-  return "{\"loss\":" + JsonNumber(evaluation.loss) +
-         ",\"exact_loss\":" + JsonNumber(evaluation.exact_loss) +
-         ",\"satisfied\":" + (evaluation.satisfied ? "true" : "false") + "}";
+  return FormatJson(JsonObject{{"loss", evaluation.loss},
+                               {"exact_loss", evaluation.exact_loss},
+                               {"satisfied", evaluation.satisfied}});
 }
 
 int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err) {

@@ -11,10 +11,8 @@
 #include "base/input_error.h"
 #include "base/name_table.h"
 #include "experiments/enum_option.h"
-#include "experiments/json_output.h"
-#include "experiments/robot/robot_learning.h"
+#include "experiments/episode_metrics.h"
 #include "experiments/robot/scene_config.h"
-#include "render/episode_video.h"
 #include "sim/tasks/trajectory_io.h"
 
 namespace ltldmp::experiments {
@@ -31,31 +29,29 @@ int Fail(std::ostream& err, const std::string& message, int code) {
 // Four significant digits: enough to read, metrics differ in the first two.
 std::string Readable(double value) { return base::FormatSignificant(value, 4); }
 
-std::string CarrierName(sim::Carrier carrier) {
-  return std::string(base::NameOf(sim::kCarrierNames, carrier));
+// A number of the episode's summary (episode_metrics.h), so the text shows what the JSON does.
+double Metric(const JsonObject& summary, std::string_view key) {
+  for (const auto& [name, value] : summary) {
+    if (name == key) return NumberOf(value);
+  }
+  return std::nan("");
 }
 
-std::string StyleName(sim::PourStyle style) {
-  return std::string(base::NameOf(sim::kPourStyleNames, style));
-}
-
-
-double StartOffset(const sim::SceneLayout& layout, const sim::PoseTrajectory& trajectory) {
-  return (trajectory.poses.row(0).head<3>().transpose() - layout.left_start.head<3>()).norm();
-}
-
-double RealtimeFactor(const sim::EpisodeResult& result) {
-  return result.wall_seconds > 0 ? result.sim_seconds / result.wall_seconds : 0.0;
-}
-
-void PrintText(const SimArgs& args, const sim::SceneSpec& spec, const sim::SceneLayout& layout,
-               const sim::PoseTrajectory& trajectory, const sim::EpisodeResult& result,
-               std::ostream& out) {
+void PrintText(const SimArgs& args, const SimEpisode& episode, std::ostream& out) {
+  const sim::EpisodeResult& result = episode.result;
+  EpisodeRecord record;
+  record.result = &result;
+  record.spec = &episode.spec;
+  record.layout = &episode.layout;
+  record.trajectory = &episode.trajectory;
+  record.carrier = args.carrier;
+  const JsonObject summary = EpisodeSummary(record);
+  const sim::SceneSpec& spec = episode.spec;
   out << "task        " << sim::TaskName(spec.task) << " (" << args.scene_path << "), seed "
-      << args.seed << ", carrier " << CarrierName(args.carrier) << "\n"
-      << "trajectory  " << args.trajectory_path << ": " << trajectory.poses.rows()
-      << " samples over " << Readable(trajectory.duration_s) << " s, starts "
-      << Readable(StartOffset(layout, trajectory)) << " m from the scene's start\n";
+      << args.seed << ", carrier " << base::NameOf(sim::kCarrierNames, args.carrier) << "\n"
+      << "trajectory  " << args.trajectory_path << ": " << episode.trajectory.poses.rows()
+      << " samples over " << Readable(episode.trajectory.duration_s) << " s, starts "
+      << Readable(Metric(summary, "start_offset_m")) << " m from the scene's start\n";
   if (spec.task == sim::Task::kPour) {
     const sim::PourMetrics& pour = result.pour;
     out << "balls       " << pour.balls_total << ": " << pour.balls_in_container
@@ -70,9 +66,7 @@ void PrintText(const SimArgs& args, const sim::SceneSpec& spec, const sim::Scene
         << "green       closest approach " << Readable(reach.min_green_distance_m)
         << " m: " << (reach.visited_green ? "visited" : "not visited") << "\n";
   }
-  double mean_error = 0;
-  for (double e : result.tracking_error_m) mean_error += e;
-  if (!result.tracking_error_m.empty()) mean_error /= static_cast<double>(result.tracking_error_m.size());
+  const double mean_error = NumberOf(EpisodeColumn("tracking_error_mean_m").read(record));
   out << "tracking    max error " << Readable(result.max_tracking_error_m) << " m, mean "
       << Readable(mean_error) << " m"
       << (result.saturated_steps > 0
@@ -93,7 +87,7 @@ void PrintText(const SimArgs& args, const sim::SceneSpec& spec, const sim::Scene
     out << "  ... and " << result.issues.size() - kMaxTextIssues << " more (see --json)\n";
   }
   out << "time        " << Readable(result.sim_seconds) << " s simulated in "
-      << Readable(result.wall_seconds) << " s wall (" << Readable(RealtimeFactor(result))
+      << Readable(result.wall_seconds) << " s wall (" << Readable(Metric(summary, "realtime_factor"))
       << "x real time)\n";
 }
 
@@ -103,112 +97,6 @@ std::string WithOption(const char* option, const std::string& message) {
 }
 
 }  // namespace
-
-std::vector<EpisodeField> EpisodeSummary(const sim::SceneSpec& spec, const sim::SceneLayout& layout,
-                                         sim::Carrier carrier,
-                                         const sim::PoseTrajectory& trajectory,
-                                         const sim::EpisodeResult& result) {
-  const auto number = [](double value) -> EpisodeValue {
-    if (!std::isfinite(value)) return nullptr;
-    return value;
-  };
-  const auto count = [](auto value) -> EpisodeValue { return static_cast<std::int64_t>(value); };
-  std::vector<EpisodeField> fields = {{"task", sim::TaskName(spec.task)},
-                                      {"seed", layout.seed},
-                                      {"carrier", CarrierName(carrier)},
-                                      {"samples", count(trajectory.poses.rows())},
-                                      {"duration_s", number(trajectory.duration_s)}};
-  if (spec.task == sim::Task::kPour) {
-    const sim::PourMetrics& pour = result.pour;
-    fields.insert(fields.end(), {{"balls_total", count(pour.balls_total)},
-                                 {"balls_in_container", count(pour.balls_in_container)},
-                                 {"balls_spilled", count(pour.balls_spilled)},
-                                 {"balls_in_cup", count(pour.balls_in_cup)}});
-  } else {
-    const sim::ReachMetrics& reach = result.reach;
-    fields.insert(fields.end(), {{"final_target_distance_m", number(reach.final_target_distance_m)},
-                                 {"reached_target", reach.reached_target},
-                                 {"min_bowl_distance_m", number(reach.min_bowl_distance_m)},
-                                 {"bowl_clearance_m", number(reach.bowl_clearance_m)},
-                                 {"min_green_distance_m", number(reach.min_green_distance_m)},
-                                 {"visited_green", reach.visited_green}});
-  }
-  fields.insert(fields.end(), {{"start_offset_m", number(StartOffset(layout, trajectory))},
-                               {"max_tracking_error_m", number(result.max_tracking_error_m)},
-                               {"saturated_steps", count(result.saturated_steps)},
-                               {"peak_effort_ratio", number(result.peak_effort_ratio)},
-                               {"planned_duration_s", number(result.planned_duration_s)},
-                               {"executed_duration_s", number(result.executed_duration_s)},
-                               {"completed", result.completed},
-                               {"stop_reason", result.completed ? EpisodeValue(nullptr)
-                                                                : EpisodeValue(result.stop_reason)},
-                               {"issues", result.issues},
-                               {"sim_seconds", number(result.sim_seconds)},
-                               {"wall_seconds", number(result.wall_seconds)},
-                               {"realtime_factor", number(RealtimeFactor(result))}});
-  return fields;
-}
-
-std::string FormatEpisodeJson(const sim::SceneSpec& spec, const sim::SceneLayout& layout,
-                              sim::Carrier carrier, const sim::PoseTrajectory& trajectory,
-                              const sim::EpisodeResult& result) {
-  struct Writer {
-    std::string* out;
-    void operator()(std::nullptr_t) const { *out += "null"; }
-    void operator()(bool value) const { *out += value ? "true" : "false"; }
-    void operator()(std::int64_t value) const { *out += std::to_string(value); }
-    void operator()(std::uint64_t value) const { *out += std::to_string(value); }
-    void operator()(double value) const { *out += JsonNumber(value); }
-    void operator()(const std::string& value) const { *out += JsonString(value); }
-    void operator()(const std::vector<sim::EpisodeIssue>& issues) const {
-      *out += '[';
-      for (size_t i = 0; i < issues.size(); ++i) {
-        *out += (i == 0 ? "{\"sample\":" : ",{\"sample\":") + std::to_string(issues[i].sample) +
-                ",\"what\":" + JsonString(issues[i].what) + "}";
-      }
-      *out += ']';
-    }
-  };
-  std::string json = "{";
-  for (const EpisodeField& field : EpisodeSummary(spec, layout, carrier, trajectory, result)) {
-    if (json.size() > 1) json += ',';
-    json += JsonString(field.key) + ":";
-    std::visit(Writer{&json}, field.value);
-  }
-  return json + "}";
-}
-
-SimEpisode RunSimEpisode(const SimArgs& args, const sim::PoseTrajectory* trajectory) {
-  sim::EpisodeOptions options;
-  options.hold_after_s = args.hold_s;
-  options.execution.control.mode = args.controller;
-  options.execution.timing = args.execution;
-  options.Validate();
-  SimEpisode episode;
-  episode.spec = robot::LoadSceneConfig(args.scene_path);
-  // Read before the scene is built (which takes a while), so a typo fails fast.
-  episode.trajectory =
-      trajectory != nullptr ? *trajectory : sim::ReadTrajectoryCsv(args.trajectory_path);
-  sim::ValidateTrajectory(episode.trajectory);
-  episode.layout = sim::SampleLayout(episode.spec, args.seed);
-  const sim::Scene scene(episode.spec, episode.layout, args.carrier);
-  if (args.video_path.empty()) {
-    episode.result = sim::RunEpisode(scene, episode.trajectory, options);
-  } else {
-    render::EpisodeVideoOptions video;
-    video.path = args.video_path;
-    video.camera = args.camera;
-    video.caption = sim::TaskName(episode.spec.task) + " | seed " + std::to_string(args.seed) +
-                    " | " + std::filesystem::path(args.trajectory_path).filename().string();
-    video.end_hold_s = 1.0;
-    const std::vector<render::Region> regions =
-        episode.spec.task == sim::Task::kPour
-            ? render::PourRegions(scene, robot::kPourOverContainerRadiusM)
-            : render::ReachRegions(scene, robot::kReachBowlClearanceM);
-    episode.result = render::RecordEpisode(scene, episode.trajectory, options, video, regions);
-  }
-  return episode;
-}
 
 int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
   sim::EpisodeOptions options;
@@ -225,7 +113,7 @@ int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
                                episode.result)
           << "\n";
     } else {
-      PrintText(args, episode.spec, episode.layout, episode.trajectory, episode.result, out);
+      PrintText(args, episode, out);
     }
     return kExitSuccess;
   } catch (const std::exception& e) {
@@ -234,25 +122,17 @@ int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
   }
 }
 
-sim::PoseTrajectory DemonstrationOf(const DemoArgs& args) {
-  const sim::SceneSpec spec = robot::LoadSceneConfig(args.scene_path);
-  const sim::SceneLayout layout = sim::SampleLayout(spec, args.seed);
-  sim::DemonstratorOptions options;
-  options.pour_style = args.style;
-  return sim::ScriptedDemonstration(spec, layout, args.seed, options);
-}
-
 int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
   if (args.index < 0) {
     return Fail(err, "--index: expected >= 0, got " + std::to_string(args.index), kExitUsageError);
   }
   try {
     const sim::SceneSpec spec = robot::LoadSceneConfig(args.scene_path);
-    const sim::PoseTrajectory demo = DemonstrationOf(args);
+    const sim::PoseTrajectory demo = DemonstrationOf(args.scene_path, args.seed, args.style);
     sim::WriteTrajectoryCsv(demo, args.out_path);
     out << "wrote " << args.out_path << ": " << sim::TaskName(spec.task) << " demonstration, seed "
         << args.seed;
-    if (spec.task == sim::Task::kPour) out << ", style " << StyleName(args.style);
+    if (spec.task == sim::Task::kPour) out << ", style " << base::NameOf(sim::kPourStyleNames, args.style);
     out << ", " << demo.poses.rows() << " samples over " << Readable(demo.duration_s) << " s\n";
     if (!args.authors_dir.empty()) {
       sim::WriteAuthorsDemo(demo, args.authors_dir, args.index);
@@ -267,8 +147,9 @@ int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
   }
 }
 
-void AddSimCommands(CLI::App& app, CommandRunner* runner) {
-  // ---- sim ----
+namespace {
+
+void AddSimCommand(CLI::App& app, CommandRunner* runner) {
   auto sim_args = std::make_shared<SimArgs>();
   CLI::App* sim_command = app.add_subcommand(
       "sim",
@@ -334,7 +215,9 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
     };
   });
 
-  // ---- demo ----
+}
+
+void AddDemoCommand(CLI::App& app, CommandRunner* runner) {
   auto demo_args = std::make_shared<DemoArgs>();
   CLI::App* demo_command = app.add_subcommand(
       "demo",
@@ -375,6 +258,13 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
       return RunDemo(*demo_args, out, err);
     };
   });
+}
+
+}  // namespace
+
+void AddSimCommands(CLI::App& app, CommandRunner* runner) {
+  AddSimCommand(app, runner);
+  AddDemoCommand(app, runner);
 }
 
 }  // namespace ltldmp::experiments

@@ -1,4 +1,4 @@
-// ltldmp._ltldmp.sim: whole episodes as `ltldmp sim` runs them (experiments/sim_command.h), the
+// ltldmp._ltldmp.sim: whole episodes as `ltldmp sim` runs them (experiments/sim_episode.h), the
 // scripted demonstrations of `ltldmp demo`, trajectory files, and the step-wise Episode that
 // ltldmp.sim.PourEnv / ReachEnv (python/ltldmp/sim.py) are built on (sim/tasks/
 // stepped_episode.h). Long calls release the GIL.
@@ -20,9 +20,11 @@
 
 #include "base/input_error.h"
 #include "experiments/robot/scene_config.h"
-#include "experiments/sim_command.h"
+#include "experiments/episode_metrics.h"
+#include "experiments/sim_episode.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
+#include "python/json_values.h"
 #include "base/name_table.h"
 #include "render/renderer.h"
 #include "sim/data_dir.h"
@@ -98,30 +100,6 @@ py::array_t<double> ArrayOf(const Eigen::VectorXd& vector) {
   return out;
 }
 
-// An entry of experiments::EpisodeSummary as the Python value json.loads makes of its --json
-// text: None, bool, int, float, str, or a list of {"sample": int, "what": str}.
-py::object ToPython(const experiments::EpisodeValue& value) {
-  struct Convert {
-    py::object operator()(std::nullptr_t) const { return py::none(); }
-    py::object operator()(bool v) const { return py::bool_(v); }
-    py::object operator()(std::int64_t v) const { return py::int_(v); }
-    py::object operator()(std::uint64_t v) const { return py::int_(v); }
-    py::object operator()(double v) const { return py::float_(v); }
-    py::object operator()(const std::string& v) const { return py::str(v); }
-    py::object operator()(const std::vector<sim::EpisodeIssue>& issues) const {
-      py::list list;
-      for (const sim::EpisodeIssue& issue : issues) {
-        py::dict entry;
-        entry["sample"] = issue.sample;
-        entry["what"] = issue.what;
-        list.append(std::move(entry));
-      }
-      return std::move(list);
-    }
-  };
-  return std::visit(Convert{}, value);
-}
-
 // run_episode / render_episode: the `ltldmp sim` episode as a dict, built from the C++ result
 // (no text in between, so no locale can change a number): the keys of `ltldmp sim --json`
 // (experiments::EpisodeSummary) plus the executed path and tracking errors, of which the JSON
@@ -131,7 +109,7 @@ py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
                     const std::string& carrier, const std::string& controller, double hold_s,
                     const std::string& video, const std::string& camera,
                     const std::string& execution) {
-  experiments::SimArgs args;
+  experiments::SimEpisodeArgs args;
   args.execution = ParseName(sim::kTimingNames, execution, "execution");
   args.scene_path = scene_path;
   args.seed = ParseSeed(seed);
@@ -149,11 +127,13 @@ py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
   }
   const experiments::SimEpisode episode =
       Translated([&] { return experiments::RunSimEpisode(args, given ? &*given : nullptr); });
-  py::dict result;
-  for (const experiments::EpisodeField& field : experiments::EpisodeSummary(
-           episode.spec, episode.layout, args.carrier, episode.trajectory, episode.result)) {
-    result[py::str(field.key)] = ToPython(field.value);
-  }
+  experiments::EpisodeRecord record;
+  record.result = &episode.result;
+  record.spec = &episode.spec;
+  record.layout = &episode.layout;
+  record.trajectory = &episode.trajectory;
+  record.carrier = args.carrier;
+  py::dict result = ToPython(experiments::EpisodeSummary(record)).cast<py::dict>();
   Eigen::VectorXd errors(static_cast<Eigen::Index>(episode.result.tracking_error_m.size()));
   for (Eigen::Index i = 0; i < errors.size(); ++i) {
     errors(i) = episode.result.tracking_error_m[static_cast<size_t>(i)];
@@ -164,11 +144,10 @@ py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
 }
 
 py::tuple Demonstration(const std::string& scene_path, long long seed, const std::string& style) {
-  experiments::DemoArgs args;
-  args.scene_path = scene_path;
-  args.seed = ParseSeed(seed);
-  args.style = ParseName(sim::kPourStyleNames, style, "style");
-  const sim::PoseTrajectory demo = Translated([&] { return experiments::DemonstrationOf(args); });
+  const std::uint64_t layout_seed = ParseSeed(seed);
+  const sim::PourStyle pour_style = ParseName(sim::kPourStyleNames, style, "style");
+  const sim::PoseTrajectory demo = Translated(
+      [&] { return experiments::DemonstrationOf(scene_path, layout_seed, pour_style); });
   return py::make_tuple(ArrayOf(demo.poses), demo.duration_s);
 }
 
@@ -192,26 +171,6 @@ void WriteCsv(const std::string& path, const py::object& poses, double duration_
 py::tuple ReadCsv(const std::string& path) {
   const sim::PoseTrajectory trajectory = Translated([&] { return sim::ReadTrajectoryCsv(path); });
   return py::make_tuple(ArrayOf(trajectory.poses), trajectory.duration_s);
-}
-
-py::dict PourDict(const sim::PourMetrics& pour) {
-  py::dict d;
-  d["balls_total"] = pour.balls_total;
-  d["balls_in_container"] = pour.balls_in_container;
-  d["balls_spilled"] = pour.balls_spilled;
-  d["balls_in_cup"] = pour.balls_in_cup;
-  return d;
-}
-
-py::dict ReachDict(const sim::ReachMetrics& reach) {
-  py::dict d;
-  d["final_target_distance_m"] = reach.final_target_distance_m;
-  d["reached_target"] = reach.reached_target;
-  d["min_bowl_distance_m"] = reach.min_bowl_distance_m;
-  d["bowl_clearance_m"] = reach.bowl_clearance_m;
-  d["min_green_distance_m"] = reach.min_green_distance_m;
-  d["visited_green"] = reach.visited_green;
-  return d;
 }
 
 // The step-wise episode behind PourEnv / ReachEnv: owns the scene of the current seed (rebuilt
@@ -292,11 +251,7 @@ class PyEpisode {
     d["tool"] = ArrayOf(Eigen::VectorXd(outcome.tool));
     d["tracking_error_m"] = outcome.tracking_error_m;
     d["saturated_steps"] = outcome.saturated_steps;
-    py::list issues;
-    for (const sim::EpisodeIssue& issue : outcome.issues) {
-      issues.append(py::make_tuple(issue.sample, issue.what));
-    }
-    d["issues"] = issues;
+    d["issues"] = ToPython(experiments::IssuesJson(outcome.issues));
     return d;
   }
 
@@ -311,16 +266,21 @@ class PyEpisode {
   double ControlPeriod() const { return Episode().control_period_s(); }
   long PhysicsSteps() const { return Episode().physics_steps_per_step(); }
   std::string Task() const { return sim::TaskName(spec_.task); }
-  std::string Carrier() const { return carrier_ == sim::Carrier::kPr2 ? "pr2" : "floating_hands"; }
+  std::string Carrier() const { return std::string(base::NameOf(sim::kCarrierNames, carrier_)); }
   std::uint64_t Seed() const { return seed_; }
   int EpisodeSamples() const { return spec_.episode_samples; }
   double EpisodeDuration() const { return spec_.episode_duration_s; }
 
   py::dict Metrics() const {
-    return Checked([&] {
-      return spec_.task == sim::Task::kPour ? PourDict(Episode().Pour())
-                                            : ReachDict(Episode().Reach());
+    sim::EpisodeResult so_far;
+    Checked([&] {
+      if (spec_.task == sim::Task::kPour) {
+        so_far.pour = Episode().Pour();
+      } else {
+        so_far.reach = Episode().Reach();
+      }
     });
+    return ToPython(experiments::TaskMetrics(spec_.task, so_far)).cast<py::dict>();
   }
 
   py::dict Layout() const {

@@ -2,9 +2,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <sstream>
+#include <string>
+#include <variant>
+#include <vector>
 
 #include "base/parse_number.h"
+#include "experiments/episode_metrics.h"
 #include "experiments/learning_settings.h"
 #include "experiments/robot/robot_run.h"
 #include "experiments/robot/scene_config.h"
@@ -155,6 +160,75 @@ void WriteTrajectories(const RobotResult& result, const std::filesystem::path& d
   }
 }
 
+// A results.csv column of the robot kind and how a run's result gives it: a mean over the
+// executed scenes of what learning planned, an episode metric (episode_metrics.h, which also
+// says how the scenes combine), or a number of the whole run.
+struct RobotColumn {
+  std::string name;
+  std::function<std::string(const RobotResult&)> value;
+};
+
+RobotColumn Planned(const char* name, double (*value)(const ExecutedScene&)) {
+  return {name, [value](const RobotResult& result) {
+            return FormatMetric(Mean(result.executed, value));
+          }};
+}
+
+RobotColumn Episode(const char* column) {
+  const EpisodeMetric& metric = EpisodeColumn(column);
+  return {column, [&metric](const RobotResult& result) {
+            std::vector<const sim::EpisodeResult*> episodes;
+            for (const ExecutedScene& scene : result.executed) episodes.push_back(&scene.episode);
+            const std::variant<double, std::string> value = AggregateColumn(metric, episodes);
+            return std::holds_alternative<double>(value) ? FormatMetric(std::get<double>(value))
+                                                         : std::get<std::string>(value);
+          }};
+}
+
+RobotColumn Whole(const char* name, double (*value)(const RobotResult&)) {
+  return {name, [value](const RobotResult& result) { return FormatMetric(value(result)); }};
+}
+
+// In the order of results.csv (which files in the repository and users' folders have).
+const std::vector<RobotColumn>& RobotColumns() {
+  static const std::vector<RobotColumn> columns = {
+      Planned("planned_imitation", [](const ExecutedScene& e) { return e.imitation; }),
+      Planned("planned_constraint_soft", [](const ExecutedScene& e) { return e.constraint_soft; }),
+      Planned("planned_constraint_exact",
+              [](const ExecutedScene& e) { return e.constraint_exact; }),
+      Planned("planned_satisfied",
+              [](const ExecutedScene& e) { return e.satisfied ? 1.0 : 0.0; }),
+      Planned("executed_exact", [](const ExecutedScene& e) { return e.executed_exact; }),
+      Planned("executed_satisfied",
+              [](const ExecutedScene& e) { return e.executed_satisfied ? 1.0 : 0.0; }),
+      Episode("balls_in_container"),
+      Episode("balls_spilled"),
+      Episode("balls_in_cup"),
+      Episode("target_distance_m"),
+      Episode("reached"),
+      Episode("bowl_distance_m"),
+      Episode("green_distance_m"),
+      Episode("visited"),
+      Planned("perception_error_m", [](const ExecutedScene& e) { return e.perception_error_m; }),
+      Episode("tracking_error_m"),
+      Episode("tracking_error_mean_m"),
+      Episode("saturated_steps"),
+      Episode("peak_effort_ratio"),
+      Episode("planned_duration_s"),
+      Episode("executed_duration_s"),
+      Episode("duration_ratio"),
+      Episode("completed"),
+      Episode("sim_issues"),
+      Episode("first_issue"),
+      Whole("train_seconds", [](const RobotResult& r) { return r.training.seconds; }),
+      Whole("refine_seconds", [](const RobotResult& r) { return r.refine_seconds; }),
+      Episode("sim_seconds"),
+      Episode("sim_wall_seconds"),
+      Episode("realtime_factor"),
+  };
+  return columns;
+}
+
 runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext& context) {
   RobotConfig config = ToConfig(settings);
   if (WantsVideo(settings)) config.video_dir = context.output_dir().string();
@@ -163,78 +237,9 @@ runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext
   });
   runner::RunOutput output;
   output.failure = result.failure;
-  const std::vector<ExecutedScene>& scenes = result.executed;
-  auto add = [&](const char* name, double value) {
-    output.metrics.push_back({name, FormatMetric(value)});
-  };
-  add("planned_imitation", Mean(scenes, [](const ExecutedScene& e) { return e.imitation; }));
-  add("planned_constraint_soft", Mean(scenes, [](const ExecutedScene& e) { return e.constraint_soft; }));
-  add("planned_constraint_exact", Mean(scenes, [](const ExecutedScene& e) { return e.constraint_exact; }));
-  add("planned_satisfied", Mean(scenes, [](const ExecutedScene& e) { return e.satisfied ? 1.0 : 0.0; }));
-  add("executed_exact", Mean(scenes, [](const ExecutedScene& e) { return e.executed_exact; }));
-  add("executed_satisfied",
-      Mean(scenes, [](const ExecutedScene& e) { return e.executed_satisfied ? 1.0 : 0.0; }));
-  add("balls_in_container",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.pour.balls_in_container; }));
-  add("balls_spilled",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.pour.balls_spilled; }));
-  add("balls_in_cup", Mean(scenes, [](const ExecutedScene& e) { return e.episode.pour.balls_in_cup; }));
-  add("target_distance_m",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.final_target_distance_m; }));
-  add("reached",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.reached_target ? 1.0 : 0.0; }));
-  add("bowl_distance_m",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.min_bowl_distance_m; }));
-  add("green_distance_m",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.min_green_distance_m; }));
-  add("visited",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.reach.visited_green ? 1.0 : 0.0; }));
-  add("perception_error_m",
-      Mean(scenes, [](const ExecutedScene& e) { return e.perception_error_m; }));
-  add("tracking_error_m",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.max_tracking_error_m; }));
-  add("tracking_error_mean_m", Mean(scenes, [](const ExecutedScene& e) {
-        const std::vector<double>& error = e.episode.tracking_error_m;
-        double sum = 0;
-        for (double v : error) sum += v;
-        return error.empty() ? 0.0 : sum / static_cast<double>(error.size());
-      }));
-  add("saturated_steps", Mean(scenes, [](const ExecutedScene& e) {
-        return static_cast<double>(e.episode.saturated_steps);
-      }));
-  add("peak_effort_ratio", Mean(scenes, [](const ExecutedScene& e) {
-        return e.episode.peak_effort_ratio;
-      }));
-  add("planned_duration_s",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.planned_duration_s; }));
-  add("executed_duration_s",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.executed_duration_s; }));
-  add("duration_ratio", Mean(scenes, [](const ExecutedScene& e) {
-        return e.episode.planned_duration_s > 0
-                   ? e.episode.executed_duration_s / e.episode.planned_duration_s
-                   : std::nan("");
-      }));
-  add("completed",
-      Mean(scenes, [](const ExecutedScene& e) { return e.episode.completed ? 1.0 : 0.0; }));
-  double issues = 0, sim_seconds = 0, wall_seconds = 0;
-  std::string first_issue;
-  for (const ExecutedScene& scene : scenes) {
-    issues += static_cast<double>(scene.episode.issues.size());
-    sim_seconds += scene.episode.sim_seconds;
-    wall_seconds += scene.episode.wall_seconds;
-    if (first_issue.empty() && !scene.episode.issues.empty()) {
-      first_issue = "sample " + std::to_string(scene.episode.issues.front().sample) + ": " +
-                    scene.episode.issues.front().what;
-    }
-    if (first_issue.empty() && !scene.episode.completed) first_issue = scene.episode.stop_reason;
+  for (const RobotColumn& column : RobotColumns()) {
+    output.metrics.push_back({column.name, column.value(result)});
   }
-  add("sim_issues", issues);
-  output.metrics.push_back({"first_issue", first_issue});
-  add("train_seconds", result.training.seconds);
-  add("refine_seconds", result.refine_seconds);
-  add("sim_seconds", sim_seconds);
-  add("sim_wall_seconds", wall_seconds);
-  add("realtime_factor", wall_seconds > 0 ? sim_seconds / wall_seconds : 0.0);
   output.log_header = {"epoch", "train_imitation", "train_constraint_soft",
                        "train_constraint_exact", "test_constraint_soft", "seconds"};
   for (const learn::train::EpochLog& entry : result.training.log) {
@@ -316,16 +321,7 @@ runner::ExperimentKind RobotKind() {
   };
   const std::vector<runner::SettingSpec> shared = LearningSettings();
   kind.settings.insert(kind.settings.end(), shared.begin(), shared.end());
-  kind.metrics = {"planned_imitation", "planned_constraint_soft", "planned_constraint_exact",
-                  "planned_satisfied",
-                  "executed_exact",   "executed_satisfied", "balls_in_container",
-                  "balls_spilled",    "balls_in_cup",      "target_distance_m", "reached",
-                  "bowl_distance_m",  "green_distance_m",  "visited",  "perception_error_m",
-                  "tracking_error_m", "tracking_error_mean_m", "saturated_steps",
-                  "peak_effort_ratio", "planned_duration_s", "executed_duration_s",
-                  "duration_ratio",
-                  "completed",        "sim_issues",        "first_issue",      "train_seconds",
-                  "refine_seconds",   "sim_seconds",       "sim_wall_seconds", "realtime_factor"};
+  for (const RobotColumn& column : RobotColumns()) kind.metrics.push_back(column.name);
   kind.run = Run;
   kind.validate = Validate;
   return kind;

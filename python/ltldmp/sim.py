@@ -121,12 +121,13 @@ def run_episode(scene="scenes/pour.yaml", trajectory=None, duration_s=None, seed
                 never faster than planned; floating hands run the same timing) or
                 "as_planned" (the plan's own timing), as `--execution`
 
-    Returns the keys of `ltldmp sim --json` with the same values (task, seed, carrier,
-    samples, duration_s; pour: balls_total, balls_in_container, balls_spilled, balls_in_cup;
-    reach: final_target_distance_m, reached_target, min_bowl_distance_m, bowl_clearance_m,
-    min_green_distance_m, visited_green; start_offset_m, max_tracking_error_m,
-    saturated_steps, peak_effort_ratio, planned_duration_s, executed_duration_s, completed,
-    stop_reason, issues, sim_seconds, wall_seconds, realtime_factor) plus executed (K + 1, 6),
+    Returns the keys of `ltldmp sim --json` with the same values (docs/episode_metrics.md
+    lists them with units: task, seed, carrier, samples, duration_s; pour: balls_total,
+    balls_in_container, balls_spilled, balls_in_cup; reach: final_target_distance_m,
+    reached_target, min_bowl_distance_m, bowl_clearance_m, min_green_distance_m,
+    visited_green; start_offset_m, max_tracking_error_m, saturated_steps, peak_effort_ratio,
+    planned_duration_s, executed_duration_s, completed, stop_reason, issues, sim_seconds,
+    wall_seconds, realtime_factor) plus executed (K + 1, 6),
     the executed tool poses at the plan's sample period of executed time (K + 1 = T as
     planned, more when the retimed motion is slower), and tracking_error_m (K + 1,). Counts and the seed are int, times and distances float (None where
     not finite, as the JSON's null); the dict is built from the C++ result, so no locale can
@@ -301,7 +302,8 @@ class PourEnv(_SceneEnv):
 
     info: balls_total, balls_in_container, balls_spilled, balls_in_cup, time_s, steps, and
     after a step tracking_error_m (distance of the tool from the target at the step's end),
-    saturated_steps, issues [(step, text)], stop_reason.
+    saturated_steps, issues [{"sample": step, "what": text}, ...] (the shape of every issue
+    list in ltldmp), stop_reason.
 
     render() -> (H, W, 3) uint8 from the off-screen renderer (camera "overview"; with the PR-2
     also "head_camera"; render_size=(480, 640) at most). Determinism: the same seed and actions

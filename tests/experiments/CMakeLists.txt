@@ -4,6 +4,7 @@ add_executable(ltldmp_experiments_test
   check_command_test.cc
   cli_test.cc
   decimal_comma_locale_test.cc
+  episode_metrics_test.cc
   examples_test.cc
   json_output_test.cc
   learning_settings_test.cc
@@ -27,7 +28,8 @@ target_compile_definitions(ltldmp_experiments_test PRIVATE
   LTLDMP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
   LTLDMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/experiments/examples"
   LTLDMP_EXPERIMENTS_DIR="${PROJECT_SOURCE_DIR}/experiments"
-  LTLDMP_PAPER_DIR="${PROJECT_SOURCE_DIR}/experiments/paper")
+  LTLDMP_PAPER_DIR="${PROJECT_SOURCE_DIR}/experiments/paper"
+  LTLDMP_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 ltldmp_target_defaults(ltldmp_experiments_test)
 # Generous discovery timeout: sanitizer builds start slowly.
 gtest_discover_tests(ltldmp_experiments_test TEST_PREFIX "experiments." DISCOVERY_TIMEOUT 60)

@@ -22,7 +22,7 @@
 #include "experiments/cli.h"
 #include "experiments/robot/scene_config.h"
 #include "experiments/runner/run_command.h"
-#include "experiments/sim_command.h"
+#include "experiments/episode_metrics.h"
 #include "learn/demos/demo_folder.h"
 #include "learn/nn/mlp_io.h"
 #include "sim/mjcf_writer.h"

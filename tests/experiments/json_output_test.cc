@@ -44,5 +44,34 @@ TEST(JsonString, EscapesQuotesBackslashesAndControlCharacters) {
   EXPECT_EQ(JsonString("t = 1.25 s \u00b1 0.5"), "\"t = 1.25 s \u00b1 0.5\"");  // UTF-8 as is
 }
 
+TEST(FormatJson, WritesEveryKindCompactlyWithMembersInOrder) {
+  const JsonValue value = JsonObject{
+      {"z", nullptr},
+      {"a", true},
+      {"n", -9223372036854775807LL - 1},
+      {"u", 18446744073709551615ULL},
+      {"x", 0.1},
+      {"nan", std::numeric_limits<double>::quiet_NaN()},
+      {"s", "say \"hi\"\n"},
+      {"list", JsonArray{1, false, JsonArray{}, JsonObject{}}},
+      {"key \"quoted\"", JsonObject{{"inner", 2.5e-7}}}};
+  EXPECT_EQ(FormatJson(value),
+            R"({"z":null,"a":true,"n":-9223372036854775808,"u":18446744073709551615,"x":0.1,)"
+            R"("nan":null,"s":"say \"hi\"\n","list":[1,false,[],{}],)"
+            R"("key \"quoted\"":{"inner":2.5e-07}})");
+  EXPECT_EQ(FormatJson(JsonArray{}), "[]");
+  EXPECT_EQ(FormatJson(JsonValue()), "null");
+}
+
+TEST(FormatJson, NumbersAreJsonNumbersAtAnyDepth) {
+  std::mt19937_64 random(23);
+  std::uniform_real_distribution<double> uniform(-1e3, 1e3);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double value = uniform(random) * std::pow(10.0, static_cast<int>(random() % 20) - 10);
+    EXPECT_EQ(FormatJson(JsonArray{JsonObject{{"v", value}}}),
+              "[{\"v\":" + JsonNumber(value) + "}]");
+  }
+}
+
 }  // namespace
 }  // namespace ltldmp::experiments

@@ -127,3 +127,23 @@ def test_stepping_the_demonstration_follows_run_episode_closely(source_dir):
     for key in ("final_target_distance_m", "min_bowl_distance_m", "min_green_distance_m"):
         assert abs(info[key] - planned[key]) < 0.003, key
     assert info["reached_target"] == planned["reached_target"]
+
+
+def test_issues_have_one_shape_in_steps_and_episodes(source_dir):
+    # An unreachable target: the PR-2's IK fails and says so, as {"sample", "what"} dicts, the
+    # shape run_episode (and `ltldmp sim --json`) gives them.
+    reach = source_dir / "scenes" / "reach.yaml"
+    env = ltldmp.sim.ReachEnv(scene=reach, seed=0, carrier="pr2")
+    env.reset()
+    far = np.concatenate([env.start_pose[:3] + [3.0, 0.0, 0.0], env.start_pose[3:]])
+    _, _, _, _, info = env.step(far)
+    assert info["issues"], info
+    for issue in info["issues"]:
+        assert set(issue) == {"sample", "what"}
+        assert isinstance(issue["sample"], int) and isinstance(issue["what"], str)
+    poses = np.tile(far, (3, 1))
+    episode = ltldmp.sim.run_episode(reach, poses, duration_s=1.0, seed=0, carrier="pr2")
+    assert episode["issues"], episode
+    for issue in episode["issues"]:
+        assert set(issue) == {"sample", "what"}
+        assert isinstance(issue["sample"], int) and isinstance(issue["what"], str)
