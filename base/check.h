@@ -10,6 +10,7 @@
 //
 //   LTLDMP_DEMAND(model != nullptr);
 //   LTLDMP_DEMAND_EQ(weights.rows(), basis_count);   // prints both values on failure
+//   LTLDMP_DEMAND_MSG(found, "no setting '" + name + "'");  // prints the detail on failure
 
 #include <sstream>
 #include <string>
@@ -35,6 +36,15 @@ std::string DescribeValues(const A& a, const B& b) {
     if (!(condition)) {                                                                  \
       ::ltldmp::base::internal::DemandFailed(__FILE__, __LINE__, #condition, {});        \
     }                                                                                    \
+  } while (false)
+
+// LTLDMP_DEMAND with a detail (a std::string expression, evaluated only on failure) for checks
+// whose condition alone does not say what went wrong.
+#define LTLDMP_DEMAND_MSG(condition, detail)                                            \
+  do {                                                                                  \
+    if (!(condition)) {                                                                 \
+      ::ltldmp::base::internal::DemandFailed(__FILE__, __LINE__, #condition, (detail)); \
+    }                                                                                   \
   } while (false)
 
 #define LTLDMP_DEMAND_OP_(a, op, b)                                                        \

@@ -43,11 +43,6 @@ std::string WithOptionName(const std::string& message) {
   return message;
 }
 
-int Fail(std::ostream& err, const std::string& message, int code) {
-  err << "error: " << message << "\n";
-  return code;
-}
-
 std::string DescribeSignals(const TraceData& data) {
   std::string text;
   for (const ltl::Signature::Entry& signal : data.signature.signals()) {
@@ -100,12 +95,12 @@ int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err) {
   try {
     args.options.Validate();
   } catch (const std::exception& e) {
-    return Fail(err, WithOptionName(e.what()), kExitUsageError);
+    return ReportError(err, WithOptionName(e.what()), kExitUsageError);
   }
   try {
     for (const std::string& let : args.lets) constants.push_back(ParseLetConstant(let));
   } catch (const std::exception& e) {
-    return Fail(err, e.what(), kExitUsageError);
+    return ReportError(err, e.what(), kExitUsageError);
   }
 
   try {
@@ -115,12 +110,12 @@ int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err) {
     const auto formula = ltl::CompiledFormula::Compile(args.formula, data.signature);
     const int length = data.trace.length();
     if (args.at < 0 || args.at >= length) {
-      return Fail(err,
-                  "--at " + std::to_string(args.at) +
-                      " is outside the trace: expected 0 <= at < T = " + std::to_string(length) +
-                      " (the number of samples in " + args.trace_path + "), got " +
-                      std::to_string(args.at),
-                  kExitInputError);
+      return ReportError(
+          err,
+          "--at " + std::to_string(args.at) +
+              " is outside the trace: expected 0 <= at < T = " + std::to_string(length) +
+              " (the number of samples in " + args.trace_path + "), got " + std::to_string(args.at),
+          kExitInputError);
     }
     ltl::Evaluator evaluator(formula);
     const ltl::Evaluation evaluation = evaluator.Evaluate(data.trace, args.options, args.at);
@@ -131,15 +126,16 @@ int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err) {
     }
     if (!std::isfinite(evaluation.loss) || !std::isfinite(evaluation.exact_loss)) {
       // Reported, not hidden: huge trace values can overflow a difference or a square.
-      return Fail(err,
-                  "the loss is not finite (soft " + Shortest(evaluation.loss) + ", exact " +
-                      Shortest(evaluation.exact_loss) +
-                      "): expected finite losses; are the trace values or constants too large?",
-                  kExitInputError);
+      return ReportError(
+          err,
+          "the loss is not finite (soft " + Shortest(evaluation.loss) + ", exact " +
+              Shortest(evaluation.exact_loss) +
+              "): expected finite losses; are the trace values or constants too large?",
+          kExitInputError);
     }
     return kExitSuccess;
   } catch (const std::exception& e) {
-    return Fail(err, e.what(), kExitInputError);
+    return ReportError(err, e);
   }
 }
 

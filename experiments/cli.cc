@@ -95,8 +95,7 @@ int RunCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
     }
     return runner(out, err);
   } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitInputError;
+    return ReportError(err, e);
   } catch (...) {
     err << "error: unknown exception\n";
     return kExitInputError;

@@ -6,8 +6,12 @@
 // of CLI11's callbacks separates "the command line is wrong" (exit 2) from "the input is
 // wrong" (exit 1), and the streams are parameters so tests can capture the output.
 
+#include <exception>
 #include <functional>
 #include <ostream>
+#include <string_view>
+
+#include "base/input_error.h"
 
 namespace ltldmp::experiments {
 
@@ -20,6 +24,22 @@ inline constexpr int kExitUsageError = 2;
 // of the grid failed or have no result yet). Schedulers see it as a failed job, so a merge that
 // waits for the shards with afterok does not build an incomplete table.
 inline constexpr int kExitRunsFailed = 3;
+
+// The command line's one translation of an error (base/README.md, "Errors"): prints
+// "error: <message>" to `err` and returns `code`. Every subcommand reports through it.
+inline int ReportError(std::ostream& err, std::string_view message, int code) {
+  err << "error: " << message << "\n";
+  return code;
+}
+// The same for an exception: `input_code` (kExitInputError, or kExitUsageError where the
+// command was checking its options) for base::InputError and its kinds, whose message names
+// what to fix; kExitInputError for the rest (a file that cannot be written, a scene MuJoCo
+// cannot build, no memory), which no option changes.
+inline int ReportError(std::ostream& err, const std::exception& error,
+                       int input_code = kExitInputError) {
+  const bool input = dynamic_cast<const base::InputError*>(&error) != nullptr;
+  return ReportError(err, error.what(), input ? input_code : kExitInputError);
+}
 
 // Does a subcommand's work; returns its exit code. Writes results to `out` and messages of the
 // form "error: <message>" to `err`.

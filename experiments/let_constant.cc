@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "base/input_error.h"
 #include "base/parse_number.h"
 
 namespace ltldmp::experiments {
@@ -11,15 +12,15 @@ LetConstant ParseLetConstant(std::string_view argument) {
   const std::string where = "--let '" + std::string(argument) + "': ";
   const size_t equals = argument.find('=');
   if (equals == std::string_view::npos) {
-    throw std::invalid_argument(where + "expected NAME=v1,v2,... (e.g. o2=0.5,0.5), got no '='");
+    throw base::InputError(where + "expected NAME=v1,v2,... (e.g. o2=0.5,0.5), got no '='");
   }
   LetConstant constant;
   constant.name = std::string(argument.substr(0, equals));
   if (!base::IsIdentifier(constant.name)) {
-    throw std::invalid_argument(where +
-                                "expected a NAME before '=' (a letter or '_' followed by "
-                                "letters, digits or '_'), got '" +
-                                constant.name + "'");
+    throw base::InputError(where +
+                           "expected a NAME before '=' (a letter or '_' followed by "
+                           "letters, digits or '_'), got '" +
+                           constant.name + "'");
   }
   std::string_view rest = argument.substr(equals + 1);
   for (int index = 1;; ++index) {
@@ -31,7 +32,7 @@ LetConstant ParseLetConstant(std::string_view argument) {
     double value = 0;
     const std::string problem = base::ParseFiniteNumber(text, &value);
     if (!problem.empty()) {
-      throw std::invalid_argument(where + "value " + std::to_string(index) + ": " + problem);
+      throw base::InputError(where + "value " + std::to_string(index) + ": " + problem);
     }
     constant.values.push_back(value);
     if (comma == std::string_view::npos) break;
@@ -46,19 +47,19 @@ void AddLetConstants(const std::vector<LetConstant>& constants, const std::strin
   std::unordered_set<std::string> seen;
   for (const LetConstant& constant : constants) {
     if (data->signature.FindSignal(constant.name)) {
-      throw std::invalid_argument("--let " + constant.name +
-                                  ": expected a name that is not a "
-                                  "signal of the trace, got '" +
-                                  constant.name + "', a signal (column) of " + trace_source);
+      throw base::InputError("--let " + constant.name +
+                             ": expected a name that is not a "
+                             "signal of the trace, got '" +
+                             constant.name + "', a signal (column) of " + trace_source);
     }
     if (data->signature.FindConstant(constant.name)) {
-      throw std::invalid_argument("--let " + constant.name + ": expected a new name, got '" +
-                                  constant.name + "', already a constant");
+      throw base::InputError("--let " + constant.name + ": expected a new name, got '" +
+                             constant.name + "', already a constant");
     }
     if (!seen.insert(constant.name).second) {
-      throw std::invalid_argument("--let " + constant.name +
-                                  ": expected each constant name once, got '" + constant.name +
-                                  "' twice");
+      throw base::InputError("--let " + constant.name +
+                             ": expected each constant name once, got '" + constant.name +
+                             "' twice");
     }
   }
   for (const LetConstant& constant : constants) {

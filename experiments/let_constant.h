@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "base/input_error.h"
 #include "experiments/trace_csv.h"
 
 namespace ltldmp::experiments {
@@ -16,13 +17,13 @@ struct LetConstant {
   std::vector<double> values;  // dimension = values.size() >= 1
 };
 
-// Parses "NAME=v1,v2,...". Throws std::invalid_argument naming the argument when '=' is
+// Parses "NAME=v1,v2,...". Throws base::InputError naming the argument when '=' is
 // missing, NAME is not an identifier (a letter or '_' followed by letters, digits or '_'), a
 // value is empty or not a number, or a value is NaN or infinite.
 LetConstant ParseLetConstant(std::string_view argument);
 
 // Adds the constants to `data`: to its signature (in order) and their values to
-// data->trace.constants. Throws std::invalid_argument, before changing `data`, when a name is
+// data->trace.constants. Throws base::InputError, before changing `data`, when a name is
 // already a signal of the trace (`trace_source` names the trace in the message) or is given
 // twice.
 void AddLetConstants(const std::vector<LetConstant>& constants, const std::string& trace_source,

@@ -21,11 +21,6 @@ namespace {
 // Issues listed in the text output; the JSON lists all of them.
 constexpr size_t kMaxTextIssues = 10;
 
-int Fail(std::ostream& err, const std::string& message, int code) {
-  err << "error: " << message << "\n";
-  return code;
-}
-
 // Four significant digits: enough to read, metrics differ in the first two.
 std::string Readable(double value) { return base::FormatSignificant(value, 4); }
 
@@ -104,7 +99,7 @@ int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
   try {
     options.Validate();
   } catch (const std::exception& e) {
-    return Fail(err, WithOption("--hold", e.what()), kExitUsageError);
+    return ReportError(err, WithOption("--hold", e.what()), kExitUsageError);
   }
   try {
     const SimEpisode episode = RunSimEpisode(args);
@@ -118,13 +113,14 @@ int RunSim(const SimArgs& args, std::ostream& out, std::ostream& err) {
     return kExitSuccess;
   } catch (const std::exception& e) {
     // ConfigError and TrajectoryFormatError carry file:line(:col); MujocoError the scene file.
-    return Fail(err, e.what(), kExitInputError);
+    return ReportError(err, e);
   }
 }
 
 int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
   if (args.index < 0) {
-    return Fail(err, "--index: expected >= 0, got " + std::to_string(args.index), kExitUsageError);
+    return ReportError(err, "--index: expected >= 0, got " + std::to_string(args.index),
+                       kExitUsageError);
   }
   try {
     const sim::SceneSpec spec = robot::LoadSceneConfig(args.scene_path);
@@ -143,7 +139,7 @@ int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
     }
     return kExitSuccess;
   } catch (const std::exception& e) {
-    return Fail(err, e.what(), kExitInputError);
+    return ReportError(err, e);
   }
 }
 

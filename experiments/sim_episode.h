@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "base/input_error.h"
 #include "sim/robot/arm_controller.h"
 #include "sim/robot/arm_retiming.h"
 #include "sim/tasks/demonstrator.h"
@@ -38,7 +39,7 @@ struct SimEpisode {
 
 // The episode (and its video when args.video_path is set). `trajectory`, if given, is run
 // instead of the file args.trajectory_path (whose file name then only appears in the video's
-// caption). Throws for bad input: std::invalid_argument for bad options, runner::ConfigError
+// caption). Throws for bad input: base::InputError for bad options, runner::ConfigError
 // for the scene file, sim::TrajectoryFormatError for the trajectory file, sim::MujocoError for
 // a scene that cannot be built or settled, std::runtime_error if the video cannot be written.
 SimEpisode RunSimEpisode(const SimEpisodeArgs& args,

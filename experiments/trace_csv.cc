@@ -66,7 +66,7 @@ std::string ColumnLabel(int index, std::string_view name) {
   return "column " + std::to_string(index + 1) + " (" + base::Quote(name) + ")";
 }
 
-[[noreturn]] void Fail(const std::string& message) { throw std::invalid_argument(message); }
+[[noreturn]] void Fail(const std::string& message) { throw base::InputError(message); }
 
 HeaderColumns ParseHeader(const base::CsvRow& row, const std::string& source) {
   const std::string where = Location(source, row.line);

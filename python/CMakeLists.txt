@@ -8,6 +8,7 @@
 pybind11_add_module(_ltldmp MODULE NO_EXTRAS
   arrays.cc
   dmp_bindings.cc
+  errors.cc
   json_values.cc
   ltl_bindings.cc
   module.cc

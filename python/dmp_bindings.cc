@@ -50,11 +50,7 @@ class PyDmp {
     options_.alpha_x = alpha_x;
     options_.stiffness = stiffness;
     options_.damping = damping;
-    try {
-      options_.Validate();
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
-    }
+    options_.Validate();
   }
 
   int basis() const { return options_.basis; }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "base/name_table.h"
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
@@ -137,7 +138,7 @@ class Formula {
       for (const auto& [name, dim] : ReadDims(constants, "constants")) {
         signature.AddConstant(name, dim);
       }
-    } catch (const std::invalid_argument& e) {
+    } catch (const base::InputError& e) {
       throw py::value_error(e.what());
     }
     if (signature.signals().empty()) {
@@ -204,7 +205,7 @@ class Formula {
     }
     try {
       options.Validate();
-    } catch (const std::invalid_argument& e) {
+    } catch (const base::InputError& e) {
       throw py::value_error(e.what());
     }
     // Every signal and constant must be given.

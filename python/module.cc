@@ -5,13 +5,14 @@
 #include <pybind11/pybind11.h>
 
 #include "base/build_info.h"
-
 #include "python/bindings.h"
+#include "python/errors.h"
 
 PYBIND11_MODULE(_ltldmp, m) {
   m.doc() =
       "ltldmp's C++ core: temporal-logic losses, DMPs, the simulator and the experiment runner "
       "(see help(ltldmp)).";
+  ltldmp::python::RegisterErrorTranslation();
   ltldmp::python::BindLtl(m);
   pybind11::module_ dmp = m.def_submodule("dmp", "Dynamic Movement Primitives.");
   ltldmp::python::BindDmp(dmp);

@@ -18,14 +18,15 @@
 #include <variant>
 #include <vector>
 
+#include "base/check.h"
 #include "base/input_error.h"
-#include "experiments/robot/scene_config.h"
+#include "base/name_table.h"
 #include "experiments/episode_metrics.h"
+#include "experiments/robot/scene_config.h"
 #include "experiments/sim_episode.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
 #include "python/json_values.h"
-#include "base/name_table.h"
 #include "render/renderer.h"
 #include "sim/data_dir.h"
 #include "sim/mujoco_model.h"
@@ -37,26 +38,18 @@
 namespace ltldmp::python {
 namespace {
 
-// Runs `work` without the GIL and turns the C++ library's exceptions into Python's: bad input
-// (wrong values, unreadable or malformed files) is ValueError, simulation trouble RuntimeError.
+// Runs `work` without the GIL (episodes, scenes and files take long); its exceptions become
+// Python's in python/errors.h, once for the whole module.
 template <typename Work>
-auto Translated(Work&& work) -> decltype(work()) {
-  try {
-    py::gil_scoped_release release;
-    return work();
-  } catch (const base::InputError& e) {
-    throw py::value_error(e.what());
-  } catch (const std::invalid_argument& e) {
-    throw py::value_error(e.what());
-  } catch (const sim::MujocoError& e) {
-    throw std::runtime_error(std::string("MuJoCo: ") + e.what());
-  }
+auto WithoutGil(Work&& work) -> decltype(work()) {
+  py::gil_scoped_release release;
+  return work();
 }
 
 // An enum's name from Python, through the enum's own table (ValueError listing the names).
 template <typename Enum, std::size_t N>
 Enum ParseName(const base::Named<Enum> (&table)[N], const std::string& name, const char* what) {
-  return Translated([&] { return base::ValueOf(table, name, what); });
+  return base::ValueOf(table, name, what);
 }
 
 sim::Carrier ParseCarrier(const std::string& name) {
@@ -126,7 +119,7 @@ py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
     args.trajectory_path = csv_path;
   }
   const experiments::SimEpisode episode =
-      Translated([&] { return experiments::RunSimEpisode(args, given ? &*given : nullptr); });
+      WithoutGil([&] { return experiments::RunSimEpisode(args, given ? &*given : nullptr); });
   experiments::EpisodeRecord record;
   record.result = &episode.result;
   record.spec = &episode.spec;
@@ -146,14 +139,14 @@ py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
 py::tuple Demonstration(const std::string& scene_path, long long seed, const std::string& style) {
   const std::uint64_t layout_seed = ParseSeed(seed);
   const sim::PourStyle pour_style = ParseName(sim::kPourStyleNames, style, "style");
-  const sim::PoseTrajectory demo = Translated(
-      [&] { return experiments::DemonstrationOf(scene_path, layout_seed, pour_style); });
+  const sim::PoseTrajectory demo =
+      WithoutGil([&] { return experiments::DemonstrationOf(scene_path, layout_seed, pour_style); });
   return py::make_tuple(ArrayOf(demo.poses), demo.duration_s);
 }
 
 py::dict SceneSummary(const std::string& scene_path) {
   const sim::SceneSpec spec =
-      Translated([&] { return experiments::robot::LoadSceneConfig(scene_path); });
+      WithoutGil([&] { return experiments::robot::LoadSceneConfig(scene_path); });
   py::dict summary;
   summary["task"] = sim::TaskName(spec.task);
   summary["episode_duration_s"] = spec.episode_duration_s;
@@ -165,11 +158,11 @@ py::dict SceneSummary(const std::string& scene_path) {
 
 void WriteCsv(const std::string& path, const py::object& poses, double duration_s) {
   const sim::PoseTrajectory trajectory = TrajectoryFrom(poses, duration_s);
-  Translated([&] { sim::WriteTrajectoryCsv(trajectory, path); });
+  WithoutGil([&] { sim::WriteTrajectoryCsv(trajectory, path); });
 }
 
 py::tuple ReadCsv(const std::string& path) {
-  const sim::PoseTrajectory trajectory = Translated([&] { return sim::ReadTrajectoryCsv(path); });
+  const sim::PoseTrajectory trajectory = WithoutGil([&] { return sim::ReadTrajectoryCsv(path); });
   return py::make_tuple(ArrayOf(trajectory.poses), trajectory.duration_s);
 }
 
@@ -188,7 +181,7 @@ class PyEpisode {
       : carrier_(ParseCarrier(carrier)), seed_(ParseSeed(seed)) {
     options_.control_period_s = control_period_s;
     options_.settle_s = settle_s;
-    Translated([&] {
+    WithoutGil([&] {
       options_.Validate();
       spec_ = experiments::robot::LoadSceneConfig(scene_path);
       scene_ = MakeScene(seed_);
@@ -201,7 +194,7 @@ class PyEpisode {
   // itself, which also leaves it unchanged if it throws (SteppedEpisode::Reset).
   void Reset(const std::optional<long long>& seed) {
     const std::uint64_t next = seed ? ParseSeed(*seed) : seed_;
-    Translated([&] {
+    WithoutGil([&] {
       std::unique_ptr<sim::Scene> scene;
       std::unique_ptr<sim::SteppedEpisode> episode;
       try {
@@ -236,14 +229,8 @@ class PyEpisode {
     }
     CheckFinite(target, "action");
     const sim::XyzRpy pose = VectorAt(target, 0);
-    const sim::StepOutcome outcome = Translated([&] {
-      try {
-        return Episode().Step(pose);
-      } catch (const std::logic_error& e) {
-        if (dynamic_cast<const std::invalid_argument*>(&e) != nullptr) throw;
-        throw std::runtime_error(e.what());
-      }
-    });
+    Ready();
+    const sim::StepOutcome outcome = WithoutGil([&] { return Episode().Step(pose); });
     py::dict d;
     d["ok"] = outcome.ok;
     d["stop_reason"] =
@@ -255,12 +242,8 @@ class PyEpisode {
     return d;
   }
 
-  py::array_t<double> ToolPose() const {
-    return ArrayOf(Eigen::VectorXd(Checked([&] { return Episode().ToolPose(); })));
-  }
-  double Time() const {
-    return Checked([&] { return Episode().time_s(); });
-  }
+  py::array_t<double> ToolPose() const { return ArrayOf(Eigen::VectorXd(Ready().ToolPose())); }
+  double Time() const { return Ready().time_s(); }
   int Steps() const { return Episode().steps(); }
   bool Stopped() const { return Episode().stopped(); }
   double ControlPeriod() const { return Episode().control_period_s(); }
@@ -273,13 +256,11 @@ class PyEpisode {
 
   py::dict Metrics() const {
     sim::EpisodeResult so_far;
-    Checked([&] {
-      if (spec_.task == sim::Task::kPour) {
-        so_far.pour = Episode().Pour();
-      } else {
-        so_far.reach = Episode().Reach();
-      }
-    });
+    if (spec_.task == sim::Task::kPour) {
+      so_far.pour = Ready().Pour();
+    } else {
+      so_far.reach = Ready().Reach();
+    }
     return ToPython(experiments::TaskMetrics(spec_.task, so_far)).cast<py::dict>();
   }
 
@@ -305,8 +286,8 @@ class PyEpisode {
   }
 
   py::array_t<std::uint8_t> Render(const std::string& camera, int width, int height) {
-    const render::Frame frame = Translated([&] {
-      const mjData& data = Checked([&]() -> const mjData& { return Episode().data(); });
+    const render::Frame frame = WithoutGil([&] {
+      const mjData& data = Ready().data();
       if (!renderer_ || renderer_->options().width != width ||
           renderer_->options().height != height) {
         // Its context goes before the next one is made; if making that one throws (a size
@@ -319,11 +300,7 @@ class PyEpisode {
         renderer_ = std::make_unique<render::Renderer>(Episode().scene().model(), options);
       }
       renderer_->MakeCurrent();  // another environment's renderer may have been used since
-      try {
-        return renderer_->Render(data, camera);
-      } catch (const std::logic_error& e) {
-        throw std::invalid_argument(e.what());
-      }
+      return renderer_->Render(data, camera);
     });
     py::array_t<std::uint8_t> image({static_cast<py::ssize_t>(frame.height),
                                      static_cast<py::ssize_t>(frame.width),
@@ -338,25 +315,22 @@ class PyEpisode {
   }
 
   // The episode of the current scene; set by the constructor and never null afterwards (a
-  // failed reset keeps the old one). The check keeps a broken invariant a Python exception.
+  // failed reset keeps the old one).
   const sim::SteppedEpisode& Episode() const {
-    if (!episode_) {
-      throw std::runtime_error("ltldmp: internal error: the environment has no episode");
-    }
+    LTLDMP_DEMAND(episode_ != nullptr);
     return *episode_;
   }
   sim::SteppedEpisode& Episode() {
     return const_cast<sim::SteppedEpisode&>(std::as_const(*this).Episode());
   }
 
-  // Reading the state before reset() is a usage error, reported as RuntimeError.
-  template <typename Read>
-  static auto Checked(Read&& read) -> decltype(read()) {
-    try {
-      return read();
-    } catch (const std::logic_error& e) {
-      throw std::runtime_error(std::string(e.what()) + " (call reset() first)");
+  // The episode, once reset() has made its state; before, a usage error (RuntimeError) that
+  // names the Python call to make.
+  const sim::SteppedEpisode& Ready() const {
+    if (!Episode().has_state()) {
+      throw base::UsageError("the environment has no state yet: call reset() first");
     }
+    return Episode();
   }
 
   sim::Carrier carrier_;
@@ -371,10 +345,11 @@ class PyEpisode {
 }  // namespace
 
 void BindSim(py::module_& m) {
-  m.def("data_dir", [] { return Translated([] { return sim::DataDir().string(); }); },
-        "ltldmp's data folder (scenes/, models/) as sim/data_dir.h finds it: $LTLDMP_DATA_DIR, "
-        "else share/ltldmp above this module (installed or in the build tree). ValueError naming "
-        "the places looked in when there is none.");
+  m.def(
+      "data_dir", [] { return WithoutGil([] { return sim::DataDir().string(); }); },
+      "ltldmp's data folder (scenes/, models/) as sim/data_dir.h finds it: $LTLDMP_DATA_DIR, "
+      "else share/ltldmp above this module (installed or in the build tree). ValueError naming "
+      "the places looked in when there is none.");
   m.def("_run_episode", &RunEpisode, py::arg("scene"), py::arg("poses"), py::arg("csv_path"),
         py::arg("duration_s"), py::arg("seed"), py::arg("carrier"), py::arg("controller"),
         py::arg("hold_s"), py::arg("video"), py::arg("camera"), py::arg("execution"),

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "render/png.h"
 #include "sim/mujoco_model.h"
 #include "sim/tasks/metrics.h"
@@ -21,8 +22,8 @@ double Seconds(Clock::time_point since) {
 }
 
 void Fail(const std::string& field, const std::string& expected, const std::string& got) {
-  throw std::invalid_argument("EpisodeVideoOptions." + field + ": expected " + expected + ", got " +
-                              got);
+  throw base::InputError("EpisodeVideoOptions." + field + ": expected " + expected + ", got " +
+                         got);
 }
 
 std::string Num(double value) { return base::FormatSignificant(value, 6); }
@@ -70,13 +71,13 @@ Path PlannedToolPath(const sim::Scene& scene, const sim::PoseTrajectory& planned
 
 std::vector<Region> PourRegions(const sim::Scene& scene, double radius_m, double height_m) {
   if (scene.spec().task != sim::Task::kPour) {
-    throw std::invalid_argument("PourRegions: expected a pour scene, got a reach scene");
+    throw base::InputError("PourRegions: expected a pour scene, got a reach scene");
   }
   if (!(std::isfinite(radius_m) && radius_m > 0)) {
-    throw std::invalid_argument("PourRegions: radius_m: expected > 0, got " + Num(radius_m));
+    throw base::InputError("PourRegions: radius_m: expected > 0, got " + Num(radius_m));
   }
   if (!(std::isfinite(height_m) && height_m > 0)) {
-    throw std::invalid_argument("PourRegions: height_m: expected > 0, got " + Num(height_m));
+    throw base::InputError("PourRegions: height_m: expected > 0, got " + Num(height_m));
   }
   const sim::SceneLayout& layout = scene.layout();
   const double rim = scene.spec().pour.container_inner_size.z();
@@ -91,11 +92,11 @@ std::vector<Region> PourRegions(const sim::Scene& scene, double radius_m, double
 
 std::vector<Region> ReachRegions(const sim::Scene& scene, double bowl_keep_out_radius_m) {
   if (scene.spec().task != sim::Task::kReach) {
-    throw std::invalid_argument("ReachRegions: expected a reach scene, got a pour scene");
+    throw base::InputError("ReachRegions: expected a reach scene, got a pour scene");
   }
   if (!(std::isfinite(bowl_keep_out_radius_m) && bowl_keep_out_radius_m > 0)) {
-    throw std::invalid_argument("ReachRegions: bowl_keep_out_radius_m: expected > 0, got " +
-                                Num(bowl_keep_out_radius_m));
+    throw base::InputError("ReachRegions: bowl_keep_out_radius_m: expected > 0, got " +
+                           Num(bowl_keep_out_radius_m));
   }
   const sim::SceneLayout& layout = scene.layout();
   Region bowl;
@@ -145,8 +146,8 @@ sim::EpisodeResult RecordEpisode(const sim::Scene& scene, const sim::PoseTraject
   if (video.camera != "free") {
     try {
       FindCamera(model, video.camera);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("EpisodeVideoOptions.camera: ") + e.what());
+    } catch (const base::InputError& e) {
+      throw base::InputError(std::string("EpisodeVideoOptions.camera: ") + e.what());
     }
   }
   sim::ValidateTrajectory(planned);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/renderer.h"
 #include "render/video_writer.h"
 #include "sim/robot/execute.h"
@@ -53,7 +54,7 @@ struct EpisodeVideoOptions {
   int crf = 23;
   VideoOptions::Speed speed = VideoOptions::Speed::kVeryfast;
 
-  /// Throws std::invalid_argument naming the bad field ("EpisodeVideoOptions.width: ...").
+  /// Throws base::InputError naming the bad field ("EpisodeVideoOptions.width: ...").
   void Validate() const;
 };
 
@@ -71,7 +72,7 @@ struct EpisodeVideoStats {
 /// Runs `planned` in `scene` like sim::RunEpisode(scene, planned, episode) and writes the video
 /// to video.path (the file appears only when complete). Draws `regions` (world frame; see
 /// PourRegions / ReachRegions) if video.draw_regions. Returns the episode result. Throws
-/// std::invalid_argument for bad options (message names the field), an unknown camera (message
+/// base::InputError for bad options (message names the field), an unknown camera (message
 /// lists the scene's cameras) or a bad trajectory, std::runtime_error naming the path if it
 /// cannot be written or encoding fails. If `stats` is not null it receives the timings.
 sim::EpisodeResult RecordEpisode(const sim::Scene& scene, const sim::PoseTrajectory& planned,
@@ -85,12 +86,12 @@ Path PlannedToolPath(const sim::Scene& scene, const sim::PoseTrajectory& planned
 
 /// Pour: the "close to the container" zone, a translucent box of half-width `radius_m` in x and
 /// y around the container's axis, from the container's rim up to `height_m` above it.
-/// Throws std::invalid_argument for a reach scene or sizes that are not > 0.
+/// Throws base::InputError for a reach scene or sizes that are not > 0.
 std::vector<Region> PourRegions(const sim::Scene& scene, double radius_m, double height_m = 0.2);
 
 /// Reach: the bowl's keep-out sphere of radius `bowl_keep_out_radius_m` (red) and the green
 /// cube's visit zone, a sphere of spec.reach.reach_tolerance_m (green). Throws
-/// std::invalid_argument for a pour scene or a radius that is not > 0.
+/// base::InputError for a pour scene or a radius that is not > 0.
 std::vector<Region> ReachRegions(const sim::Scene& scene, double bowl_keep_out_radius_m);
 
 /// The running caption line of a frame at sim time `t_s` (s) of `data` (positions and

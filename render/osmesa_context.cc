@@ -1,12 +1,13 @@
 #include "render/osmesa_context.h"
 
-#include <cstdlib>
-
 #include <GL/osmesa.h>
 
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "base/input_error.h"
 
 namespace ltldmp::render {
 
@@ -27,9 +28,9 @@ struct OsmesaContext::Impl {
 OsmesaContext::OsmesaContext(int width, int height) : width_(width), height_(height) {
   constexpr int kMaxSize = 16384;
   if (width < 1 || width > kMaxSize || height < 1 || height > kMaxSize) {
-    throw std::invalid_argument("OsmesaContext: size " + std::to_string(width) + "x" +
-                                std::to_string(height) + " out of range; expected width and " +
-                                "height in [1, " + std::to_string(kMaxSize) + "]");
+    throw base::InputError("OsmesaContext: size " + std::to_string(width) + "x" +
+                           std::to_string(height) + " out of range; expected width and " +
+                           "height in [1, " + std::to_string(kMaxSize) + "]");
   }
   impl_ = std::make_unique<Impl>();
   // llvmpipe's worker threads cost more than they give on our frames (measured on the 5 s pour

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
+
 namespace ltldmp::render {
 
 /// Owns one OSMesa RGBA context with a 24-bit depth and 8-bit stencil buffer, and the colour
@@ -25,7 +27,7 @@ class OsmesaContext {
   /// `width`, `height`: size of the context's default framebuffer in pixels, each in
   /// [1, 16384]. MuJoCo renders into its own offscreen framebuffer, so this size only needs to
   /// be positive; Renderer passes its image size.
-  /// Throws std::invalid_argument for a bad size, std::runtime_error if OSMesa cannot create or
+  /// Throws base::InputError for a bad size, std::runtime_error if OSMesa cannot create or
   /// bind the context.
   OsmesaContext(int width, int height);
   ~OsmesaContext();

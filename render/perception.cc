@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/renderer.h"
 
 namespace ltldmp::render {
@@ -22,7 +23,7 @@ double FocalPixels(const CameraPose& camera, int height) {
 
 void Require(bool ok, const std::string& field, const std::string& expected, double got) {
   if (!ok) {
-    throw std::invalid_argument(field + ": expected " + expected + ", got " + std::to_string(got));
+    throw base::InputError(field + ": expected " + expected + ", got " + std::to_string(got));
   }
 }
 
@@ -133,14 +134,14 @@ Detection LocateByColor(const Frame& frame, const CameraPose& camera,
   const size_t pixels = static_cast<size_t>(std::max(frame.width, 0)) *
                         static_cast<size_t>(std::max(frame.height, 0));
   if (pixels == 0 || frame.rgb.size() != 3 * pixels) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "LocateByColor: expected a frame with width * height * 3 RGB "
         "bytes, got " +
         std::to_string(frame.width) + "x" + std::to_string(frame.height) + " with " +
         std::to_string(frame.rgb.size()) + " bytes");
   }
   if (frame.depth_m.size() != pixels) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "LocateByColor: expected a frame with depth (width * height = " + std::to_string(pixels) +
         " values; render with "
         "RenderOptions.depth = true), got " +

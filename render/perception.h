@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <string>
 
+#include "base/input_error.h"
+
 namespace ltldmp::render {
 
 struct Frame;
@@ -29,7 +31,7 @@ struct CameraPose {
 };
 
 /// The pose of camera `name` in the state `data` (positions must be current). Throws
-/// std::invalid_argument for an unknown camera (the message lists the model's cameras).
+/// base::InputError for an unknown camera (the message lists the model's cameras).
 CameraPose GetCameraPose(const mjModel& model, const mjData& data, const std::string& name);
 
 /// Pixel (column, row; rows top to bottom, pixel centres at +0.5) where a world point appears in
@@ -63,7 +65,7 @@ struct ColorSegmentation {
   double min_saturation = 0.4;
   double min_value = 0.2;
 
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws base::InputError naming the bad field.
   void Validate() const;
 };
 
@@ -86,7 +88,7 @@ struct LocateOptions {
   /// visible extreme nearest the camera moved back by the half extent.
   Eigen::Vector3d box_half_extents_m = Eigen::Vector3d::Zero();
 
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws base::InputError naming the bad field.
   void Validate() const;
 };
 
@@ -107,7 +109,7 @@ struct Detection {
 bool MatchesColor(const ColorSegmentation& color, const uint8_t* rgb);
 
 /// Locates the object of the given colour in `frame` (colour and depth, e.g. from Renderer) seen
-/// from `camera`. Throws std::invalid_argument for bad options or a frame without depth or with
+/// from `camera`. Throws base::InputError for bad options or a frame without depth or with
 /// inconsistent sizes; an object that is not visible is a Detection with found == false.
 Detection LocateByColor(const Frame& frame, const CameraPose& camera, const LocateOptions& options);
 

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "base/atomic_file.h"
+#include "base/input_error.h"
 #include "render/renderer.h"
 
 namespace ltldmp::render {
@@ -106,14 +107,14 @@ const char* DecodePng(FILE* file, int* width, int* height, uint8_t** rgb, PngErr
 
 void WritePng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb) {
   if (width < 1 || height < 1) {
-    throw std::invalid_argument("WritePng(" + path + "): expected a positive size, got " +
-                                std::to_string(width) + "x" + std::to_string(height));
+    throw base::InputError("WritePng(" + path + "): expected a positive size, got " +
+                           std::to_string(width) + "x" + std::to_string(height));
   }
   const size_t expected = static_cast<size_t>(width) * static_cast<size_t>(height) * 3;
   if (rgb.size() != expected) {
-    throw std::invalid_argument("WritePng(" + path + "): expected " + std::to_string(expected) +
-                                " bytes for " + std::to_string(width) + "x" +
-                                std::to_string(height) + " RGB, got " + std::to_string(rgb.size()));
+    throw base::InputError("WritePng(" + path + "): expected " + std::to_string(expected) +
+                           " bytes for " + std::to_string(width) + "x" + std::to_string(height) +
+                           " RGB, got " + std::to_string(rgb.size()));
   }
   // libpng streams into a FILE*, so it writes the temporary file of an AtomicFile, which is
   // renamed over `path` only once the whole image is on disk.

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
+
 namespace ltldmp::render {
 
 struct Frame;
@@ -20,7 +22,7 @@ struct RgbImage {
 };
 
 /// Writes `rgb` (width * height * 3 bytes, rows top to bottom) to `path` as an 8-bit RGB PNG.
-/// Throws std::invalid_argument if the sizes do not match, std::runtime_error naming `path` if
+/// Throws base::InputError if the sizes do not match, std::runtime_error naming `path` if
 /// the file cannot be written (missing directory, no permission, disk full).
 void WritePng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
 

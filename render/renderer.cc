@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "base/input_error.h"
 #include "render/osmesa_context.h"
 
 namespace ltldmp::render {
@@ -16,23 +17,22 @@ namespace {
 void Require(bool ok, const std::string& field, const std::string& expected,
              const std::string& got) {
   if (!ok) {
-    throw std::invalid_argument("RenderOptions." + field + ": expected " + expected + ", got " +
-                                got);
+    throw base::InputError("RenderOptions." + field + ": expected " + expected + ", got " + got);
   }
 }
 
 void CheckRgba(const std::array<float, 4>& rgba, const std::string& where) {
   for (float c : rgba) {
     if (!(c >= 0.0f && c <= 1.0f)) {
-      throw std::invalid_argument(where + ".rgba: expected components in [0, 1], got " +
-                                  std::to_string(c));
+      throw base::InputError(where + ".rgba: expected components in [0, 1], got " +
+                             std::to_string(c));
     }
   }
 }
 
 void CheckFinite(const Eigen::Vector3d& v, const std::string& where) {
   if (!v.allFinite()) {
-    throw std::invalid_argument(where + ": expected finite coordinates, got a NaN or inf");
+    throw base::InputError(where + ": expected finite coordinates, got a NaN or inf");
   }
 }
 
@@ -63,9 +63,9 @@ int FindCamera(const mjModel& model, const std::string& name) {
   if (id >= 0) return id;
   std::string list;
   for (const std::string& n : CameraNames(model)) list += (list.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown camera '" + name +
-                              "'; the model's cameras are: " + (list.empty() ? "(none)" : list) +
-                              " (Renderer::Render also accepts \"free\")");
+  throw base::InputError("unknown camera '" + name +
+                         "'; the model's cameras are: " + (list.empty() ? "(none)" : list) +
+                         " (Renderer::Render also accepts \"free\")");
 }
 
 double DepthBufferToMetres(double buffer_value, double znear_m, double zfar_m) {
@@ -100,7 +100,7 @@ Renderer::Renderer(const mjModel& model, RenderOptions options)
   const int offwidth = model.vis.global.offwidth;
   const int offheight = model.vis.global.offheight;
   if (options_.width > offwidth || options_.height > offheight) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "Renderer: requested image " + std::to_string(options_.width) + "x" +
         std::to_string(options_.height) + " exceeds the model's offscreen buffer " +
         std::to_string(offwidth) + "x" + std::to_string(offheight) +
@@ -169,12 +169,12 @@ Frame Renderer::Render(const mjData& data, const std::string& camera,
     const std::string where = "Decorations.paths[" + std::to_string(i) + "]";
     CheckRgba(path.rgba, where);
     if (!(path.line_width_px > 0.0) || !std::isfinite(path.line_width_px)) {
-      throw std::invalid_argument(where + ".line_width_px: expected a positive width, got " +
-                                  std::to_string(path.line_width_px));
+      throw base::InputError(where + ".line_width_px: expected a positive width, got " +
+                             std::to_string(path.line_width_px));
     }
     if (!(path.radius_m > 0.0) || !std::isfinite(path.radius_m)) {
-      throw std::invalid_argument(where + ".radius_m: expected a positive radius, got " +
-                                  std::to_string(path.radius_m));
+      throw base::InputError(where + ".radius_m: expected a positive radius, got " +
+                             std::to_string(path.radius_m));
     }
     for (const Eigen::Vector3d& p : path.points) CheckFinite(p, where + ".points");
     if (path.points.size() > 1) extra += static_cast<int>(path.points.size()) - 1;
@@ -186,17 +186,17 @@ Frame Renderer::Render(const mjData& data, const std::string& camera,
     CheckFinite(region.center, where + ".center");
     const int used = region.shape == Region::Shape::kSphere ? 1 : 3;
     if (!(region.half_size.head(used).minCoeff() > 0.0) || !region.half_size.allFinite()) {
-      throw std::invalid_argument(where + ".half_size: expected positive sizes, got (" +
-                                  std::to_string(region.half_size.x()) + ", " +
-                                  std::to_string(region.half_size.y()) + ", " +
-                                  std::to_string(region.half_size.z()) + ")");
+      throw base::InputError(where + ".half_size: expected positive sizes, got (" +
+                             std::to_string(region.half_size.x()) + ", " +
+                             std::to_string(region.half_size.y()) + ", " +
+                             std::to_string(region.half_size.z()) + ")");
     }
     ++extra;
   }
   if (extra > options_.max_decoration_geoms) {
-    throw std::invalid_argument("Renderer::Render: decorations need " + std::to_string(extra) +
-                                " geoms; expected at most RenderOptions.max_decoration_geoms = " +
-                                std::to_string(options_.max_decoration_geoms));
+    throw base::InputError("Renderer::Render: decorations need " + std::to_string(extra) +
+                           " geoms; expected at most RenderOptions.max_decoration_geoms = " +
+                           std::to_string(options_.max_decoration_geoms));
   }
 
   using Clock = std::chrono::steady_clock;
@@ -210,9 +210,9 @@ Frame Renderer::Render(const mjData& data, const std::string& camera,
   mjv_updateScene(&model_, const_cast<mjData*>(&data), &impl_->option, nullptr, &cam, mjCAT_ALL,
                   &scene);
   if (scene.maxgeom - scene.ngeom < extra) {
-    throw std::invalid_argument("Renderer::Render: the scene has room for " +
-                                std::to_string(scene.maxgeom - scene.ngeom) +
-                                " more geoms, the decorations need " + std::to_string(extra));
+    throw base::InputError("Renderer::Render: the scene has room for " +
+                           std::to_string(scene.maxgeom - scene.ngeom) +
+                           " more geoms, the decorations need " + std::to_string(extra));
   }
   const mjtNum unit[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   const mjtNum unused_size[3] = {0.01, 0.01, 0.01};

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
+
 namespace ltldmp::render {
 
 /// One rendered image. Rows run top to bottom, pixels left to right.
@@ -46,7 +48,7 @@ struct RenderOptions {
   /// model's geoms plus this).
   int max_decoration_geoms = 4000;
 
-  /// Throws std::invalid_argument naming the bad field ("RenderOptions.width: ...").
+  /// Throws base::InputError naming the bad field ("RenderOptions.width: ...").
   void Validate() const;
 };
 
@@ -98,7 +100,7 @@ struct RenderTimings {
 /// one Renderer for every frame of a run.
 class Renderer {
  public:
-  /// Throws std::invalid_argument if `options` is invalid or asks for an image larger than the
+  /// Throws base::InputError if `options` is invalid or asks for an image larger than the
   /// model's offscreen buffer (the message names offwidth/offheight and the values);
   /// std::runtime_error if the GL context cannot be created.
   explicit Renderer(const mjModel& model, RenderOptions options = {});
@@ -108,7 +110,7 @@ class Renderer {
 
   /// Renders the state in `data` (positions must be current: mj_forward or mj_step ran) from
   /// `camera`: the name of a camera in the model, or "free" for MuJoCo's default free camera
-  /// looking at the model's centre. Throws std::invalid_argument for an unknown camera (the
+  /// looking at the model's centre. Throws base::InputError for an unknown camera (the
   /// message lists the model's cameras) or for decorations that need more than
   /// RenderOptions::max_decoration_geoms geoms or have values out of range.
   Frame Render(const mjData& data, const std::string& camera, const Decorations& decorations = {});
@@ -131,7 +133,7 @@ class Renderer {
   RenderTimings timings_;
 };
 
-/// Id of camera `name` in `model`. Throws std::invalid_argument("... unknown camera 'x'; the
+/// Id of camera `name` in `model`. Throws base::InputError("... unknown camera 'x'; the
 /// model's cameras are: a, b") if there is none by that name.
 int FindCamera(const mjModel& model, const std::string& name);
 

@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "render/renderer.h"
 
 #ifndef LTLDMP_FFMPEG
@@ -31,8 +32,7 @@ namespace {
 void Require(bool ok, const std::string& field, const std::string& expected,
              const std::string& got) {
   if (!ok) {
-    throw std::invalid_argument("VideoOptions." + field + ": expected " + expected + ", got " +
-                                got);
+    throw base::InputError("VideoOptions." + field + ": expected " + expected + ", got " + got);
   }
 }
 
@@ -97,7 +97,7 @@ void VideoOptions::Validate() const {
 VideoWriter::VideoWriter(const std::string& path, VideoOptions options)
     : path_(path), options_(std::move(options)) {
   options_.Validate();
-  if (path_.empty()) throw std::invalid_argument("VideoWriter: expected an output path, got \"\"");
+  if (path_.empty()) throw base::InputError("VideoWriter: expected an output path, got \"\"");
   const std::string ffmpeg = options_.ffmpeg.empty() ? LTLDMP_FFMPEG : options_.ffmpeg;
   // ffmpeg writes the temporary file of an AtomicFile; Close() renames it over `path`.
   try {
@@ -226,10 +226,10 @@ void VideoWriter::AddFrame(const std::vector<uint8_t>& rgb) {
   const size_t expected =
       static_cast<size_t>(options_.width) * static_cast<size_t>(options_.height) * 3;
   if (rgb.size() != expected) {
-    throw std::invalid_argument(
-        "VideoWriter(" + path_ + ")::AddFrame: expected " + std::to_string(expected) + " bytes (" +
-        std::to_string(options_.width) + "x" + std::to_string(options_.height) + " RGB), got " +
-        std::to_string(rgb.size()));
+    throw base::InputError("VideoWriter(" + path_ + ")::AddFrame: expected " +
+                           std::to_string(expected) + " bytes (" + std::to_string(options_.width) +
+                           "x" + std::to_string(options_.height) + " RGB), got " +
+                           std::to_string(rgb.size()));
   }
   const int error = WriteAll(stdin_fd_, rgb.data(), rgb.size());
   if (error != 0) {
@@ -251,10 +251,10 @@ void VideoWriter::AddFrame(const std::vector<uint8_t>& rgb) {
 
 void VideoWriter::AddFrame(const Frame& frame) {
   if (frame.width != options_.width || frame.height != options_.height) {
-    throw std::invalid_argument("VideoWriter(" + path_ + ")::AddFrame: expected a " +
-                                std::to_string(options_.width) + "x" +
-                                std::to_string(options_.height) + " frame, got " +
-                                std::to_string(frame.width) + "x" + std::to_string(frame.height));
+    throw base::InputError("VideoWriter(" + path_ + ")::AddFrame: expected a " +
+                           std::to_string(options_.width) + "x" + std::to_string(options_.height) +
+                           " frame, got " + std::to_string(frame.width) + "x" +
+                           std::to_string(frame.height));
   }
   AddFrame(frame.rgb);
 }
@@ -330,7 +330,7 @@ std::string VideoWriter::FfmpegErrors() {
 
 FrameClock::FrameClock(double fps) : fps_(fps) {
   if (!(std::isfinite(fps) && fps > 0.0)) {
-    throw std::invalid_argument("FrameClock: expected fps > 0, got " + FormatNumber(fps));
+    throw base::InputError("FrameClock: expected fps > 0, got " + FormatNumber(fps));
   }
 }
 
@@ -349,11 +349,11 @@ double FrameClock::next_frame_time_s() const { return emitted_ / fps_; }
 
 std::vector<double> FrameTimes(double duration_s, double fps) {
   if (!(std::isfinite(fps) && fps > 0.0)) {
-    throw std::invalid_argument("FrameTimes: expected fps > 0, got " + FormatNumber(fps));
+    throw base::InputError("FrameTimes: expected fps > 0, got " + FormatNumber(fps));
   }
   if (!(std::isfinite(duration_s) && duration_s >= 0.0)) {
-    throw std::invalid_argument("FrameTimes: expected a duration >= 0 s, got " +
-                                FormatNumber(duration_s));
+    throw base::InputError("FrameTimes: expected a duration >= 0 s, got " +
+                           FormatNumber(duration_s));
   }
   const int count = static_cast<int>(std::ceil(duration_s * fps - 1e-9));
   std::vector<double> times;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "base/atomic_file.h"
+#include "base/input_error.h"
 
 namespace ltldmp::render {
 
@@ -32,14 +33,14 @@ struct VideoOptions {
   /// Program to run; empty: the ffmpeg found at configure time (LTLDMP_FFMPEG).
   std::string ffmpeg;
 
-  /// Throws std::invalid_argument naming the bad field ("VideoOptions.width: ...").
+  /// Throws base::InputError naming the bad field ("VideoOptions.width: ...").
   void Validate() const;
 };
 
 /// Writes one MP4 file. Not copyable. Usage: construct, AddFrame() per frame, Close().
 class VideoWriter {
  public:
-  /// Starts ffmpeg writing to a temporary file beside `path`. Throws std::invalid_argument for
+  /// Starts ffmpeg writing to a temporary file beside `path`. Throws base::InputError for
   /// bad options, std::runtime_error naming `path` if its directory is not writable or ffmpeg
   /// cannot be started.
   VideoWriter(const std::string& path, VideoOptions options);
@@ -49,7 +50,7 @@ class VideoWriter {
   VideoWriter& operator=(const VideoWriter&) = delete;
 
   /// Appends one frame: width * height * 3 bytes RGB, rows top to bottom. Throws
-  /// std::invalid_argument for a wrong size, std::runtime_error (with ffmpeg's error output)
+  /// base::InputError for a wrong size, std::runtime_error (with ffmpeg's error output)
   /// if ffmpeg has stopped.
   void AddFrame(const std::vector<uint8_t>& rgb);
   void AddFrame(const Frame& frame);
@@ -82,7 +83,7 @@ class VideoWriter {
 /// duration T gives floor(T * fps) + 1 frames whatever the step.
 class FrameClock {
  public:
-  /// `fps` > 0; throws std::invalid_argument otherwise.
+  /// `fps` > 0; throws base::InputError otherwise.
   explicit FrameClock(double fps);
   int FramesDue(double sim_time_s);
   /// Sim time of the next frame to grab.
@@ -96,7 +97,7 @@ class FrameClock {
 
 /// Sim times of the frames of a `duration_s` long video at `fps`: k / fps for every k with
 /// k / fps < duration_s, i.e. round(duration_s * fps) frames (150 for 5 s at 30 fps). Throws
-/// std::invalid_argument for fps <= 0 or a negative duration.
+/// base::InputError for fps <= 0 or a negative duration.
 std::vector<double> FrameTimes(double duration_s, double fps);
 
 }  // namespace ltldmp::render

@@ -3,13 +3,14 @@
 #include <stdexcept>
 
 #include "base/format_number.h"
+#include "base/input_error.h"
 
 namespace ltldmp::sim {
 
 std::string MjcfNumber(double value, int digits) {
   if (digits < 1 || digits > kExactDigits) {
-    throw std::invalid_argument("MjcfNumber: expected 1..17 significant digits, got " +
-                                std::to_string(digits));
+    throw base::InputError("MjcfNumber: expected 1..17 significant digits, got " +
+                           std::to_string(digits));
   }
   return base::FormatSignificant(value, digits);
 }

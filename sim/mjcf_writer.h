@@ -18,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include "base/input_error.h"
+
 namespace ltldmp::sim {
 
 /// Significant digits that make every double round-trip through its text.
@@ -27,7 +29,7 @@ inline constexpr int kSceneDigits = 12;
 
 /// `value` with `digits` significant digits (1..17), exactly as printf("%.*g", digits, value)
 /// in the C locale, whatever the process's locale (base::FormatSignificant). Throws
-/// std::invalid_argument for a digit count outside 1..17.
+/// base::InputError for a digit count outside 1..17.
 std::string MjcfNumber(double value, int digits = kExactDigits);
 
 /// `text` as an attribute value between double quotes: & < > " and ' as XML entities.

@@ -223,8 +223,7 @@ int RunFigures(const FiguresArgs& args, const std::vector<runner::ExperimentKind
   try {
     config = LoadFiguresConfig(args.file);
   } catch (const ConfigError& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitInputError;
+    return ReportError(err, e);
   }
   const fs::path out_dir = args.out_dir;
   std::map<std::string, fs::path> done;  // experiment file -> results folder
@@ -235,8 +234,7 @@ int RunFigures(const FiguresArgs& args, const std::vector<runner::ExperimentKind
       try {
         experiment = runner::LoadExperimentConfig(entry.experiment, kinds);
       } catch (const std::exception& e) {
-        err << "error: " << e.what() << "\n";
-        return kExitInputError;
+        return ReportError(err, e);
       }
       const fs::path results_dir = out_dir / "results" / experiment.name;
       err << "== " << entry.experiment.string() << " -> " << results_dir.string() << "\n";

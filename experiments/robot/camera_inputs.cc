@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "base/check.h"
+#include "base/input_error.h"
 #include "experiments/robot/robot_learning.h"
 #include "experiments/robot/robot_run.h"
 #include "render/renderer.h"
@@ -119,8 +120,8 @@ Eigen::Vector3d BodyInTorso(const sim::Scene& scene, const mjData& data, int bod
 void RequireColor(const render::ColorSegmentation& color, const std::string& field) {
   try {
     color.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("CameraInputsOptions." + field + ": " + e.what());
+  } catch (const base::InputError& e) {
+    throw base::InputError("CameraInputsOptions." + field + ": " + e.what());
   }
 }
 
@@ -130,8 +131,8 @@ void CameraInputsOptions::Validate() const {
   auto require = [](bool ok, const std::string& field, const std::string& expected,
                     const std::string& got) {
     if (!ok) {
-      throw std::invalid_argument("CameraInputsOptions." + field + ": expected " + expected +
-                                  ", got " + got);
+      throw base::InputError("CameraInputsOptions." + field + ": expected " + expected + ", got " +
+                             got);
     }
   };
   require(!camera.empty(), "camera", "a camera name", "an empty string");
@@ -157,7 +158,7 @@ CameraInputs EstimateSceneObjects(const sim::Scene& scene, const mjData& data,
   if (task == RobotTask::kPour) {
     const Eigen::Vector3d& inner = spec.pour.container_inner_size;
     if (inner.x() != inner.y()) {
-      throw std::invalid_argument(
+      throw base::InputError(
           "EstimateSceneObjects: SceneSpec.pour.container_inner_size: expected a square "
           "footprint (x == y) for the rim fit, got x " +
           std::to_string(inner.x()) + ", y " + std::to_string(inner.y()));

@@ -36,6 +36,7 @@
 #include <utility>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/perception.h"
 #include "render/renderer.h"
 #include "sim/tasks/scene.h"
@@ -81,7 +82,7 @@ struct CameraInputsOptions {
   /// colour plus 1.2 MB of depth at 640 x 480).
   bool keep_frame = false;
 
-  /// Throws std::invalid_argument naming the bad field, e.g.
+  /// Throws base::InputError naming the bad field, e.g.
   /// "CameraInputsOptions.width: expected >= 1, got 0".
   void Validate() const;
 };
@@ -110,7 +111,7 @@ struct CameraInputs {
 };
 
 /// Renders `data` (a state of `scene`, positions current) from options.camera and estimates
-/// each task object. Throws std::invalid_argument for bad options or an unknown camera (the
+/// each task object. Throws base::InputError for bad options or an unknown camera (the
 /// message lists the model's cameras), std::runtime_error if no GL context can be created.
 /// Objects that are not seen are reported, not thrown (see the file comment).
 CameraInputs EstimateSceneObjects(const sim::Scene& scene, const mjData& data,

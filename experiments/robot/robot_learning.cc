@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "base/input_error.h"
+
 namespace ltldmp::experiments::robot {
 
 std::string RobotTaskName(RobotTask task) { return task == RobotTask::kPour ? "pour" : "reach"; }
@@ -10,7 +12,7 @@ std::string RobotTaskName(RobotTask task) { return task == RobotTask::kPour ? "p
 RobotTask ParseRobotTask(const std::string& name) {
   if (name == "pour") return RobotTask::kPour;
   if (name == "reach") return RobotTask::kReach;
-  throw std::invalid_argument("unknown robot task '" + name + "' (expected pour or reach)");
+  throw base::InputError("unknown robot task '" + name + "' (expected pour or reach)");
 }
 
 std::vector<std::string> ObjectNames(RobotTask task) {
@@ -30,8 +32,8 @@ learn::train::InputLayout RobotLayout(RobotTask task) {
 
 Eigen::MatrixXd ToLearned(const Eigen::MatrixXd& poses) {
   if (poses.cols() != 6) {
-    throw std::invalid_argument("expected a T x 6 pose trajectory, got " +
-                                std::to_string(poses.cols()) + " columns");
+    throw base::InputError("expected a T x 6 pose trajectory, got " + std::to_string(poses.cols()) +
+                           " columns");
   }
   Eigen::MatrixXd learned = poses;
   learned.rightCols(3) /= M_PI;
@@ -40,8 +42,8 @@ Eigen::MatrixXd ToLearned(const Eigen::MatrixXd& poses) {
 
 Eigen::MatrixXd FromLearned(const Eigen::MatrixXd& learned) {
   if (learned.cols() != 6) {
-    throw std::invalid_argument("expected a T x 6 learned trajectory, got " +
-                                std::to_string(learned.cols()) + " columns");
+    throw base::InputError("expected a T x 6 learned trajectory, got " +
+                           std::to_string(learned.cols()) + " columns");
   }
   Eigen::MatrixXd poses = learned;
   poses.rightCols(3) *= M_PI;
@@ -51,9 +53,9 @@ Eigen::MatrixXd FromLearned(const Eigen::MatrixXd& learned) {
 Eigen::VectorXd RobotInputs(RobotTask task, const Eigen::MatrixXd& demonstration_learned,
                             const std::vector<std::pair<std::string, Eigen::Vector3d>>& objects) {
   if (demonstration_learned.cols() != 6 || demonstration_learned.rows() < 2) {
-    throw std::invalid_argument("RobotInputs: expected a T x 6 demonstration with T >= 2, got " +
-                                std::to_string(demonstration_learned.rows()) + " x " +
-                                std::to_string(demonstration_learned.cols()));
+    throw base::InputError("RobotInputs: expected a T x 6 demonstration with T >= 2, got " +
+                           std::to_string(demonstration_learned.rows()) + " x " +
+                           std::to_string(demonstration_learned.cols()));
   }
   const std::vector<std::string> names = ObjectNames(task);
   Eigen::VectorXd inputs(12 + 3 * static_cast<int>(names.size()));
@@ -67,8 +69,8 @@ Eigen::VectorXd RobotInputs(RobotTask task, const Eigen::MatrixXd& demonstration
       found = true;
     }
     if (!found) {
-      throw std::invalid_argument("RobotInputs: the " + RobotTaskName(task) +
-                                  " task needs the object '" + names[i] + "'");
+      throw base::InputError("RobotInputs: the " + RobotTaskName(task) +
+                             " task needs the object '" + names[i] + "'");
     }
   }
   return inputs;

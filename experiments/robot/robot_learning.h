@@ -12,19 +12,19 @@
 // then the task's objects (3 each, torso frame, metres): pour `container`; reach `bowl`,
 // `green`, `red`. Every slice is a constant of the same name in the specification.
 
+#include <Eigen/Core>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "base/input_error.h"
 #include "learn/train/input_layout.h"
 
 namespace ltldmp::experiments::robot {
 
 enum class RobotTask { kPour, kReach };
 
-/// "pour" / "reach"; ParseRobotTask throws std::invalid_argument for anything else.
+/// "pour" / "reach"; ParseRobotTask throws base::InputError for anything else.
 std::string RobotTaskName(RobotTask task);
 RobotTask ParseRobotTask(const std::string& name);
 
@@ -39,7 +39,7 @@ Eigen::MatrixXd ToLearned(const Eigen::MatrixXd& poses);
 Eigen::MatrixXd FromLearned(const Eigen::MatrixXd& learned);
 
 /// The input vector of one scene: start and goal from the demonstration (learned space, T x 6),
-/// objects by name in ObjectNames order. Throws std::invalid_argument when an object is missing
+/// objects by name in ObjectNames order. Throws base::InputError when an object is missing
 /// or the demonstration is not T x 6 with T >= 2.
 Eigen::VectorXd RobotInputs(RobotTask task, const Eigen::MatrixXd& demonstration_learned,
                             const std::vector<std::pair<std::string, Eigen::Vector3d>>& objects);

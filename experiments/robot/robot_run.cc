@@ -6,13 +6,14 @@
 #include <random>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "experiments/learning_wiring.h"
 #include "experiments/robot/camera_inputs.h"
-#include "render/episode_video.h"
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
 #include "learn/train/imitation.h"
 #include "learn/train/model.h"
+#include "render/episode_video.h"
 
 namespace ltldmp::experiments::robot {
 namespace {
@@ -67,8 +68,8 @@ RobotMode ParseRobotMode(const std::string& name) {
   if (const base::Named<RobotMode>* entry = base::FindNamed(kRobotModeNames, name)) {
     return entry->value;
   }
-  throw std::invalid_argument("unknown robot mode '" + name + "' (expected " +
-                              base::OneOfNames(kRobotModeNames) + ")");
+  throw base::InputError("unknown robot mode '" + name + "' (expected " +
+                         base::OneOfNames(kRobotModeNames) + ")");
 }
 
 std::vector<std::pair<std::string, Eigen::Vector3d>> SceneObjects(RobotTask task,
@@ -80,12 +81,12 @@ std::vector<std::pair<std::string, Eigen::Vector3d>> SceneObjects(RobotTask task
 RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
   config.scene.Validate();
-  if (config.train_scenes < 1) throw std::invalid_argument("train_scenes: expected >= 1");
-  if (config.test_scenes < 0) throw std::invalid_argument("test_scenes: expected >= 0");
+  if (config.train_scenes < 1) throw base::InputError("train_scenes: expected >= 1");
+  if (config.test_scenes < 0) throw base::InputError("test_scenes: expected >= 0");
   if (config.dmp.samples != config.scene.episode_samples) {
-    throw std::invalid_argument("dmp samples (" + std::to_string(config.dmp.samples) +
-                                ") must equal the scene's episode_samples (" +
-                                std::to_string(config.scene.episode_samples) + ")");
+    throw base::InputError("dmp samples (" + std::to_string(config.dmp.samples) +
+                           ") must equal the scene's episode_samples (" +
+                           std::to_string(config.scene.episode_samples) + ")");
   }
   const RobotTask task = ToRobotTask(config.scene.task);
   const train::InputLayout layout = RobotLayout(task);

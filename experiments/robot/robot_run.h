@@ -6,13 +6,13 @@
 // clearance, visit, tracking) and the specification checked on what the robot actually did.
 // This file is where learn/ and sim/ meet; neither knows the other.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "base/input_error.h"
 #include "base/name_table.h"
 #include "experiments/robot/robot_learning.h"
 #include "learn/dmp/dmp.h"
@@ -42,7 +42,7 @@ inline constexpr base::Named<RobotMode> kRobotModeNames[] = {
     {"refined", RobotMode::kRefined}};
 
 std::string RobotModeName(RobotMode mode);
-/// Throws std::invalid_argument listing the modes.
+/// Throws base::InputError listing the modes.
 RobotMode ParseRobotMode(const std::string& name);
 
 struct RobotConfig {
@@ -95,7 +95,7 @@ struct RobotResult {
 
 using RobotProgress = std::function<void(double fraction, const std::string& text)>;
 
-/// Runs one configuration. Throws std::invalid_argument for bad settings; training failures and
+/// Runs one configuration. Throws base::InputError for bad settings; training failures and
 /// simulation problems are results (RobotResult::failure, EpisodeResult::issues).
 RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress = {});
 

@@ -65,8 +65,8 @@ struct ExperimentConfig {
 };
 
 // Parses `text`; `file` names it in messages. `kinds` must outlive the result (it keeps a
-// pointer to the chosen kind). Throws ConfigError for bad input and std::logic_error when a kind
-// itself is malformed (ValidateKinds).
+// pointer to the chosen kind). Throws ConfigError for bad input and LTLDMP_DEMAND (abort) when a
+// kind itself is malformed (ValidateKinds).
 ExperimentConfig ParseExperimentConfig(const std::string& text, const std::string& file,
                                        const std::vector<ExperimentKind>& kinds);
 

@@ -3,6 +3,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "base/check.h"
+
 namespace ltldmp::experiments::runner {
 namespace {
 
@@ -14,8 +16,10 @@ bool IsIdentifier(const std::string& name) {
   return true;
 }
 
+// A malformed kind is a bug in its code, found when the kinds are registered.
 [[noreturn]] void Bad(const ExperimentKind& kind, const std::string& message) {
-  throw std::logic_error("experiment kind '" + kind.name + "': " + message);
+  base::internal::DemandFailed(__FILE__, __LINE__, "a well-formed experiment kind",
+                               "experiment kind '" + kind.name + "': " + message);
 }
 
 SourceLocation DefaultLocation(const ExperimentKind& kind, const SettingSpec& spec) {

@@ -92,7 +92,7 @@ inline constexpr const char* kCpuColumn = "cpu";
 bool IsReservedColumn(const std::string& name);
 
 // Checks a kind's own declaration (names, defaults parse and are among the choices, `run` is
-// set). A bad kind is a programming error: throws std::logic_error naming the kind and field.
+// set). A bad kind is a programming error: LTLDMP_DEMAND fails (abort), naming the kind and field.
 void ValidateKind(const ExperimentKind& kind);
 // ValidateKind for each, and the names are unique.
 void ValidateKinds(const std::vector<ExperimentKind>& kinds);

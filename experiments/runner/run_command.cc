@@ -6,14 +6,15 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
-#include <functional>
-#include <string>
 #include <exception>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
+#include "base/input_error.h"
 #include "experiments/runner/config.h"
 #include "experiments/runner/default_jobs.h"
 #include "experiments/runner/grid.h"
@@ -77,8 +78,7 @@ Shard ParseShard(const std::string& text) {
   Shard shard;
   if (slash == std::string::npos || !ParsePositive(text.substr(0, slash), &shard.index) ||
       !ParsePositive(text.substr(slash + 1), &shard.count) || shard.index > shard.count) {
-    throw std::invalid_argument("--shard: expected K/N with 1 <= K <= N, e.g. 2/8, got '" + text +
-                                "'");
+    throw base::InputError("--shard: expected K/N with 1 <= K <= N, e.g. 2/8, got '" + text + "'");
   }
   return shard;
 }
@@ -88,7 +88,7 @@ Shard ShardFromSlurm(const std::function<const char*(const char*)>& environment)
     const char* value = environment(name);
     if (value == nullptr) {
       if (!required) return fallback;
-      throw std::invalid_argument(
+      throw base::InputError(
           std::string("--shard auto: expected Slurm's array variables SLURM_ARRAY_TASK_ID, "
                       "SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_COUNT (set in a task of "
                       "`sbatch --array`), got no ") +
@@ -100,8 +100,8 @@ Shard ShardFromSlurm(const std::function<const char*(const char*)>& environment)
     for (const char c : text) ok = ok && c >= '0' && c <= '9';
     if (ok) parsed = std::stoll(text);
     if (!ok) {
-      throw std::invalid_argument(std::string("--shard auto: expected ") + name +
-                                  " to be an integer >= 0, got '" + text.substr(0, 40) + "'");
+      throw base::InputError(std::string("--shard auto: expected ") + name +
+                             " to be an integer >= 0, got '" + text.substr(0, 40) + "'");
     }
     return parsed;
   };
@@ -115,9 +115,10 @@ Shard ShardFromSlurm(const std::function<const char*(const char*)>& environment)
                              ", SLURM_ARRAY_TASK_COUNT=" + std::to_string(count);
   if (count < 1 || step < 1 || id < min || (id - min) % step != 0 ||
       (id - min) / step + 1 > count || count > 1000000) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "--shard auto: expected an array task id in an evenly spaced range (e.g. --array=1-8 "
-        "or 0-15:1), got " + values);
+        "or 0-15:1), got " +
+        values);
   }
   Shard shard;
   shard.index = static_cast<int>((id - min) / step + 1);
@@ -135,12 +136,10 @@ int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds,
       shard = ParseShard(args.shard);
     }
     if (args.jobs < 1) {
-      throw std::invalid_argument("--jobs: expected an integer >= 1, got " +
-                                  std::to_string(args.jobs));
+      throw base::InputError("--jobs: expected an integer >= 1, got " + std::to_string(args.jobs));
     }
-  } catch (const std::invalid_argument& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitUsageError;
+  } catch (const base::InputError& e) {
+    return ReportError(err, e, kExitUsageError);
   }
   try {
     const ExperimentConfig config = LoadExperimentConfig(args.experiment_file, kinds);
@@ -160,8 +159,7 @@ int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds,
     const SweepSummary summary = RunSweep(config, options, out, err);
     return summary.Complete(args.merge_only) ? kExitSuccess : kExitRunsFailed;
   } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitInputError;
+    return ReportError(err, e);
   }
 }
 
@@ -234,7 +232,7 @@ void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<Exper
                 try {
                   ParseShard(text);
                   return {};
-                } catch (const std::invalid_argument& e) {
+                } catch (const base::InputError& e) {
                   return std::string(e.what()).substr(std::string("--shard: ").size());
                 }
               },

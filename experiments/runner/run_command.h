@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "experiments/command.h"
 #include "experiments/runner/experiment_kind.h"
 #include "experiments/runner/progress.h"
@@ -36,7 +37,7 @@ struct Shard {
   int count = 1;  // N
 };
 
-// Parses "K/N" with 1 <= K <= N (e.g. "3/10"). Throws std::invalid_argument with a message
+// Parses "K/N" with 1 <= K <= N (e.g. "3/10"). Throws base::InputError with a message
 // "--shard: expected K/N with 1 <= K <= N, got '...'".
 Shard ParseShard(const std::string& text);
 
@@ -44,7 +45,7 @@ Shard ParseShard(const std::string& text);
 // SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP + 1 (step 1 when unset) and
 // N = SLURM_ARRAY_TASK_COUNT, so `sbatch --array=0-7` and `--array=1-8` both give shards 1..8 of
 // 8. `environment` looks a variable up (std::getenv in the program; a map in tests) and returns
-// nullptr when it is unset. Throws std::invalid_argument "--shard auto: ..." naming the variable
+// nullptr when it is unset. Throws base::InputError "--shard auto: ..." naming the variable
 // that is missing or malformed, or the values that do not fit together (an array given as a
 // list such as 1,5,9 whose ids are not an evenly spaced range).
 Shard ShardFromSlurm(const std::function<const char*(const char*)>& environment);

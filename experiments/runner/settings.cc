@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "base/check.h"
 #include "base/format_number.h"
 
 namespace ltldmp::experiments::runner {
@@ -89,19 +90,20 @@ const Settings::Entry& Settings::Find(const std::string& name) const {
   }
   std::string known;
   for (const Entry& entry : entries_) known += (known.empty() ? "" : ", ") + entry.name;
-  throw std::logic_error("the experiment kind asked for setting '" + name +
-                         "', which it does not declare (its settings: " + known + ")");
+  // The kind's code asked for a name it did not declare: a bug in the kind, not in the file.
+  LTLDMP_DEMAND_MSG(false, "the experiment kind asked for setting '" + name +
+                               "', which it does not declare (its settings: " + known + ")");
+  return entries_.front();  // not reached
 }
 
 const Settings::Entry& Settings::FindTyped(const std::string& name, SettingType type,
                                            const char* getter) const {
   const Entry& entry = Find(name);
-  if (entry.type != type) {
-    throw std::logic_error(entry.location.ToString() + ": setting '" + name + "' is declared " +
-                           SettingTypeName(entry.type) +
-                           " by its experiment kind, which read it with the wrong getter: " +
-                           "expected " + GetterName(entry.type) + ", got " + getter);
-  }
+  LTLDMP_DEMAND_MSG(entry.type == type,
+                    entry.location.ToString() + ": setting '" + name + "' is declared " +
+                        SettingTypeName(entry.type) +
+                        " by its experiment kind, which read it with the wrong getter: " +
+                        "expected " + GetterName(entry.type) + ", got " + getter);
   return entry;
 }
 

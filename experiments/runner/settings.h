@@ -60,9 +60,9 @@ class Settings {
   // `entries`: one per setting of the kind, in the kind's order.
   explicit Settings(std::vector<Entry> entries);
 
-  // The typed value of setting `name`. Throw std::logic_error (naming the value's location)
-  // when the kind does not declare `name` or declares it with another type: a bug in the kind,
-  // which the runner records as a failed run.
+  // The typed value of setting `name`. LTLDMP_DEMAND fails (naming the value's location)
+  // when the kind does not declare `name` or declares it with another type: a bug in the kind's
+  // code, so the process stops with that message instead of recording a failed run.
   std::int64_t GetInt(const std::string& name) const;
   double GetDouble(const std::string& name) const;
   const std::string& GetString(const std::string& name) const;

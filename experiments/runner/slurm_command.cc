@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "base/atomic_file.h"
+#include "base/input_error.h"
 #include "experiments/runner/child_process.h"
 #include "experiments/runner/config.h"
 #include "experiments/runner/grid.h"
@@ -95,22 +96,21 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
   try {
     config = LoadExperimentConfig(args.experiment_file, kinds);
   } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitInputError;
+    return ReportError(err, e);
   }
   const std::vector<RunSpec> runs = ExpandGrid(config);
 
   SlurmJobOptions options;
   try {
     if (args.shards < 1 || args.shards > static_cast<int>(runs.size())) {
-      throw std::invalid_argument("--shards: expected 1 to " + std::to_string(runs.size()) +
-                                  ", the runs of " + config.name +
-                                  " (a shard without runs would do nothing), got " +
-                                  std::to_string(args.shards));
+      throw base::InputError("--shards: expected 1 to " + std::to_string(runs.size()) +
+                             ", the runs of " + config.name +
+                             " (a shard without runs would do nothing), got " +
+                             std::to_string(args.shards));
     }
     if (args.binary.empty() || !fs::path(args.binary).is_absolute()) {
-      throw std::invalid_argument(
-          "the ltldmp program's own path: expected an absolute path, got '" + args.binary + "'");
+      throw base::InputError("the ltldmp program's own path: expected an absolute path, got '" +
+                             args.binary + "'");
     }
     options.binary = args.binary;
     options.experiment_file = fs::absolute(args.experiment_file).lexically_normal().string();
@@ -127,9 +127,8 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
     options.sbatch_args = args.sbatch_args;
     options.retry_failed = args.retry_failed;
     CheckSlurmJobOptions(options);
-  } catch (const std::invalid_argument& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitUsageError;
+  } catch (const base::InputError& e) {
+    return ReportError(err, e, kExitUsageError);
   }
 
   std::string sbatch;
@@ -159,8 +158,7 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
     base::WriteFileAtomically(array_script, ArrayScript(options));
     base::WriteFileAtomically(merge_script, MergeScript(options));
   } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitInputError;
+    return ReportError(err, e);
   }
 
   const int total = static_cast<int>(runs.size());

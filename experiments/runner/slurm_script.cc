@@ -3,6 +3,8 @@
 #include <regex>
 #include <stdexcept>
 
+#include "base/input_error.h"
+
 namespace ltldmp::experiments::runner {
 namespace {
 
@@ -33,7 +35,7 @@ std::string RunCommand(const SlurmJobOptions& options) {
 
 void Expect(bool ok, const std::string& option, const std::string& expected,
             const std::string& got) {
-  if (!ok) throw std::invalid_argument(option + ": expected " + expected + ", got " + got);
+  if (!ok) throw base::InputError(option + ": expected " + expected + ", got " + got);
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
+
 namespace ltldmp::experiments::runner {
 
 struct SlurmJobOptions {
@@ -31,7 +33,7 @@ std::string ShellQuote(const std::string& text);
 
 // Checks `text` against Slurm's time formats: minutes, minutes:seconds,
 // hours:minutes:seconds, days-hours, days-hours:minutes, days-hours:minutes:seconds (minutes
-// and seconds after a ':' below 60), or UNLIMITED / INFINITE. Throws std::invalid_argument
+// and seconds after a ':' below 60), or UNLIMITED / INFINITE. Throws base::InputError
 // "--time: expected ... got '...'".
 void CheckSlurmTime(const std::string& text);
 
@@ -39,7 +41,7 @@ void CheckSlurmTime(const std::string& text);
 // '%' (the #SBATCH line and Slurm's log-file patterns give those a meaning), a partition that
 // is empty or has white space, an --sbatch-arg that is not an option ("-x" or "--name[=value]")
 // or has a newline; shards, parallel and cpus-per-task below their minimum; the time (above).
-// Throws std::invalid_argument naming the option, what was expected and what was got.
+// Throws base::InputError naming the option, what was expected and what was got.
 void CheckSlurmJobOptions(const SlurmJobOptions& options);
 
 // The folder of the scripts (DIR/slurm) and of the tasks' logs (DIR/slurm/logs).

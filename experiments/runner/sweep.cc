@@ -9,6 +9,7 @@
 
 #include "base/atomic_file.h"
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "experiments/runner/grid.h"
 #include "experiments/runner/parallel_for.h"
 #include "experiments/runner/result_store.h"
@@ -59,14 +60,13 @@ void PrintTiming(const SweepSummary& summary, int jobs, std::ostream& err) {
 }  // namespace
 
 void SweepOptions::Validate() const {
-  if (out_dir.empty())
-    throw std::invalid_argument("SweepOptions.out_dir: expected a folder, got ''");
+  if (out_dir.empty()) throw base::InputError("SweepOptions.out_dir: expected a folder, got ''");
   if (jobs < 1) {
-    throw std::invalid_argument("SweepOptions.jobs: expected >= 1, got " + std::to_string(jobs));
+    throw base::InputError("SweepOptions.jobs: expected >= 1, got " + std::to_string(jobs));
   }
   if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
-    throw std::invalid_argument("SweepOptions.shard_index/shard_count: expected 1 <= K <= N, got " +
-                                std::to_string(shard_index) + "/" + std::to_string(shard_count));
+    throw base::InputError("SweepOptions.shard_index/shard_count: expected 1 <= K <= N, got " +
+                           std::to_string(shard_index) + "/" + std::to_string(shard_count));
   }
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <ostream>
 
+#include "base/input_error.h"
 #include "experiments/runner/config.h"
 #include "experiments/runner/progress.h"
 
@@ -22,7 +23,7 @@ struct SweepOptions {
   bool merge_only = false;        // run nothing; only merge what the folder holds
   ProgressReporter::Options progress;
 
-  // Throws std::invalid_argument naming the bad field.
+  // Throws base::InputError naming the bad field.
   void Validate() const;
 };
 
@@ -50,7 +51,7 @@ struct SweepSummary {
 
 // Does the sweep (or, with merge_only, only the merge). Writes the table to `out` and progress,
 // warnings and the timing summary to `err`. Throws ConfigError for bad input (including a
-// results folder that holds another experiment's runs), std::invalid_argument for bad options,
+// results folder that holds another experiment's runs), base::InputError for bad options,
 // std::filesystem::filesystem_error when the folder cannot be written. Exceptions thrown by
 // runs do not escape: they are recorded as failed runs.
 SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& options,

@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "experiments/learning_wiring.h"
 
 namespace ltldmp::experiments {
@@ -18,8 +19,8 @@ TwoDMode ParseTwoDMode(std::string_view name) {
   if (const base::Named<TwoDMode>* entry = base::FindNamed(kTwoDModeNames, name)) {
     return entry->value;
   }
-  throw std::invalid_argument("unknown mode '" + std::string(name) + "' (expected " +
-                              base::OneOfNames(kTwoDModeNames) + ")");
+  throw base::InputError("unknown mode '" + std::string(name) + "' (expected " +
+                         base::OneOfNames(kTwoDModeNames) + ")");
 }
 
 train::InputLayout TwoDLayout() {
@@ -65,8 +66,8 @@ train::SetMetrics RefineSet(const train::Model& model, const std::string& spec,
 
 TwoDResult RunTwoD(const TwoDConfig& config, const TwoDProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
-  if (config.train_count < 1) throw std::invalid_argument("train_count: expected >= 1");
-  if (config.test_count < 0) throw std::invalid_argument("test_count: expected >= 0");
+  if (config.train_count < 1) throw base::InputError("train_count: expected >= 1");
+  if (config.test_count < 0) throw base::InputError("test_count: expected >= 0");
   TwoDResult result;
   result.spec = config.spec.empty() ? std::string(demos::SpecText(config.task, config.variant))
                                     : config.spec;

@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
+#include "base/name_table.h"
 #include "learn/demos/tasks.h"
 #include "learn/dmp/dmp.h"
 #include "learn/train/refine.h"
 #include "learn/train/trainer.h"
-
-#include "base/name_table.h"
 
 namespace ltldmp::experiments {
 
@@ -33,7 +33,7 @@ inline constexpr base::Named<TwoDMode> kTwoDModeNames[] = {
     {"refine", TwoDMode::kRefine}};
 
 std::string_view TwoDModeName(TwoDMode mode);
-// Throws std::invalid_argument listing the valid names.
+// Throws base::InputError listing the valid names.
 TwoDMode ParseTwoDMode(std::string_view name);
 
 struct TwoDConfig {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "base/format_number.h"
+#include "base/input_error.h"
 
 namespace ltldmp::learn::demos {
 namespace {
@@ -19,8 +20,8 @@ void CheckFinite(const Eigen::MatrixXd& m, const std::string& where, const char*
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     for (Eigen::Index c = 0; c < m.cols(); ++c) {
       if (!std::isfinite(m(r, c))) {
-        throw std::invalid_argument(where + ": " + what + " (" + std::to_string(r) + ", " +
-                                    std::to_string(c) + ") must be finite, got " + Num(m(r, c)));
+        throw base::InputError(where + ": " + what + " (" + std::to_string(r) + ", " +
+                               std::to_string(c) + ") must be finite, got " + Num(m(r, c)));
       }
     }
   }
@@ -28,7 +29,7 @@ void CheckFinite(const Eigen::MatrixXd& m, const std::string& where, const char*
 
 void CheckPolyline(const Eigen::MatrixXd& polyline, const char* where) {
   if (polyline.rows() < 2 || polyline.cols() < 1) {
-    throw std::invalid_argument(
+    throw base::InputError(
         std::string(where) + ": expected a polyline of at least 2 rows and 1 column, got " +
         std::to_string(polyline.rows()) + " x " + std::to_string(polyline.cols()));
   }
@@ -40,9 +41,9 @@ void CheckPolyline(const Eigen::MatrixXd& polyline, const char* where) {
 NaturalCubicSpline::NaturalCubicSpline(const Eigen::MatrixXd& knots) : knots_(knots) {
   const char* where = "NaturalCubicSpline";
   if (knots.rows() < 2 || knots.cols() < 1) {
-    throw std::invalid_argument(
-        std::string(where) + ": expected at least 2 knots (rows) of dimension >= 1, got " +
-        std::to_string(knots.rows()) + " x " + std::to_string(knots.cols()));
+    throw base::InputError(std::string(where) +
+                           ": expected at least 2 knots (rows) of dimension >= 1, got " +
+                           std::to_string(knots.rows()) + " x " + std::to_string(knots.cols()));
   }
   CheckFinite(knots, where, "knot entry");
   const Eigen::Index k_count = knots.rows();
@@ -51,9 +52,9 @@ NaturalCubicSpline::NaturalCubicSpline(const Eigen::MatrixXd& knots) : knots_(kn
   for (Eigen::Index k = 1; k < k_count; ++k) {
     const double chord = (knots.row(k) - knots.row(k - 1)).norm();
     if (!(chord > 0.0)) {
-      throw std::invalid_argument(std::string(where) + ": knots " + std::to_string(k - 1) +
-                                  " and " + std::to_string(k) +
-                                  " coincide; consecutive knots must differ (chord length > 0)");
+      throw base::InputError(std::string(where) + ": knots " + std::to_string(k - 1) + " and " +
+                             std::to_string(k) +
+                             " coincide; consecutive knots must differ (chord length > 0)");
     }
     parameters_(k) = parameters_(k - 1) + chord;
   }
@@ -94,9 +95,9 @@ double NaturalCubicSpline::CheckParameter(double s, const char* where) const {
   // A parameter computed as fraction * length_parameter() may round just past an end.
   const double tolerance = 1e-12 * length_parameter();
   if (!(s >= -tolerance && s <= length_parameter() + tolerance)) {
-    throw std::invalid_argument(std::string("NaturalCubicSpline::") + where +
-                                ": parameter s = " + Num(s) + " outside the spline's range [0, " +
-                                Num(length_parameter()) + "]");
+    throw base::InputError(std::string("NaturalCubicSpline::") + where +
+                           ": parameter s = " + Num(s) + " outside the spline's range [0, " +
+                           Num(length_parameter()) + "]");
   }
   return std::clamp(s, 0.0, length_parameter());
 }
@@ -124,8 +125,8 @@ Eigen::VectorXd NaturalCubicSpline::Evaluate(double s) const {
 
 Eigen::VectorXd NaturalCubicSpline::Derivative(double s, int order) const {
   if (order < 1 || order > 3) {
-    throw std::invalid_argument("NaturalCubicSpline::Derivative: order must be 1, 2 or 3, got " +
-                                std::to_string(order));
+    throw base::InputError("NaturalCubicSpline::Derivative: order must be 1, 2 or 3, got " +
+                           std::to_string(order));
   }
   s = CheckParameter(s, "Derivative");
   const int i = Segment(s);
@@ -148,8 +149,8 @@ Eigen::VectorXd NaturalCubicSpline::Derivative(double s, int order) const {
 
 Eigen::MatrixXd NaturalCubicSpline::Sample(int count) const {
   if (count < 2) {
-    throw std::invalid_argument("NaturalCubicSpline::Sample: count must be >= 2, got " +
-                                std::to_string(count));
+    throw base::InputError("NaturalCubicSpline::Sample: count must be >= 2, got " +
+                           std::to_string(count));
   }
   // Evaluate() inlined with a running segment index: dense sampling (10,000 points per
   // demonstration) must not allocate per point.
@@ -178,9 +179,9 @@ Eigen::MatrixXd NaturalCubicSpline::Sample(int count) const {
 
 Eigen::VectorXd CumulativeLength(const Eigen::MatrixXd& polyline) {
   if (polyline.rows() < 1 || polyline.cols() < 1) {
-    throw std::invalid_argument("CumulativeLength: expected a non-empty polyline, got " +
-                                std::to_string(polyline.rows()) + " x " +
-                                std::to_string(polyline.cols()));
+    throw base::InputError("CumulativeLength: expected a non-empty polyline, got " +
+                           std::to_string(polyline.rows()) + " x " +
+                           std::to_string(polyline.cols()));
   }
   CheckFinite(polyline, "CumulativeLength", "polyline entry");
   // Plain loops: this runs over 10,000-row dense curves, also in unoptimised builds.
@@ -203,15 +204,15 @@ Eigen::MatrixXd ResampleAtFractions(const Eigen::MatrixXd& polyline,
   CheckPolyline(polyline, "ResampleAtFractions");
   for (Eigen::Index j = 0; j < fractions.size(); ++j) {
     if (!(fractions(j) >= 0.0 && fractions(j) <= 1.0)) {
-      throw std::invalid_argument("ResampleAtFractions: fraction " + std::to_string(j) +
-                                  " must lie in [0, 1], got " + Num(fractions(j)));
+      throw base::InputError("ResampleAtFractions: fraction " + std::to_string(j) +
+                             " must lie in [0, 1], got " + Num(fractions(j)));
     }
   }
   const Eigen::VectorXd cumulative = CumulativeLength(polyline);
   const Eigen::Index last = polyline.rows() - 1;
   const double total = cumulative(last);
   if (!(total > 0.0)) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "ResampleAtFractions: the polyline has zero length (all its points coincide)");
   }
   const double* begin = cumulative.data();
@@ -245,8 +246,7 @@ Eigen::MatrixXd ResampleAtFractions(const Eigen::MatrixXd& polyline,
 
 Eigen::MatrixXd ResampleByArcLength(const Eigen::MatrixXd& polyline, int count) {
   if (count < 2) {
-    throw std::invalid_argument("ResampleByArcLength: count must be >= 2, got " +
-                                std::to_string(count));
+    throw base::InputError("ResampleByArcLength: count must be >= 2, got " + std::to_string(count));
   }
   Eigen::VectorXd fractions(count);
   for (int j = 0; j < count; ++j) fractions(j) = static_cast<double>(j) / (count - 1);
@@ -256,11 +256,10 @@ Eigen::MatrixXd ResampleByArcLength(const Eigen::MatrixXd& polyline, int count) 
 
 Eigen::VectorXd FastMiddleFractions(int count, double contrast) {
   if (count < 2) {
-    throw std::invalid_argument("FastMiddleFractions: count must be >= 2, got " +
-                                std::to_string(count));
+    throw base::InputError("FastMiddleFractions: count must be >= 2, got " + std::to_string(count));
   }
   if (!(contrast >= 0.0 && contrast < 1.0)) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "FastMiddleFractions: contrast must lie in [0, 1) (speed 1 - contrast at the ends "
         "must stay positive), got " +
         Num(contrast));

@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "base/input_error.h"
+
 namespace ltldmp::learn::demos {
 
 // A natural cubic spline (second derivative zero at both ends) through K >= 2 knots in R^D.
@@ -22,7 +24,7 @@ namespace ltldmp::learn::demos {
 // segment between them. Immutable after construction.
 class NaturalCubicSpline {
  public:
-  // `knots`: K x D, one knot per row. Throws std::invalid_argument when K < 2, D < 1, a value
+  // `knots`: K x D, one knot per row. Throws base::InputError when K < 2, D < 1, a value
   // is not finite, or two consecutive knots coincide (zero chord: no parameter interval).
   explicit NaturalCubicSpline(const Eigen::MatrixXd& knots);
 
@@ -35,12 +37,12 @@ class NaturalCubicSpline {
   double length_parameter() const { return parameters_(parameters_.size() - 1); }
 
   // Point at parameter s (D values). `s` must lie in [0, length_parameter()] (up to a relative
-  // 1e-12 of rounding, which is clamped); throws std::invalid_argument otherwise (or when it
+  // 1e-12 of rounding, which is clamped); throws base::InputError otherwise (or when it
   // is not finite).
   Eigen::VectorXd Evaluate(double s) const;
   // Derivative of order 1, 2 or 3 with respect to s at s (D values). At an interior knot the
   // right-hand segment is used (the first two derivatives are continuous there; the third
-  // jumps). Throws std::invalid_argument for another order or s outside the range.
+  // jumps). Throws base::InputError for another order or s outside the range.
   Eigen::VectorXd Derivative(double s, int order) const;
   // `count` >= 2 points at parameters equally spaced in [0, length_parameter()]
   // (count x D; first and last rows are the first and last knots exactly).
@@ -57,12 +59,12 @@ class NaturalCubicSpline {
 };
 
 // Cumulative length of a polyline (T x D, T >= 1): T values, the first 0, entry t the length
-// from row 0 to row t. Throws std::invalid_argument for an empty polyline or a non-finite value.
+// from row 0 to row t. Throws base::InputError for an empty polyline or a non-finite value.
 Eigen::VectorXd CumulativeLength(const Eigen::MatrixXd& polyline);
 
 // Points at arc-length fractions along a polyline: row j is the point at distance
 // fractions(j) * length from the first row, linearly interpolated between vertices; fraction 0
-// gives the first row and 1 the last row exactly. Throws std::invalid_argument when the
+// gives the first row and 1 the last row exactly. Throws base::InputError when the
 // polyline has fewer than 2 rows or zero length, a value is not finite, or a fraction is
 // outside [0, 1].
 Eigen::MatrixXd ResampleAtFractions(const Eigen::MatrixXd& polyline,
@@ -77,7 +79,7 @@ Eigen::MatrixXd ResampleByArcLength(const Eigen::MatrixXd& polyline, int count);
 //   f(u) = u - contrast * sin(2 pi u) / (2 pi),   speed f'(u) = 1 - contrast * cos(2 pi u),
 // i.e. the mean speed times (1 - contrast) at the ends and (1 + contrast) in the middle.
 // f(0) = 0, f(1) = 1, strictly increasing. `contrast` in [0, 1); throws
-// std::invalid_argument otherwise or when count < 2.
+// base::InputError otherwise or when count < 2.
 Eigen::VectorXd FastMiddleFractions(int count, double contrast);
 
 // ResampleAtFractions(polyline, FastMiddleFractions(count, contrast)): the polyline's path

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "base/numeric_table.h"
 #include "base/quote.h"
 
@@ -104,12 +105,12 @@ void WriteText(const fs::path& path, const std::string& text) {
 
 void CheckRecordFinite(const DemoRecord& record, std::size_t i) {
   if (!record.inputs.allFinite()) {
-    throw std::invalid_argument("WriteDemoFolder: record " + std::to_string(i) +
-                                " has a non-finite input");
+    throw base::InputError("WriteDemoFolder: record " + std::to_string(i) +
+                           " has a non-finite input");
   }
   if (!record.trajectory.allFinite()) {
-    throw std::invalid_argument("WriteDemoFolder: record " + std::to_string(i) +
-                                " has a non-finite trajectory value");
+    throw base::InputError("WriteDemoFolder: record " + std::to_string(i) +
+                           " has a non-finite trajectory value");
   }
 }
 
@@ -198,10 +199,10 @@ std::vector<DemoRecord> ReadDemoFolder(const fs::path& folder) {
 }
 
 void WriteDemoFolder(const fs::path& folder, const std::vector<DemoRecord>& records) {
-  if (records.empty()) throw std::invalid_argument("WriteDemoFolder: no records to write");
+  if (records.empty()) throw base::InputError("WriteDemoFolder: no records to write");
   const DemoRecord& first = records[0];
   if (first.inputs.size() < 1 || first.trajectory.rows() < 1 || first.trajectory.cols() < 1) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "WriteDemoFolder: record 0 needs at least one input and a "
         "trajectory of at least 1 x 1, got " +
         std::to_string(first.inputs.size()) + " inputs and " + Shape(first.trajectory));
@@ -209,15 +210,15 @@ void WriteDemoFolder(const fs::path& folder, const std::vector<DemoRecord>& reco
   for (std::size_t i = 0; i < records.size(); ++i) {
     const DemoRecord& record = records[i];
     if (record.inputs.size() != first.inputs.size()) {
-      throw std::invalid_argument("WriteDemoFolder: record " + std::to_string(i) + " has " +
-                                  std::to_string(record.inputs.size()) + " inputs, expected " +
-                                  std::to_string(first.inputs.size()) + " like record 0");
+      throw base::InputError("WriteDemoFolder: record " + std::to_string(i) + " has " +
+                             std::to_string(record.inputs.size()) + " inputs, expected " +
+                             std::to_string(first.inputs.size()) + " like record 0");
     }
     if (record.trajectory.rows() != first.trajectory.rows() ||
         record.trajectory.cols() != first.trajectory.cols()) {
-      throw std::invalid_argument("WriteDemoFolder: record " + std::to_string(i) + " has a " +
-                                  Shape(record.trajectory) + " trajectory, expected " +
-                                  Shape(first.trajectory) + " like record 0");
+      throw base::InputError("WriteDemoFolder: record " + std::to_string(i) + " has a " +
+                             Shape(record.trajectory) + " trajectory, expected " +
+                             Shape(first.trajectory) + " like record 0");
     }
     CheckRecordFinite(record, i);
   }
@@ -269,8 +270,8 @@ DemoRecord ToRecord(const Demonstration& demo) { return {demo.scene.Inputs(), de
 
 Demonstration FromRecord(const DemoRecord& record) {
   if (record.trajectory.cols() != 2 || record.trajectory.rows() < 1) {
-    throw std::invalid_argument("FromRecord: expected a T x 2 trajectory (T >= 1), got " +
-                                Shape(record.trajectory));
+    throw base::InputError("FromRecord: expected a T x 2 trajectory (T >= 1), got " +
+                           Shape(record.trajectory));
   }
   Demonstration demo;
   demo.scene = Scene2d::FromInputs(record.inputs);
@@ -328,10 +329,10 @@ Scene2d SceneFromAuthorsInputs(Task task, const Eigen::VectorXd& inputs) {
       break;
   }
   if (inputs.size() != expected) {
-    throw std::invalid_argument(
-        "SceneFromAuthorsInputs: the authors' " + std::string(TaskName(task)) +
-        " start state has " + std::to_string(expected) + " values (" +
-        std::to_string(expected / 2) + " points), got " + std::to_string(inputs.size()));
+    throw base::InputError("SceneFromAuthorsInputs: the authors' " + std::string(TaskName(task)) +
+                           " start state has " + std::to_string(expected) + " values (" +
+                           std::to_string(expected / 2) + " points), got " +
+                           std::to_string(inputs.size()));
   }
   Eigen::VectorXd ours(Scene2d::kNumInputs);
   for (int k = 0; k < 5; ++k) ours.segment<2>(2 * k) = inputs.segment<2>(2 * points[k]);

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "base/input_error.h"
 #include "learn/demos/tasks.h"
 
 namespace ltldmp::learn::demos {
@@ -31,7 +32,7 @@ struct DemoRecord {
 std::vector<DemoRecord> ReadDemoFolder(const std::filesystem::path& folder);
 
 // Writes records 0..n-1 (n >= 1) into `folder` (created if missing), numbers in the shortest
-// form that reads back exactly. Throws std::invalid_argument for no records, records of
+// form that reads back exactly. Throws base::InputError for no records, records of
 // different shapes or non-finite values (naming the record), std::runtime_error when the
 // folder already holds a start-state-*.txt or rollout-*.txt (a folder is written once) or a
 // file cannot be written.
@@ -39,7 +40,7 @@ void WriteDemoFolder(const std::filesystem::path& folder, const std::vector<Demo
 
 // Demonstration <-> record, with the inputs in Scene2d::Inputs() order.
 DemoRecord ToRecord(const Demonstration& demo);
-// Throws std::invalid_argument when the record does not have Scene2d::kNumInputs inputs or a
+// Throws base::InputError when the record does not have Scene2d::kNumInputs inputs or a
 // T x 2 trajectory (T >= 1).
 Demonstration FromRecord(const DemoRecord& record);
 
@@ -57,7 +58,7 @@ void WriteDemonstrations2d(const std::filesystem::path& folder,
 //   steady, slow  start, attractor, distractor 1, distractor 2, goal               (10 values)
 // Mapped to o1 = (first) attractor; o2 = avoid point / patrol 1 / distractor 1; o3 =
 // distractor 1 (avoid) / patrol 2 / distractor 2; the rest is dropped. Throws
-// std::invalid_argument when the number of values does not match the task.
+// base::InputError when the number of values does not match the task.
 Scene2d SceneFromAuthorsInputs(Task task, const Eigen::VectorXd& inputs);
 
 }  // namespace ltldmp::learn::demos

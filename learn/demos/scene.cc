@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "base/input_error.h"
+
 namespace ltldmp::learn::demos {
 namespace {
 
@@ -21,8 +23,8 @@ int SceneInputOffset(std::string_view name) {
   for (std::size_t k = 0; k < kSceneConstantNames.size(); ++k) {
     if (kSceneConstantNames[k] == name) return static_cast<int>(2 * k);
   }
-  throw std::invalid_argument("unknown scene constant '" + std::string(name) +
-                              "'; expected one of: " + ValidNames());
+  throw base::InputError("unknown scene constant '" + std::string(name) +
+                         "'; expected one of: " + ValidNames());
 }
 
 Eigen::VectorXd Scene2d::Inputs() const {
@@ -33,15 +35,15 @@ Eigen::VectorXd Scene2d::Inputs() const {
 
 Scene2d Scene2d::FromInputs(const Eigen::VectorXd& inputs) {
   if (inputs.size() != kNumInputs) {
-    throw std::invalid_argument("Scene2d::FromInputs: expected " + std::to_string(kNumInputs) +
-                                " values (start, goal, o1, o2, o3 as x y pairs), got " +
-                                std::to_string(inputs.size()));
+    throw base::InputError("Scene2d::FromInputs: expected " + std::to_string(kNumInputs) +
+                           " values (start, goal, o1, o2, o3 as x y pairs), got " +
+                           std::to_string(inputs.size()));
   }
   for (Eigen::Index k = 0; k < inputs.size(); ++k) {
     if (!std::isfinite(inputs(k))) {
-      throw std::invalid_argument("Scene2d::FromInputs: value " + std::to_string(k) + " (" +
-                                  std::string(kSceneConstantNames[k / 2]) +
-                                  (k % 2 == 0 ? ".x" : ".y") + ") must be finite");
+      throw base::InputError("Scene2d::FromInputs: value " + std::to_string(k) + " (" +
+                             std::string(kSceneConstantNames[k / 2]) + (k % 2 == 0 ? ".x" : ".y") +
+                             ") must be finite");
     }
   }
   Scene2d scene;

@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "base/input_error.h"
+
 namespace ltldmp::learn::demos {
 
 // Name of the trajectory signal in the specifications (T x 2).
@@ -34,12 +36,12 @@ struct Scene2d {
   // [start.x, start.y, goal.x, goal.y, o1.x, o1.y, o2.x, o2.y, o3.x, o3.y] (kNumInputs values).
   Eigen::VectorXd Inputs() const;
 
-  // Inverse of Inputs(). Throws std::invalid_argument when `inputs` does not have kNumInputs
+  // Inverse of Inputs(). Throws base::InputError when `inputs` does not have kNumInputs
   // values or one is not finite.
   static Scene2d FromInputs(const Eigen::VectorXd& inputs);
 
   // The value of a constant by name ("start", "goal", "o1", "o2", "o3"). Throws
-  // std::invalid_argument for another name, listing the valid ones.
+  // base::InputError for another name, listing the valid ones.
   Eigen::Vector2d Constant(std::string_view name) const;
 
   // (name, value) for every constant, in the order of kSceneConstantNames.
@@ -47,7 +49,7 @@ struct Scene2d {
 };
 
 // Offset of a constant's x value in Scene2d::Inputs() (start 0, goal 2, o1 4, o2 6, o3 8): the
-// slice an adversary perturbs when a formula names the constant. Throws std::invalid_argument
+// slice an adversary perturbs when a formula names the constant. Throws base::InputError
 // for an unknown name.
 int SceneInputOffset(std::string_view name);
 

@@ -8,6 +8,7 @@
 
 #include "base/check.h"
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "base/uniform.h"
 #include "learn/demos/curves.h"
 
@@ -33,7 +34,7 @@ Eigen::Vector2d UniformIn(std::mt19937_64& rng, const Box2d& box) {
 
 void ValidateBox(const Box2d& box, const char* field) {
   const auto bad = [&](const std::string& what) {
-    throw std::invalid_argument(std::string("GeneratorOptions.") + field + ": " + what);
+    throw base::InputError(std::string("GeneratorOptions.") + field + ": " + what);
   };
   if (!box.lo.allFinite() || !box.hi.allFinite()) {
     bad("lo and hi must be finite, got lo " + Point(box.lo) + ", hi " + Point(box.hi));
@@ -98,8 +99,7 @@ Task ParseTask(std::string_view name) {
     if (!valid.empty()) valid += ", ";
     valid += TaskName(task);
   }
-  throw std::invalid_argument("unknown 2-D task '" + std::string(name) +
-                              "'; expected one of: " + valid);
+  throw base::InputError("unknown 2-D task '" + std::string(name) + "'; expected one of: " + valid);
 }
 
 std::string_view SpecVariantName(SpecVariant variant) {
@@ -115,8 +115,8 @@ std::string_view SpecVariantName(SpecVariant variant) {
 SpecVariant ParseSpecVariant(std::string_view name) {
   if (name == "paper") return SpecVariant::kPaper;
   if (name == "authors") return SpecVariant::kAuthors;
-  throw std::invalid_argument("unknown specification variant '" + std::string(name) +
-                              "'; expected one of: paper, authors");
+  throw base::InputError("unknown specification variant '" + std::string(name) +
+                         "'; expected one of: paper, authors");
 }
 
 std::string_view SpecText(Task task, SpecVariant variant) {
@@ -143,7 +143,7 @@ void GeneratorOptions::Validate() const {
   ValidateBox(steady_attractor_box, "steady_attractor_box");
   ValidateBox(distractor_box, "distractor_box");
   const auto bad = [](const char* field, const std::string& what) {
-    throw std::invalid_argument(std::string("GeneratorOptions.") + field + ": " + what);
+    throw base::InputError(std::string("GeneratorOptions.") + field + ": " + what);
   };
   if (!(avoid_radius > 0.0 && std::isfinite(avoid_radius))) {
     bad("avoid_radius", "must be finite and > 0, got " + Num(avoid_radius));
@@ -177,8 +177,8 @@ void GeneratorOptions::Validate() const {
 Demonstration GenerateDemonstration(Task task, int samples, std::mt19937_64& rng,
                                     const GeneratorOptions& options) {
   if (samples < 2) {
-    throw std::invalid_argument("GenerateDemonstration: samples must be >= 2, got " +
-                                std::to_string(samples));
+    throw base::InputError("GenerateDemonstration: samples must be >= 2, got " +
+                           std::to_string(samples));
   }
   options.Validate();
   const bool steady = task == Task::kSteady;
@@ -259,8 +259,8 @@ std::vector<Demonstration> GenerateDemonstrations(Task task, int count, int samp
                                                   std::mt19937_64& rng,
                                                   const GeneratorOptions& options) {
   if (count < 0) {
-    throw std::invalid_argument("GenerateDemonstrations: count must be >= 0, got " +
-                                std::to_string(count));
+    throw base::InputError("GenerateDemonstrations: count must be >= 0, got " +
+                           std::to_string(count));
   }
   std::vector<Demonstration> demos;
   demos.reserve(count);

@@ -33,6 +33,7 @@
 #include <string_view>
 #include <vector>
 
+#include "base/input_error.h"
 #include "learn/demos/scene.h"
 
 namespace ltldmp::learn::demos {
@@ -49,13 +50,13 @@ inline constexpr std::array<Task, 4> kAllTasks = {Task::kAvoid, Task::kPatrol, T
 
 // "avoid", "patrol", "steady", "slow".
 std::string_view TaskName(Task task);
-// Inverse of TaskName (exact, lower case). Throws std::invalid_argument naming the bad value
+// Inverse of TaskName (exact, lower case). Throws base::InputError naming the bad value
 // and listing the valid ones.
 Task ParseTask(std::string_view name);
 
 // "paper", "authors".
 std::string_view SpecVariantName(SpecVariant variant);
-// Inverse of SpecVariantName. Throws std::invalid_argument listing the valid names.
+// Inverse of SpecVariantName. Throws base::InputError listing the valid names.
 SpecVariant ParseSpecVariant(std::string_view name);
 
 // The task's specification in the formula syntax of learn/ltl, over the signal `p` (T x 2)
@@ -108,7 +109,7 @@ struct GeneratorOptions {
   // Points of the dense spline sampling that is resampled to the demonstration (>= 2).
   int dense_samples = 10000;
 
-  // Throws std::invalid_argument naming the first bad field (e.g. "GeneratorOptions.goal_box:
+  // Throws base::InputError naming the first bad field (e.g. "GeneratorOptions.goal_box:
   // lo must be <= hi component-wise, got lo (1, 0.9), hi (0.9, 1)").
   void Validate() const;
 };
@@ -117,7 +118,7 @@ struct GeneratorOptions {
 // randomness: the same generator state gives the same demonstration, bit for bit, on every
 // platform, since the uniform numbers are taken from the raw 64-bit outputs rather than from a
 // std:: distribution). Draws, in order: start, goal, o1, then the task's own values (see
-// GeneratorOptions), then the unused objects. Throws std::invalid_argument for samples < 2
+// GeneratorOptions), then the unused objects. Throws base::InputError for samples < 2
 // or invalid options, std::runtime_error if a patrol scene could not be placed in 1000 draws
 // (only with extreme options).
 Demonstration GenerateDemonstration(Task task, int samples, std::mt19937_64& rng,

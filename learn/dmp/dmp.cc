@@ -1,12 +1,12 @@
 #include "learn/dmp/dmp.h"
 
+#include <Eigen/QR>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/QR>
-
 #include "base/format_number.h"
+#include "base/input_error.h"
 
 namespace ltldmp::learn::dmp {
 namespace {
@@ -15,8 +15,8 @@ std::string Text(double value) { return base::FormatSignificant(value, 6); }
 
 void RequirePositive(const char* field, double value) {
   if (!std::isfinite(value) || value <= 0) {
-    throw std::invalid_argument(std::string("DmpOptions.") + field +
-                                ": expected a finite number > 0, got " + Text(value));
+    throw base::InputError(std::string("DmpOptions.") + field +
+                           ": expected a finite number > 0, got " + Text(value));
   }
 }
 
@@ -24,24 +24,24 @@ void RequirePositive(const char* field, double value) {
 
 void DmpOptions::Validate() const {
   if (basis < 2) {
-    throw std::invalid_argument("DmpOptions.basis: expected at least 2 basis functions, got " +
-                                std::to_string(basis));
+    throw base::InputError("DmpOptions.basis: expected at least 2 basis functions, got " +
+                           std::to_string(basis));
   }
   if (samples < 2) {
-    throw std::invalid_argument("DmpOptions.samples: expected at least 2 samples, got " +
-                                std::to_string(samples));
+    throw base::InputError("DmpOptions.samples: expected at least 2 samples, got " +
+                           std::to_string(samples));
   }
   RequirePositive("dt", dt);
   RequirePositive("tau", tau);
   RequirePositive("alpha_x", alpha_x);
   RequirePositive("stiffness", stiffness);
   if (!std::isfinite(damping) || damping < 0) {
-    throw std::invalid_argument("DmpOptions.damping: expected a finite number >= 0, got " +
-                                Text(damping));
+    throw base::InputError("DmpOptions.damping: expected a finite number >= 0, got " +
+                           Text(damping));
   }
   if (alpha_x * dt * tau >= 1) {
-    throw std::invalid_argument("DmpOptions: alpha_x * dt * tau = " + Text(alpha_x * dt * tau) +
-                                " makes the canonical system's Euler step overshoot (expected < 1)");
+    throw base::InputError("DmpOptions: alpha_x * dt * tau = " + Text(alpha_x * dt * tau) +
+                           " makes the canonical system's Euler step overshoot (expected < 1)");
   }
 }
 
@@ -108,10 +108,11 @@ Dmp::Dmp(const DmpOptions& options) : options_(options) {
 void Dmp::CheckShapes(Eigen::Index y0, Eigen::Index g, Eigen::Index rows,
                       Eigen::Index cols) const {
   if (rows != options_.basis || cols < 1 || y0 != cols || g != cols) {
-    throw std::invalid_argument(
-        "Dmp: expected weights " + std::to_string(options_.basis) + " x D with start and goal of "
-        "size D, got weights " + std::to_string(rows) + " x " + std::to_string(cols) +
-        ", start " + std::to_string(y0) + ", goal " + std::to_string(g));
+    throw base::InputError("Dmp: expected weights " + std::to_string(options_.basis) +
+                           " x D with start and goal of "
+                           "size D, got weights " +
+                           std::to_string(rows) + " x " + std::to_string(cols) + ", start " +
+                           std::to_string(y0) + ", goal " + std::to_string(g));
   }
 }
 
@@ -121,11 +122,10 @@ void Dmp::RolloutAdjoint(const Eigen::VectorXd& y0, const Eigen::VectorXd& g,
                          Eigen::VectorXd* d_g) const {
   CheckShapes(y0.size(), g.size(), weights.rows(), weights.cols());
   if (d_rollout.rows() != options_.samples || d_rollout.cols() != weights.cols()) {
-    throw std::invalid_argument("Dmp::RolloutAdjoint: expected dL/dY of " +
-                                std::to_string(options_.samples) + " x " +
-                                std::to_string(weights.cols()) + ", got " +
-                                std::to_string(d_rollout.rows()) + " x " +
-                                std::to_string(d_rollout.cols()));
+    throw base::InputError(
+        "Dmp::RolloutAdjoint: expected dL/dY of " + std::to_string(options_.samples) + " x " +
+        std::to_string(weights.cols()) + ", got " + std::to_string(d_rollout.rows()) + " x " +
+        std::to_string(d_rollout.cols()));
   }
   const Eigen::MatrixXd bt_dy = basis_response_.transpose() * d_rollout;  // N x D
   const bool ijspeert = options_.form == DmpForm::kIjspeert;
@@ -165,13 +165,12 @@ Eigen::MatrixXd Dmp::Integrate(const Eigen::VectorXd& y0, const Eigen::VectorXd&
 namespace {
 void CheckDemonstration(const Eigen::MatrixXd& demonstration, int samples) {
   if (demonstration.rows() != samples || demonstration.cols() < 1) {
-    throw std::invalid_argument("Dmp fit: expected a demonstration of " + std::to_string(samples) +
-                                " samples (rows) x D, got " +
-                                std::to_string(demonstration.rows()) + " x " +
-                                std::to_string(demonstration.cols()));
+    throw base::InputError("Dmp fit: expected a demonstration of " + std::to_string(samples) +
+                           " samples (rows) x D, got " + std::to_string(demonstration.rows()) +
+                           " x " + std::to_string(demonstration.cols()));
   }
   if (!demonstration.allFinite()) {
-    throw std::invalid_argument("Dmp fit: the demonstration holds a non-finite value");
+    throw base::InputError("Dmp fit: the demonstration holds a non-finite value");
   }
 }
 }  // namespace
@@ -180,8 +179,8 @@ Eigen::MatrixXd Dmp::FitLeastSquares(const Eigen::MatrixXd& demonstration,
                                      double regularization) const {
   CheckDemonstration(demonstration, options_.samples);
   if (!std::isfinite(regularization) || regularization < 0) {
-    throw std::invalid_argument("Dmp::FitLeastSquares: regularization must be >= 0, got " +
-                                Text(regularization));
+    throw base::InputError("Dmp::FitLeastSquares: regularization must be >= 0, got " +
+                           Text(regularization));
   }
   const Eigen::VectorXd y0 = demonstration.row(0).transpose();
   const Eigen::VectorXd g = demonstration.row(options_.samples - 1).transpose();

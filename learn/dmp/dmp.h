@@ -9,9 +9,10 @@
 //
 // A Dmp is an immutable description (like mjModel); rollouts are values it produces.
 
+#include <Eigen/Core>
 #include <type_traits>
 
-#include <Eigen/Core>
+#include "base/input_error.h"
 
 namespace ltldmp::learn::dmp {
 
@@ -32,7 +33,7 @@ struct DmpOptions {
   double stiffness = 156.25;  // K = alpha_y * beta_y
   double damping = 25.0;      // D = alpha_y (critically damped with K = D^2 / 4)
   DmpForm form = DmpForm::kModified;
-  // Throws std::invalid_argument naming the bad field.
+  // Throws base::InputError naming the bad field.
   void Validate() const;
 };
 

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "base/parse_number.h"
 
 namespace ltldmp::learn::ltl {
@@ -40,16 +41,16 @@ void CheckWindow(const Window& window) {
   const bool unbounded = window.lo == 0 && window.hi == Window::kUnbounded;
   const bool bounded = window.lo >= 0 && window.hi != Window::kUnbounded && window.lo <= window.hi;
   if (!unbounded && !bounded) {
-    throw std::invalid_argument("window [" + std::to_string(window.lo) + ", " +
-                                std::to_string(window.hi) +
-                                "]: expected 0 <= lo <= hi < infinity, or the unbounded window");
+    throw base::InputError("window [" + std::to_string(window.lo) + ", " +
+                           std::to_string(window.hi) +
+                           "]: expected 0 <= lo <= hi < infinity, or the unbounded window");
   }
 }
 
 // The fewest %g digits that read back as exactly `value`, locale-free (the parser reads '.'
 // whatever the locale; "1e+02", not "100", as printf's %g writes it).
 std::string FormatNumber(double value) {
-  if (!std::isfinite(value)) throw std::invalid_argument("formula numbers must be finite");
+  if (!std::isfinite(value)) throw base::InputError("formula numbers must be finite");
   std::string text;
   for (int digits = 1; digits <= base::kMaxFormatDigits; ++digits) {
     text = base::FormatSignificant(value, digits);
@@ -311,7 +312,7 @@ TermPtr MakeNumber(double value, int column) {
 }
 
 TermPtr MakeVector(std::vector<double> values, int column) {
-  if (values.empty()) throw std::invalid_argument("a vector literal needs at least one value");
+  if (values.empty()) throw base::InputError("a vector literal needs at least one value");
   auto term = std::make_shared<Term>();
   term->kind = TermKind::kVector;
   term->numbers = std::move(values);
@@ -320,7 +321,7 @@ TermPtr MakeVector(std::vector<double> values, int column) {
 }
 
 TermPtr MakeName(std::string name, int column) {
-  if (name.empty()) throw std::invalid_argument("a name must not be empty");
+  if (name.empty()) throw base::InputError("a name must not be empty");
   auto term = std::make_shared<Term>();
   term->kind = TermKind::kName;
   term->name = std::move(name);
@@ -329,7 +330,7 @@ TermPtr MakeName(std::string name, int column) {
 }
 
 TermPtr MakeIndex(TermPtr x, int component, int column) {
-  if (component < 0) throw std::invalid_argument("an index must not be negative");
+  if (component < 0) throw base::InputError("an index must not be negative");
   auto term = std::make_shared<Term>();
   term->kind = TermKind::kIndex;
   term->first = component;
@@ -341,8 +342,8 @@ TermPtr MakeIndex(TermPtr x, int component, int column) {
 
 TermPtr MakeSlice(TermPtr x, int first, int last, int column) {
   if (first < 0 || last <= first) {
-    throw std::invalid_argument("slice [" + std::to_string(first) + ":" + std::to_string(last) +
-                                "]: expected 0 <= first < last");
+    throw base::InputError("slice [" + std::to_string(first) + ":" + std::to_string(last) +
+                           "]: expected 0 <= first < last");
   }
   auto term = std::make_shared<Term>();
   term->kind = TermKind::kSlice;
@@ -366,14 +367,14 @@ TermPtr MakeTerm(TermKind kind, std::vector<TermPtr> args, int column) {
   const int arity = TermArity(kind);
   if (arity == 0 || kind == TermKind::kIndex || kind == TermKind::kSlice ||
       kind == TermKind::kPow) {
-    throw std::invalid_argument("MakeTerm: use the dedicated Make function for this kind");
+    throw base::InputError("MakeTerm: use the dedicated Make function for this kind");
   }
   if (static_cast<int>(args.size()) != arity) {
-    throw std::invalid_argument("MakeTerm: expected " + std::to_string(arity) +
-                                " arguments, got " + std::to_string(args.size()));
+    throw base::InputError("MakeTerm: expected " + std::to_string(arity) + " arguments, got " +
+                           std::to_string(args.size()));
   }
   for (const TermPtr& arg : args) {
-    if (!arg) throw std::invalid_argument("MakeTerm: null argument");
+    if (!arg) throw base::InputError("MakeTerm: null argument");
   }
   auto term = std::make_shared<Term>();
   term->kind = kind;
@@ -390,7 +391,7 @@ FormulaPtr MakeConstant(bool value, int column) {
 }
 
 FormulaPtr MakeCompare(TermPtr lhs, Comparison comparison, TermPtr rhs, int column) {
-  if (!lhs || !rhs) throw std::invalid_argument("MakeCompare: null term");
+  if (!lhs || !rhs) throw base::InputError("MakeCompare: null term");
   auto formula = std::make_shared<Formula>();
   formula->kind = FormulaKind::kCompare;
   formula->comparison = comparison;
@@ -407,7 +408,7 @@ FormulaPtr MakeFormula(FormulaKind kind, std::vector<FormulaPtr> args, Window wi
     case FormulaKind::kTrue:
     case FormulaKind::kFalse:
     case FormulaKind::kCompare:
-      throw std::invalid_argument("MakeFormula: use MakeConstant or MakeCompare for this kind");
+      throw base::InputError("MakeFormula: use MakeConstant or MakeCompare for this kind");
     case FormulaKind::kAnd:
     case FormulaKind::kOr:
       min_args = 2;
@@ -423,18 +424,18 @@ FormulaPtr MakeFormula(FormulaKind kind, std::vector<FormulaPtr> args, Window wi
       break;
   }
   if (args.size() < min_args || args.size() > max_args) {
-    throw std::invalid_argument("MakeFormula: wrong number of arguments (" +
-                                std::to_string(args.size()) + ")");
+    throw base::InputError("MakeFormula: wrong number of arguments (" +
+                           std::to_string(args.size()) + ")");
   }
   for (const FormulaPtr& arg : args) {
-    if (!arg) throw std::invalid_argument("MakeFormula: null argument");
+    if (!arg) throw base::InputError("MakeFormula: null argument");
   }
   const bool windowed = kind == FormulaKind::kAlways || kind == FormulaKind::kEventually ||
                         kind == FormulaKind::kUntil || kind == FormulaKind::kRelease;
   if (windowed) {
     CheckWindow(window);
   } else if (window.bounded()) {
-    throw std::invalid_argument("MakeFormula: only G, F, U and R take a window");
+    throw base::InputError("MakeFormula: only G, F, U and R take a window");
   }
   auto formula = std::make_shared<Formula>();
   formula->kind = kind;

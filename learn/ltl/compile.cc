@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "base/check.h"
+#include "base/input_error.h"
 #include "learn/ltl/parser.h"
 
 namespace ltldmp::learn::ltl {
@@ -28,13 +29,13 @@ bool IsComparison(NodeKind kind) {
 // ------------------------------------------------------------------------------------------------
 
 void Signature::CheckNew(const std::string& name, int dim) const {
-  if (name.empty()) throw std::invalid_argument("signature: a name must not be empty");
+  if (name.empty()) throw base::InputError("signature: a name must not be empty");
   if (dim < 1) {
-    throw std::invalid_argument("signature: '" + name + "' must have dimension >= 1, got " +
-                                std::to_string(dim));
+    throw base::InputError("signature: '" + name + "' must have dimension >= 1, got " +
+                           std::to_string(dim));
   }
   if (FindSignal(name) || FindConstant(name)) {
-    throw std::invalid_argument("signature: the name '" + name + "' is already taken");
+    throw base::InputError("signature: the name '" + name + "' is already taken");
   }
 }
 
@@ -68,7 +69,7 @@ std::optional<int> Signature::FindConstant(std::string_view name) const {
 }
 
 CompileError::CompileError(std::string_view text, int column, const std::string& message)
-    : std::invalid_argument(FormatSourceError(text, column, message)),
+    : base::InputError(FormatSourceError(text, column, message)),
       column_(column),
       reason_(message) {}
 
@@ -477,7 +478,7 @@ std::shared_ptr<const CompiledFormula> CompiledFormula::Compile(std::string_view
 std::shared_ptr<const CompiledFormula> CompiledFormula::Compile(FormulaPtr formula,
                                                                 const Signature& signature,
                                                                 std::string_view text) {
-  if (!formula) throw std::invalid_argument("CompiledFormula::Compile: null formula");
+  if (!formula) throw base::InputError("CompiledFormula::Compile: null formula");
   std::shared_ptr<CompiledFormula> compiled(new CompiledFormula());
   compiled->signature_ = signature;
   compiled->formula_ = std::move(formula);
@@ -495,34 +496,33 @@ void CompiledFormula::CheckTrace(const Trace& trace) const {
   const auto& signals = signature_.signals();
   const auto& constants = signature_.constants();
   if (trace.signals.size() != signals.size()) {
-    throw std::invalid_argument("trace: expected " + std::to_string(signals.size()) +
-                                " signals, got " + std::to_string(trace.signals.size()));
+    throw base::InputError("trace: expected " + std::to_string(signals.size()) + " signals, got " +
+                           std::to_string(trace.signals.size()));
   }
   if (trace.constants.size() != constants.size()) {
-    throw std::invalid_argument("trace: expected " + std::to_string(constants.size()) +
-                                " constants, got " + std::to_string(trace.constants.size()));
+    throw base::InputError("trace: expected " + std::to_string(constants.size()) +
+                           " constants, got " + std::to_string(trace.constants.size()));
   }
   if (signals.empty()) {
-    throw std::invalid_argument("trace: a formula is evaluated over at least one signal");
+    throw base::InputError("trace: a formula is evaluated over at least one signal");
   }
   const Eigen::Index length = trace.signals[0].rows();
-  if (length < 1) throw std::invalid_argument("trace: empty (no samples)");
+  if (length < 1) throw base::InputError("trace: empty (no samples)");
   for (size_t k = 0; k < signals.size(); ++k) {
     const Eigen::MatrixXd& values = trace.signals[k];
     if (values.rows() != length || values.cols() != signals[k].dim) {
-      throw std::invalid_argument(
-          "trace: signal '" + signals[k].name + "' expected " + std::to_string(length) + " x " +
-          std::to_string(signals[k].dim) + " values, got " + std::to_string(values.rows()) +
-          " x " + std::to_string(values.cols()));
+      throw base::InputError("trace: signal '" + signals[k].name + "' expected " +
+                             std::to_string(length) + " x " + std::to_string(signals[k].dim) +
+                             " values, got " + std::to_string(values.rows()) + " x " +
+                             std::to_string(values.cols()));
     }
     if (!values.allFinite()) {
       for (Eigen::Index t = 0; t < values.rows(); ++t) {
         for (Eigen::Index c = 0; c < values.cols(); ++c) {
           if (!std::isfinite(values(t, c))) {
-            throw std::invalid_argument("trace: signal '" + signals[k].name + "' sample " +
-                                        std::to_string(t) + " component " + std::to_string(c) +
-                                        " is " + std::to_string(values(t, c)) +
-                                        " (expected a finite number)");
+            throw base::InputError("trace: signal '" + signals[k].name + "' sample " +
+                                   std::to_string(t) + " component " + std::to_string(c) + " is " +
+                                   std::to_string(values(t, c)) + " (expected a finite number)");
           }
         }
       }
@@ -531,15 +531,15 @@ void CompiledFormula::CheckTrace(const Trace& trace) const {
   for (size_t k = 0; k < constants.size(); ++k) {
     const Eigen::VectorXd& values = trace.constants[k];
     if (values.size() != constants[k].dim) {
-      throw std::invalid_argument("trace: constant '" + constants[k].name + "' expected " +
-                                  std::to_string(constants[k].dim) + " values, got " +
-                                  std::to_string(values.size()));
+      throw base::InputError("trace: constant '" + constants[k].name + "' expected " +
+                             std::to_string(constants[k].dim) + " values, got " +
+                             std::to_string(values.size()));
     }
     for (Eigen::Index c = 0; c < values.size(); ++c) {
       if (!std::isfinite(values(c))) {
-        throw std::invalid_argument("trace: constant '" + constants[k].name + "' component " +
-                                    std::to_string(c) + " is " + std::to_string(values(c)) +
-                                    " (expected a finite number)");
+        throw base::InputError("trace: constant '" + constants[k].name + "' component " +
+                               std::to_string(c) + " is " + std::to_string(values(c)) +
+                               " (expected a finite number)");
       }
     }
   }

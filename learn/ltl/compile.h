@@ -5,6 +5,7 @@
 // negation normal form the loss is defined on. A CompiledFormula is immutable and can be
 // shared by threads; evaluation state lives in an Evaluator (see evaluate.h).
 
+#include <Eigen/Core>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -13,8 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "base/input_error.h"
 #include "learn/ltl/ast.h"
 #include "learn/ltl/program.h"
 
@@ -27,7 +27,7 @@ class Signature {
     std::string name;
     int dim = 1;
   };
-  // Returns the slot of the new entry. Throws std::invalid_argument for an empty or
+  // Returns the slot of the new entry. Throws base::InputError for an empty or
   // duplicate name or dim < 1.
   int AddSignal(std::string name, int dim);
   int AddConstant(std::string name, int dim);
@@ -60,10 +60,10 @@ using Trace = TraceT<double>;
 // A zero trace shaped for `signature` with `length` samples (also the shape of a gradient).
 Trace MakeZeroTrace(const Signature& signature, int length);
 
-// Name-binding and dimension errors: an invalid_argument whose message points into the
+// Name-binding and dimension errors: an input error whose message points into the
 // formula text with a column and caret, like ParseError, and which keeps the column (0-based)
 // and the bare reason as data for callers that present errors their own way.
-class CompileError : public std::invalid_argument {
+class CompileError : public base::InputError {
  public:
   CompileError(std::string_view text, int column, const std::string& message);
   int column() const { return column_; }
@@ -96,7 +96,7 @@ class CompiledFormula {
   std::string NnfString() const;
 
   // Checks that `trace` fits the signature: shapes, one common T >= 1, finite values.
-  // Throws std::invalid_argument naming the signal or constant, sample and component.
+  // Throws base::InputError naming the signal or constant, sample and component.
   void CheckTrace(const Trace& trace) const;
 
  private:

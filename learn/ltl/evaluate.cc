@@ -4,6 +4,7 @@
 #include <string>
 
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "learn/ltl/adjoint.h"
 #include "learn/ltl/boolean.h"
 #include "learn/ltl/forward_impl.h"
@@ -13,20 +14,19 @@ namespace ltldmp::learn::ltl {
 void LossOptions::Validate() const {
   auto number = [](double v) { return base::FormatSignificant(v, 6); };
   if (!std::isfinite(gamma) || gamma < 0) {
-    throw std::invalid_argument("LossOptions.gamma: expected a finite number >= 0, got " +
-                                number(gamma));
+    throw base::InputError("LossOptions.gamma: expected a finite number >= 0, got " +
+                           number(gamma));
   }
   if (!std::isfinite(margin) || margin < 0) {
-    throw std::invalid_argument("LossOptions.margin: expected a finite number >= 0, got " +
-                                number(margin));
+    throw base::InputError("LossOptions.margin: expected a finite number >= 0, got " +
+                           number(margin));
   }
   if (!std::isfinite(zeta) || zeta <= 0) {
-    throw std::invalid_argument("LossOptions.zeta: expected a finite number > 0, got " +
-                                number(zeta));
+    throw base::InputError("LossOptions.zeta: expected a finite number > 0, got " + number(zeta));
   }
   if (!std::isfinite(false_loss) || false_loss <= 0) {
-    throw std::invalid_argument("LossOptions.false_loss: expected a finite number > 0, got " +
-                                number(false_loss));
+    throw base::InputError("LossOptions.false_loss: expected a finite number > 0, got " +
+                           number(false_loss));
   }
 }
 
@@ -38,7 +38,7 @@ struct Evaluator::Workspace {
 
 Evaluator::Evaluator(std::shared_ptr<const CompiledFormula> formula)
     : formula_(std::move(formula)), workspace_(std::make_unique<Workspace>()) {
-  if (!formula_) throw std::invalid_argument("Evaluator: null formula");
+  if (!formula_) throw base::InputError("Evaluator: null formula");
 }
 Evaluator::~Evaluator() = default;
 Evaluator::Evaluator(Evaluator&&) noexcept = default;
@@ -47,9 +47,9 @@ Evaluator& Evaluator::operator=(Evaluator&&) noexcept = default;
 namespace {
 void CheckIndex(int at, int length) {
   if (at < 0 || at >= length) {
-    throw std::invalid_argument("evaluation index " + std::to_string(at) +
-                                " is outside the trace (expected 0 <= index < " +
-                                std::to_string(length) + ")");
+    throw base::InputError("evaluation index " + std::to_string(at) +
+                           " is outside the trace (expected 0 <= index < " +
+                           std::to_string(length) + ")");
   }
 }
 // A term such as sqrt(q) or 1 / q can be undefined for some samples of a finite trace.
@@ -59,7 +59,7 @@ void CheckTerms(const internal::Program& program, const std::vector<internal::Va
     for (Eigen::Index t = 0; t < terms[k].rows(); ++t) {
       for (Eigen::Index c = 0; c < terms[k].cols(); ++c) {
         if (std::isfinite(terms[k](t, c))) continue;
-        throw std::invalid_argument(
+        throw base::InputError(
             "the term '" + internal::TermToString(program, static_cast<int>(k)) + "' is " +
             std::to_string(terms[k](t, c)) + " at sample " + std::to_string(t) +
             (terms[k].cols() > 1 ? " component " + std::to_string(c) : std::string()) +
@@ -82,7 +82,7 @@ double Evaluator::Loss(const Trace& trace, const LossOptions& options, int at) {
 
 double Evaluator::LossAndGradient(const Trace& trace, const LossOptions& options, int at,
                                   Trace* gradient) {
-  if (gradient == nullptr) throw std::invalid_argument("LossAndGradient: null gradient");
+  if (gradient == nullptr) throw base::InputError("LossAndGradient: null gradient");
   const double loss = Loss(trace, options, at);
   gradient->signals.resize(trace.signals.size());
   for (size_t k = 0; k < trace.signals.size(); ++k) {
@@ -132,7 +132,7 @@ std::vector<double> LossAndGradientBatch(std::shared_ptr<const CompiledFormula> 
                                          const std::vector<Trace>& traces,
                                          const LossOptions& options, int at,
                                          std::vector<Trace>* gradients) {
-  if (gradients == nullptr) throw std::invalid_argument("LossAndGradientBatch: null gradients");
+  if (gradients == nullptr) throw base::InputError("LossAndGradientBatch: null gradients");
   Evaluator evaluator(std::move(formula));
   gradients->resize(traces.size());
   std::vector<double> losses(traces.size());

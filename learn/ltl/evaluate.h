@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "base/input_error.h"
 #include "base/name_table.h"
 #include "learn/ltl/compile.h"
 
@@ -32,7 +33,7 @@ struct LossOptions {
   // max(a - b + margin, 0) for a <= b, so minimising pushes motions strictly inside the
   // constraint. 0 is docs/ltl.md's loss. The exact loss and the verdict never use it.
   double margin = 0.0;
-  // Throws std::invalid_argument naming the field: gamma and margin must be finite and >= 0,
+  // Throws base::InputError naming the field: gamma and margin must be finite and >= 0,
   // zeta and false_loss finite and > 0 (a zero would make violated formulas look satisfied).
   void Validate() const;
 };
@@ -47,7 +48,7 @@ struct Evaluation {
 // are kept between calls, so repeated evaluation does not allocate. Not thread-safe: use one
 // Evaluator per thread. `at` is the sample index the formula is evaluated at (0 <= at < T).
 // All methods check the trace (CompiledFormula::CheckTrace), the options and `at`, and throw
-// std::invalid_argument on bad input.
+// base::InputError on bad input.
 class Evaluator {
  public:
   explicit Evaluator(std::shared_ptr<const CompiledFormula> formula);

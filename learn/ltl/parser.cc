@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "base/check.h"
+#include "base/input_error.h"
 #include "base/parse_number.h"
 #include "base/quote.h"
 
@@ -585,7 +586,7 @@ std::string FormatSourceError(std::string_view text, int column, const std::stri
 }
 
 ParseError::ParseError(std::string_view text, int column, const std::string& message)
-    : std::invalid_argument(FormatSourceError(text, column, message)),
+    : base::InputError(FormatSourceError(text, column, message)),
       column_(column),
       reason_(message) {}
 

@@ -13,11 +13,12 @@
 #include <string>
 #include <string_view>
 
+#include "base/input_error.h"
 #include "learn/ltl/ast.h"
 
 namespace ltldmp::learn::ltl {
 
-class ParseError : public std::invalid_argument {
+class ParseError : public base::InputError {
  public:
   // `column` is 0-based; `what()` reads
   //   "column 7: expected ')', got '&'\n  G(p & q\n        ^"

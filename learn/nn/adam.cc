@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
+
 namespace ltldmp::learn::nn {
 namespace {
 
@@ -17,15 +19,15 @@ std::string Str(double value) {
 
 void CheckFinitePositive(double value, const char* field) {
   if (!std::isfinite(value) || value <= 0) {
-    throw std::invalid_argument(std::string("AdamOptions.") + field +
-                                ": expected a finite number > 0, got " + Str(value));
+    throw base::InputError(std::string("AdamOptions.") + field +
+                           ": expected a finite number > 0, got " + Str(value));
   }
 }
 
 void CheckDecay(double value, const char* field) {
   if (!(value >= 0 && value < 1)) {  // also rejects NaN
-    throw std::invalid_argument(std::string("AdamOptions.") + field +
-                                ": expected a number in [0, 1), got " + Str(value));
+    throw base::InputError(std::string("AdamOptions.") + field +
+                           ": expected a number in [0, 1), got " + Str(value));
   }
 }
 
@@ -47,9 +49,9 @@ void Adam::Reset() {
 }
 
 void Adam::Step(const Gradients& gradients, Mlp* mlp) {
-  if (mlp == nullptr) throw std::invalid_argument("Adam::Step: null network");
+  if (mlp == nullptr) throw base::InputError("Adam::Step: null network");
   if (!gradients.Matches(mlp->shape())) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "Adam::Step: gradients: expected the network's shape " + mlp->shape().ToString() +
         ", got " +
         (gradients.num_layers() == 0 ? std::string("an empty set") : gradients.shape().ToString()));
@@ -60,20 +62,19 @@ void Adam::Step(const Gradients& gradients, Mlp* mlp) {
 void Adam::Step(const Eigen::Ref<const Eigen::VectorXd>& gradient,
                 Eigen::Ref<Eigen::VectorXd> parameters) {
   if (gradient.size() != parameters.size()) {
-    throw std::invalid_argument(
-        "Adam::Step: gradient: expected " + std::to_string(parameters.size()) +
-        " entries (one per parameter), got " + std::to_string(gradient.size()));
+    throw base::InputError("Adam::Step: gradient: expected " + std::to_string(parameters.size()) +
+                           " entries (one per parameter), got " + std::to_string(gradient.size()));
   }
   if (step_count_ > 0 && parameters.size() != m_.size()) {
-    throw std::invalid_argument("Adam::Step: parameters: expected " + std::to_string(m_.size()) +
-                                " entries (the size at the first step), got " +
-                                std::to_string(parameters.size()));
+    throw base::InputError("Adam::Step: parameters: expected " + std::to_string(m_.size()) +
+                           " entries (the size at the first step), got " +
+                           std::to_string(parameters.size()));
   }
   if (!gradient.allFinite()) {
     for (Eigen::Index i = 0; i < gradient.size(); ++i) {
       if (!std::isfinite(gradient[i])) {
-        throw std::invalid_argument("Adam::Step: gradient: expected finite values, got " +
-                                    Str(gradient[i]) + " at index " + std::to_string(i));
+        throw base::InputError("Adam::Step: gradient: expected finite values, got " +
+                               Str(gradient[i]) + " at index " + std::to_string(i));
       }
     }
   }

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "base/input_error.h"
 #include "learn/nn/mlp.h"
 
 namespace ltldmp::learn::nn {
@@ -23,7 +24,7 @@ struct AdamOptions {
   double beta1 = 0.9;           // decay of the first moment, in [0, 1)
   double beta2 = 0.999;         // decay of the second moment, in [0, 1)
   double epsilon = 1e-8;        // added to sqrt(v_hat), finite and > 0
-  // Throws std::invalid_argument naming the bad field ("AdamOptions.beta1: expected a number
+  // Throws base::InputError naming the bad field ("AdamOptions.beta1: expected a number
   // in [0, 1), got 1").
   void Validate() const;
 };
@@ -32,7 +33,7 @@ struct AdamOptions {
 // size is fixed by the first Step; Reset() forgets it.
 class Adam {
  public:
-  // Throws std::invalid_argument if options.Validate() throws.
+  // Throws base::InputError if options.Validate() throws.
   explicit Adam(const AdamOptions& options = AdamOptions());
 
   const AdamOptions& options() const { return options_; }
@@ -43,12 +44,12 @@ class Adam {
   const Eigen::VectorXd& second_moment() const { return v_; }
 
   // One Adam step on `mlp`'s parameters with `gradients` (as from Mlp::Backward).
-  // Throws std::invalid_argument if mlp is null, gradients has another shape than mlp, or
+  // Throws base::InputError if mlp is null, gradients has another shape than mlp, or
   // as the flat Step below; on a throw nothing changes.
   void Step(const Gradients& gradients, Mlp* mlp);
 
   // One Adam step on any flat parameter vector: parameters -= update(gradient).
-  // Throws std::invalid_argument if the sizes differ, the size differs from that of the
+  // Throws base::InputError if the sizes differ, the size differs from that of the
   // first step, or a gradient entry is not finite (the message names its index: a trainer
   // should stop on a non-finite loss or gradient and report it); on a throw nothing changes.
   void Step(const Eigen::Ref<const Eigen::VectorXd>& gradient,

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "base/check.h"
+#include "base/input_error.h"
 #include "base/uniform.h"
 
 namespace ltldmp::learn::nn {
@@ -28,8 +29,8 @@ void CheckFiniteVector(const Eigen::VectorXd& values, const std::string& where) 
   if (values.allFinite()) return;
   for (Eigen::Index i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
-      throw std::invalid_argument(where + ": expected finite values, got " + Str(values[i]) +
-                                  " at index " + Str(static_cast<std::int64_t>(i)));
+      throw base::InputError(where + ": expected finite values, got " + Str(values[i]) +
+                             " at index " + Str(static_cast<std::int64_t>(i)));
     }
   }
 }
@@ -42,21 +43,21 @@ void CheckFiniteVector(const Eigen::VectorXd& values, const std::string& where) 
 
 void MlpShape::Validate() const {
   if (inputs < 1) {
-    throw std::invalid_argument("MlpShape.inputs: expected a width >= 1, got " + Str(inputs));
+    throw base::InputError("MlpShape.inputs: expected a width >= 1, got " + Str(inputs));
   }
   for (size_t i = 0; i < hidden.size(); ++i) {
     if (hidden[i] < 1) {
-      throw std::invalid_argument("MlpShape.hidden[" + std::to_string(i) +
-                                  "]: expected a width >= 1, got " + Str(hidden[i]));
+      throw base::InputError("MlpShape.hidden[" + std::to_string(i) +
+                             "]: expected a width >= 1, got " + Str(hidden[i]));
     }
   }
   if (outputs < 1) {
-    throw std::invalid_argument("MlpShape.outputs: expected a width >= 1, got " + Str(outputs));
+    throw base::InputError("MlpShape.outputs: expected a width >= 1, got " + Str(outputs));
   }
   const std::int64_t count = ParameterCount();
   if (count > kMaxMlpParameters) {
-    throw std::invalid_argument("MlpShape: expected at most " + Str(kMaxMlpParameters) +
-                                " parameters, got " + Str(count) + " for " + ToString());
+    throw base::InputError("MlpShape: expected at most " + Str(kMaxMlpParameters) +
+                           " parameters, got " + Str(count) + " for " + ToString());
   }
 }
 
@@ -110,8 +111,8 @@ Gradients::Gradients(const MlpShape& shape) : shape_(shape) {
 
 int Gradients::CheckLayer(int layer) const {
   if (layer < 0 || layer >= num_layers()) {
-    throw std::invalid_argument("Gradients: expected a layer index in [0, " + Str(num_layers()) +
-                                "), got " + Str(layer));
+    throw base::InputError("Gradients: expected a layer index in [0, " + Str(num_layers()) +
+                           "), got " + Str(layer));
   }
   return layer;
 }
@@ -137,7 +138,7 @@ Eigen::Map<Eigen::VectorXd> Gradients::mutable_bias(int layer) {
 }
 
 void Gradients::GetFlat(Eigen::VectorXd* out) const {
-  if (out == nullptr) throw std::invalid_argument("Gradients::GetFlat: null output vector");
+  if (out == nullptr) throw base::InputError("Gradients::GetFlat: null output vector");
   *out = values_;
 }
 
@@ -178,8 +179,8 @@ Mlp::Mlp(const MlpShape& shape, const Eigen::VectorXd& parameters) : Mlp(shape) 
 
 int Mlp::CheckLayer(int layer) const {
   if (layer < 0 || layer >= num_layers()) {
-    throw std::invalid_argument("Mlp: expected a layer index in [0, " + Str(num_layers()) +
-                                "), got " + Str(layer));
+    throw base::InputError("Mlp: expected a layer index in [0, " + Str(num_layers()) + "), got " +
+                           Str(layer));
   }
   return layer;
 }
@@ -196,15 +197,15 @@ Eigen::Map<const Eigen::VectorXd> Mlp::bias(int layer) const {
 }
 
 void Mlp::GetParameters(Eigen::VectorXd* out) const {
-  if (out == nullptr) throw std::invalid_argument("Mlp::GetParameters: null output vector");
+  if (out == nullptr) throw base::InputError("Mlp::GetParameters: null output vector");
   *out = parameters_;
 }
 
 void Mlp::SetParameters(const Eigen::VectorXd& parameters) {
   if (parameters.size() != parameters_.size()) {
-    throw std::invalid_argument("Mlp::SetParameters: expected " + Str(parameters_.size()) +
-                                " parameters for a " + shape_.ToString() + " network, got " +
-                                Str(parameters.size()));
+    throw base::InputError("Mlp::SetParameters: expected " + Str(parameters_.size()) +
+                           " parameters for a " + shape_.ToString() + " network, got " +
+                           Str(parameters.size()));
   }
   CheckFiniteVector(parameters, "Mlp::SetParameters");
   parameters_ = parameters;
@@ -212,19 +213,18 @@ void Mlp::SetParameters(const Eigen::VectorXd& parameters) {
 
 const Eigen::MatrixXd& Mlp::Forward(const Eigen::Ref<const Eigen::MatrixXd>& inputs,
                                     Workspace* workspace) const {
-  if (workspace == nullptr) throw std::invalid_argument("Mlp::Forward: null workspace");
+  if (workspace == nullptr) throw base::InputError("Mlp::Forward: null workspace");
   if (inputs.rows() != shape_.inputs) {
-    throw std::invalid_argument("Mlp::Forward: inputs: expected " + Str(shape_.inputs) +
-                                " rows (one example per column) for a " + shape_.ToString() +
-                                " network, got " + Str(inputs.rows()) + " x " + Str(inputs.cols()));
+    throw base::InputError("Mlp::Forward: inputs: expected " + Str(shape_.inputs) +
+                           " rows (one example per column) for a " + shape_.ToString() +
+                           " network, got " + Str(inputs.rows()) + " x " + Str(inputs.cols()));
   }
   if (!inputs.allFinite()) {
     for (Eigen::Index j = 0; j < inputs.cols(); ++j) {
       for (Eigen::Index i = 0; i < inputs.rows(); ++i) {
         if (!std::isfinite(inputs(i, j))) {
-          throw std::invalid_argument("Mlp::Forward: inputs: expected finite values, got " +
-                                      Str(inputs(i, j)) + " at row " + Str(i) + ", column " +
-                                      Str(j));
+          throw base::InputError("Mlp::Forward: inputs: expected finite values, got " +
+                                 Str(inputs(i, j)) + " at row " + Str(i) + ", column " + Str(j));
         }
       }
     }
@@ -254,9 +254,9 @@ Eigen::MatrixXd Mlp::Forward(const Eigen::Ref<const Eigen::MatrixXd>& inputs) co
 
 void Mlp::Backward(Workspace* workspace, const Eigen::Ref<const Eigen::MatrixXd>& d_outputs,
                    Gradients* gradients, Eigen::MatrixXd* d_inputs, GradientMode mode) const {
-  if (workspace == nullptr) throw std::invalid_argument("Mlp::Backward: null workspace");
+  if (workspace == nullptr) throw base::InputError("Mlp::Backward: null workspace");
   if (gradients == nullptr && d_inputs == nullptr) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "Mlp::Backward: expected gradients or d_inputs (or both), got two null pointers");
   }
   Workspace& ws = *workspace;
@@ -267,23 +267,22 @@ void Mlp::Backward(Workspace* workspace, const Eigen::Ref<const Eigen::MatrixXd>
                ws.activations_[l + 1].rows() == slices_[l].outputs;
   }
   if (!shape_ok) {
-    throw std::invalid_argument("Mlp::Backward: workspace: expected the state of a Forward of a " +
-                                shape_.ToString() + " network, got " +
-                                (ws.has_forward_ ? "one of another shape" : "no Forward"));
+    throw base::InputError("Mlp::Backward: workspace: expected the state of a Forward of a " +
+                           shape_.ToString() + " network, got " +
+                           (ws.has_forward_ ? "one of another shape" : "no Forward"));
   }
   const Eigen::Index batch = ws.activations_[0].cols();
   if (d_outputs.rows() != shape_.outputs || d_outputs.cols() != batch) {
-    throw std::invalid_argument("Mlp::Backward: d_outputs: expected " + Str(shape_.outputs) +
-                                " x " + Str(batch) +
-                                " (outputs x batch of the last Forward), got " +
-                                Str(d_outputs.rows()) + " x " + Str(d_outputs.cols()));
+    throw base::InputError("Mlp::Backward: d_outputs: expected " + Str(shape_.outputs) + " x " +
+                           Str(batch) + " (outputs x batch of the last Forward), got " +
+                           Str(d_outputs.rows()) + " x " + Str(d_outputs.cols()));
   }
   if (gradients != nullptr && !gradients->Matches(shape_)) {
     if (mode == GradientMode::kAccumulate) {
-      throw std::invalid_argument("Mlp::Backward: gradients: expected the shape " +
-                                  shape_.ToString() + " to accumulate into, got " +
-                                  (gradients->num_layers() == 0 ? std::string("an empty set")
-                                                                : gradients->shape().ToString()));
+      throw base::InputError("Mlp::Backward: gradients: expected the shape " + shape_.ToString() +
+                             " to accumulate into, got " +
+                             (gradients->num_layers() == 0 ? std::string("an empty set")
+                                                           : gradients->shape().ToString()));
     }
     *gradients = Gradients(shape_);
   }

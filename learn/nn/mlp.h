@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
+
 namespace ltldmp::learn::nn {
 
 // Layer widths of a network: inputs -> hidden[0] -> ... -> hidden[n-1] -> outputs.
@@ -28,7 +30,7 @@ struct MlpShape {
   std::vector<int> hidden = {256, 256};  // hidden widths, each >= 1 (the paper: 256, 256)
   int outputs = 0;                       // output dimension, >= 1
 
-  // Throws std::invalid_argument naming the bad field ("MlpShape.hidden[1]: expected a width
+  // Throws base::InputError naming the bad field ("MlpShape.hidden[1]: expected a width
   // >= 1, got 0"): every width must be >= 1 and the network must have at most
   // kMaxMlpParameters parameters (a guard against absurd sizes, e.g. from a corrupt file).
   void Validate() const;
@@ -73,7 +75,7 @@ class Gradients {
  public:
   // An empty set (zero layers); Mlp::Backward sizes it in GradientMode::kOverwrite.
   Gradients() = default;
-  // Zeros for a network of this shape. Throws std::invalid_argument if !shape.Validate().
+  // Zeros for a network of this shape. Throws base::InputError if !shape.Validate().
   explicit Gradients(const MlpShape& shape);
 
   const MlpShape& shape() const { return shape_; }
@@ -95,7 +97,7 @@ class Gradients {
   Eigen::Map<Eigen::VectorXd> mutable_flat() {
     return Eigen::Map<Eigen::VectorXd>(values_.data(), values_.size());
   }
-  // Copies flat() into `*out` (resized). Throws std::invalid_argument if out is null.
+  // Copies flat() into `*out` (resized). Throws base::InputError if out is null.
   void GetFlat(Eigen::VectorXd* out) const;
 
   void SetZero() { values_.setZero(); }
@@ -151,11 +153,11 @@ class Mlp {
   // kaiming_uniform_(a = sqrt(5)) gives. Values are drawn in the flat parameter order, each
   // from one rng() call as -k + 2k * (rng() >> 11) * 2^-53, so a seed gives the same network
   // on every platform (std::uniform_real_distribution is implementation-defined).
-  // Throws std::invalid_argument if shape.Validate() throws.
+  // Throws base::InputError if shape.Validate() throws.
   Mlp(const MlpShape& shape, std::mt19937_64& rng);
 
   // A network with the given flat parameters (shape.ParameterCount() values, all finite).
-  // Throws std::invalid_argument on a bad shape, wrong size or non-finite value.
+  // Throws base::InputError on a bad shape, wrong size or non-finite value.
   Mlp(const MlpShape& shape, const Eigen::VectorXd& parameters);
 
   const MlpShape& shape() const { return shape_; }
@@ -170,9 +172,9 @@ class Mlp {
 
   // All parameters (ParameterCount()), in the flat order above; no copy.
   const Eigen::VectorXd& parameters() const { return parameters_; }
-  // Copies parameters() into `*out` (resized). Throws std::invalid_argument if out is null.
+  // Copies parameters() into `*out` (resized). Throws base::InputError if out is null.
   void GetParameters(Eigen::VectorXd* out) const;
-  // Replaces every parameter. Throws std::invalid_argument, naming expected and got, if the
+  // Replaces every parameter. Throws base::InputError, naming expected and got, if the
   // size is not ParameterCount() or a value is not finite; the network is then unchanged.
   void SetParameters(const Eigen::VectorXd& parameters);
   // Writable flat view for optimisers (its size cannot change); the caller keeps the values
@@ -184,7 +186,7 @@ class Mlp {
   // Outputs (outputs x batch) for `inputs` (inputs x batch, one example per column). The
   // result lives in `workspace` and stays valid until its next Forward; the workspace keeps
   // what Backward needs. Resizes no buffer when the workspace last saw this shape and batch
-  // size. Throws std::invalid_argument if workspace is null, inputs has the wrong number of
+  // size. Throws base::InputError if workspace is null, inputs has the wrong number of
   // rows, or an input is not finite (the message names the row and column).
   const Eigen::MatrixXd& Forward(const Eigen::Ref<const Eigen::MatrixXd>& inputs,
                                  Workspace* workspace) const;
@@ -200,7 +202,7 @@ class Mlp {
   //   May be null when only the input gradient is wanted.
   // - `d_inputs`: if not null, overwritten with dLoss/d(inputs) (inputs x batch), e.g. for
   //   adversarial perturbation of the inputs. It must not be the matrix d_outputs refers to.
-  // ReLU'(0) is taken as 0, as in PyTorch. Throws std::invalid_argument if workspace is null
+  // ReLU'(0) is taken as 0, as in PyTorch. Throws base::InputError if workspace is null
   // or holds no Forward of this shape, if both outputs are null, if d_outputs has the wrong
   // size, or if kAccumulate is asked for with gradients of another shape. Allocates only to
   // size the workspace scratch, `gradients` or `d_inputs` when their sizes change.

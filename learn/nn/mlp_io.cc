@@ -11,6 +11,7 @@
 
 #include "base/atomic_file.h"
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "base/parse_number.h"
 #include "base/quote.h"
 
@@ -151,8 +152,8 @@ std::string SystemReason(int error) { return std::strerror(error); }
 }  // namespace
 
 MlpFileError::MlpFileError(const std::string& path, int line, const std::string& reason)
-    : std::runtime_error(path + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
-                         reason),
+    : base::InputError(path + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+                       reason),
       path_(path),
       line_(line),
       reason_(reason) {}
@@ -231,7 +232,7 @@ Mlp MlpFromText(std::string_view text, const std::string& source_name) {
   shape.outputs = ReadWidth(&reader, "outputs");
   try {  // what remains to check is the total size
     shape.Validate();
-  } catch (const std::invalid_argument& error) {
+  } catch (const base::InputError& error) {
     reader.Fail(std::string("bad network shape: ") + error.what());
   }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "base/input_error.h"
 #include "learn/nn/mlp.h"
 
 namespace ltldmp::learn::nn {
@@ -17,7 +18,8 @@ namespace ltldmp::learn::nn {
 // A network file that cannot be read, written or parsed. what() reads
 //   "<path>:<line>: <reason>"   (e.g. "net.txt:7: expected 2 numbers in row 1 of ...")
 //   "<path>: <reason>"          when no line applies (cannot open, cannot rename, ...).
-class MlpFileError : public std::runtime_error {
+// An input error: the path or the file is the user's to fix.
+class MlpFileError : public base::InputError {
  public:
   // `line` is 1-based; 0 means no line.
   MlpFileError(const std::string& path, int line, const std::string& reason);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "base/input_error.h"
+
 namespace ltldmp::learn::train {
 
 InputLayout::InputLayout(std::vector<InputSlice> slices, std::string start, std::string goal)
@@ -13,10 +15,10 @@ InputLayout::InputLayout(std::vector<InputSlice> slices, std::string start, std:
   int next = 0;
   for (const InputSlice& slice : sorted) {
     if (slice.size < 1 || slice.offset != next) {
-      throw std::invalid_argument("InputLayout: slice '" + slice.name + "' at offset " +
-                                  std::to_string(slice.offset) + " size " +
-                                  std::to_string(slice.size) + ": expected offset " +
-                                  std::to_string(next) + " and size >= 1 (slices must tile the input)");
+      throw base::InputError("InputLayout: slice '" + slice.name + "' at offset " +
+                             std::to_string(slice.offset) + " size " + std::to_string(slice.size) +
+                             ": expected offset " + std::to_string(next) +
+                             " and size >= 1 (slices must tile the input)");
     }
     next += slice.size;
   }
@@ -25,13 +27,13 @@ InputLayout::InputLayout(std::vector<InputSlice> slices, std::string start, std:
     for (const InputSlice& slice : slices_) {
       if (slice.name == name) return slice;
     }
-    throw std::invalid_argument("InputLayout: no slice named '" + name + "'");
+    throw base::InputError("InputLayout: no slice named '" + name + "'");
   };
   start_ = find(start);
   goal_ = find(goal);
   if (start_.size != goal_.size) {
-    throw std::invalid_argument("InputLayout: start and goal must have the same size, got " +
-                                std::to_string(start_.size) + " and " + std::to_string(goal_.size));
+    throw base::InputError("InputLayout: start and goal must have the same size, got " +
+                           std::to_string(start_.size) + " and " + std::to_string(goal_.size));
   }
 }
 

@@ -5,11 +5,11 @@
 // in the formula's signature, and the rollout the signal `p`, so moving an input (as the
 // adversary does) moves the constraint with it.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "base/input_error.h"
 #include "learn/ltl/compile.h"
 
 namespace ltldmp::learn::train {
@@ -23,7 +23,7 @@ struct InputSlice {
 class InputLayout {
  public:
   // `slices` must tile [0, total) without overlap (any order); `start` and `goal` name two of
-  // them of equal size D, the motion's dimension. Throws std::invalid_argument otherwise.
+  // them of equal size D, the motion's dimension. Throws base::InputError otherwise.
   InputLayout(std::vector<InputSlice> slices, std::string start, std::string goal);
 
   int size() const { return size_; }

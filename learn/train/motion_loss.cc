@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "base/check.h"
+#include "base/input_error.h"
 
 namespace ltldmp::learn::train {
 
@@ -17,8 +18,8 @@ MotionLoss::MotionLoss(const dmp::Dmp& dmp, const InputLayout& layout,
 Eigen::MatrixXd MotionLoss::Rollout(const Eigen::VectorXd& inputs,
                                     const Eigen::MatrixXd& weights) const {
   if (inputs.size() != layout_.size()) {
-    throw std::invalid_argument("MotionLoss: expected " + std::to_string(layout_.size()) +
-                                " inputs, got " + std::to_string(inputs.size()));
+    throw base::InputError("MotionLoss: expected " + std::to_string(layout_.size()) +
+                           " inputs, got " + std::to_string(inputs.size()));
   }
   const Eigen::VectorXd y0 = inputs.segment(layout_.start().offset, layout_.dims());
   const Eigen::VectorXd g = inputs.segment(layout_.goal().offset, layout_.dims());
@@ -36,11 +37,10 @@ MotionLossTerms MotionLoss::Evaluate(const Eigen::VectorXd& inputs, const Eigen:
   if (d_inputs != nullptr) d_inputs->setZero(layout_.size());
   if (demonstration != nullptr) {
     if (demonstration->rows() != rollout.rows() || demonstration->cols() != rollout.cols()) {
-      throw std::invalid_argument("MotionLoss: the demonstration is " +
-                                  std::to_string(demonstration->rows()) + " x " +
-                                  std::to_string(demonstration->cols()) + ", the rollout " +
-                                  std::to_string(rollout.rows()) + " x " +
-                                  std::to_string(rollout.cols()));
+      throw base::InputError(
+          "MotionLoss: the demonstration is " + std::to_string(demonstration->rows()) + " x " +
+          std::to_string(demonstration->cols()) + ", the rollout " +
+          std::to_string(rollout.rows()) + " x " + std::to_string(rollout.cols()));
     }
     terms.imitation = ImitationWithGradient(rollout, *demonstration, imitation_, &d_imitation_);
     d_rollout_ += imitation_weight * d_imitation_;

@@ -1,11 +1,12 @@
 #include "learn/train/refine.h"
 
+#include <ceres/ceres.h>
+
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
-#include <ceres/ceres.h>
-
+#include "base/input_error.h"
 #include "learn/ltl/forward_impl.h"
 #include "learn/train/motion_loss.h"
 
@@ -111,7 +112,7 @@ class AdjointObjective : public ceres::FirstOrderFunction {
 
 void RefineOptions::Validate() const {
   auto fail = [](const std::string& field, const std::string& expected) {
-    throw std::invalid_argument("RefineOptions." + field + ": expected " + expected);
+    throw base::InputError("RefineOptions." + field + ": expected " + expected);
   };
   if (!std::isfinite(eta) || eta < 0) fail("eta", "a finite number >= 0");
   if (max_iterations < 1) fail("max_iterations", ">= 1");
@@ -131,21 +132,20 @@ RefineReport Refine(const dmp::Dmp& dmp, const InputLayout& layout, const std::s
                     const Eigen::VectorXd& inputs, const Eigen::MatrixXd& demonstration,
                     const RefineOptions& options, Eigen::MatrixXd* weights) {
   options.Validate();
-  if (weights == nullptr) throw std::invalid_argument("Refine: null weights");
+  if (weights == nullptr) throw base::InputError("Refine: null weights");
   if (weights->rows() != dmp.basis() || weights->cols() != layout.dims()) {
-    throw std::invalid_argument("Refine: expected weights " + std::to_string(dmp.basis()) + " x " +
-                                std::to_string(layout.dims()) + ", got " +
-                                std::to_string(weights->rows()) + " x " +
-                                std::to_string(weights->cols()));
+    throw base::InputError("Refine: expected weights " + std::to_string(dmp.basis()) + " x " +
+                           std::to_string(layout.dims()) + ", got " +
+                           std::to_string(weights->rows()) + " x " +
+                           std::to_string(weights->cols()));
   }
   if (inputs.size() != layout.size()) {
-    throw std::invalid_argument("Refine: expected " + std::to_string(layout.size()) +
-                                " inputs, got " + std::to_string(inputs.size()));
+    throw base::InputError("Refine: expected " + std::to_string(layout.size()) + " inputs, got " +
+                           std::to_string(inputs.size()));
   }
   if (demonstration.rows() != dmp.samples() || demonstration.cols() != layout.dims()) {
-    throw std::invalid_argument("Refine: expected a demonstration of " +
-                                std::to_string(dmp.samples()) + " x " +
-                                std::to_string(layout.dims()));
+    throw base::InputError("Refine: expected a demonstration of " + std::to_string(dmp.samples()) +
+                           " x " + std::to_string(layout.dims()));
   }
   const auto start_time = std::chrono::steady_clock::now();
   RefineOptions solve_options = options;  // what the solver minimises: with the margin

@@ -7,10 +7,10 @@
 // violates the specification, eta is multiplied by `eta_growth` and the solve repeated, up to
 // `rounds` times (a penalty continuation; the report says which eta was needed).
 
+#include <Eigen/Core>
 #include <string>
 
-#include <Eigen/Core>
-
+#include "base/input_error.h"
 #include "learn/dmp/dmp.h"
 #include "learn/ltl/evaluate.h"
 #include "learn/train/imitation.h"
@@ -42,7 +42,7 @@ struct RefineOptions {
   // Rounds stop once the exact loss is at most this (e.g. for `p == o`, which a sampled
   // motion meets only approximately) or the motion satisfies the formula.
   double exact_tolerance = 1e-7;
-  // Throws std::invalid_argument naming the bad field.
+  // Throws base::InputError naming the bad field.
   void Validate() const;
 };
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "base/uniform.h"
 #include "learn/ltl/ast.h"
 #include "learn/nn/adam.h"
@@ -27,19 +28,19 @@ void CheckExamples(const Model& model, const std::vector<Example>& examples, con
     const Example& example = examples[i];
     const std::string where = std::string(which) + " example " + std::to_string(i);
     if (example.inputs.size() != inputs) {
-      throw std::invalid_argument(where + ": expected " + std::to_string(inputs) +
-                                  " inputs, got " + std::to_string(example.inputs.size()));
+      throw base::InputError(where + ": expected " + std::to_string(inputs) + " inputs, got " +
+                             std::to_string(example.inputs.size()));
     }
     if (example.demonstration.rows() != model.dmp().samples() ||
         example.demonstration.cols() != model.layout().dims()) {
-      throw std::invalid_argument(
-          where + ": expected a demonstration of " + std::to_string(model.dmp().samples()) +
-          " x " + std::to_string(model.layout().dims()) + ", got " +
-          std::to_string(example.demonstration.rows()) + " x " +
-          std::to_string(example.demonstration.cols()));
+      throw base::InputError(where + ": expected a demonstration of " +
+                             std::to_string(model.dmp().samples()) + " x " +
+                             std::to_string(model.layout().dims()) + ", got " +
+                             std::to_string(example.demonstration.rows()) + " x " +
+                             std::to_string(example.demonstration.cols()));
     }
     if (!example.inputs.allFinite() || !example.demonstration.allFinite()) {
-      throw std::invalid_argument(where + ": holds a non-finite value");
+      throw base::InputError(where + ": holds a non-finite value");
     }
   }
 }
@@ -137,7 +138,7 @@ class AdversarySearch {
 
 void TrainOptions::Validate() const {
   auto fail = [](const std::string& field, const std::string& expected, const std::string& got) {
-    throw std::invalid_argument("TrainOptions." + field + ": expected " + expected + ", got " + got);
+    throw base::InputError("TrainOptions." + field + ": expected " + expected + ", got " + got);
   };
   if (epochs < 1) fail("epochs", ">= 1", std::to_string(epochs));
   if (batch_size < 1) fail("batch_size", ">= 1", std::to_string(batch_size));
@@ -162,9 +163,9 @@ SetMetrics Evaluate(const Model& model, const std::string& spec,
 TrainResult Train(Model* model, const std::string& spec, const std::vector<Example>& train,
                   const std::vector<Example>& test, const TrainOptions& options,
                   const TrainProgress& progress) {
-  if (model == nullptr) throw std::invalid_argument("Train: null model");
+  if (model == nullptr) throw base::InputError("Train: null model");
   options.Validate();
-  if (train.empty()) throw std::invalid_argument("Train: no training examples");
+  if (train.empty()) throw base::InputError("Train: no training examples");
   CheckExamples(*model, train, "training");
   CheckExamples(*model, test, "test");
 

@@ -11,13 +11,13 @@
 // Deterministic for a seed: initialisation, shuffling and the adversary's draws all come
 // from one generator seeded with TrainOptions::seed.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "base/input_error.h"
 #include "learn/ltl/evaluate.h"
 #include "learn/train/imitation.h"
 #include "learn/train/model.h"
@@ -49,7 +49,7 @@ struct TrainOptions {
   // Epochs between evaluations of the train and test sets for the log (the last epoch is
   // always evaluated).
   int log_every = 1;
-  // Throws std::invalid_argument naming the bad field.
+  // Throws base::InputError naming the bad field.
   void Validate() const;
 };
 
@@ -102,7 +102,7 @@ using TrainProgress = std::function<void(int, int)>;
 
 // Trains `model` in place. `spec` is compiled against model->layout().MakeSignature() (the
 // negation for the adversary is derived from it); it is also used for the metrics in the
-// unconstrained mode. `test` may be empty. Throws std::invalid_argument on bad options or
+// unconstrained mode. `test` may be empty. Throws base::InputError on bad options or
 // examples; numerical trouble ends training with TrainResult::failure set.
 TrainResult Train(Model* model, const std::string& spec, const std::vector<Example>& train,
                   const std::vector<Example>& test, const TrainOptions& options,

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/figures/axes_impl.h"
 #include "render/figures/checks.h"
 #include "render/figures/plot.h"
@@ -18,12 +19,12 @@ using internal::SeriesName;
 
 void BarChartOptions::Validate() const {
   if (!(group_width > 0.0 && group_width <= 1.0)) {
-    throw std::invalid_argument("BarChartOptions.group_width is " + NumberText(group_width) +
-                                "; expected (0, 1]");
+    throw base::InputError("BarChartOptions.group_width is " + NumberText(group_width) +
+                           "; expected (0, 1]");
   }
   if (value_decimals < 0 || value_decimals > 6) {
-    throw std::invalid_argument("BarChartOptions.value_decimals is " +
-                                std::to_string(value_decimals) + "; expected 0..6");
+    throw base::InputError("BarChartOptions.value_decimals is " + std::to_string(value_decimals) +
+                           "; expected 0..6");
   }
 }
 
@@ -47,8 +48,8 @@ void Axes::SetYRange(double lo, double hi) {
 }
 void Axes::SetPadding(double fraction) {
   if (!std::isfinite(fraction) || fraction < 0.0 || fraction > 1.0) {
-    throw std::invalid_argument("Axes::SetPadding: fraction is " + NumberText(fraction) +
-                                "; expected 0..1");
+    throw base::InputError("Axes::SetPadding: fraction is " + NumberText(fraction) +
+                           "; expected 0..1");
   }
   impl_->padding = fraction;
 }
@@ -74,9 +75,9 @@ void Axes::AddLine(const std::vector<double>& x, const std::vector<double>& y,
 void Axes::AddLinePoints(const Eigen::MatrixXd& xy, const LineStyle& style,
                          const std::string& label) {
   if (xy.cols() != 2) {
-    throw std::invalid_argument("Axes::AddLinePoints: " + SeriesName(label, impl_->series_count) +
-                                ": matrix has " + std::to_string(xy.cols()) +
-                                " columns; expected 2 (x, y)");
+    throw base::InputError("Axes::AddLinePoints: " + SeriesName(label, impl_->series_count) +
+                           ": matrix has " + std::to_string(xy.cols()) +
+                           " columns; expected 2 (x, y)");
   }
   std::vector<double> x(xy.rows()), y(xy.rows());
   for (Eigen::Index i = 0; i < xy.rows(); ++i) {
@@ -91,8 +92,8 @@ void Axes::AddMarkers(const std::vector<double>& x, const std::vector<double>& y
   const std::string name = SeriesName(label, impl_->series_count);
   CheckXY("Axes::AddMarkers", name, x, y);
   if (!(style.size > 0.0) || !std::isfinite(style.size)) {
-    throw std::invalid_argument("Axes::AddMarkers: " + name + ": marker size is " +
-                                NumberText(style.size) + "; expected a finite value > 0");
+    throw base::InputError("Axes::AddMarkers: " + name + ": marker size is " +
+                           NumberText(style.size) + "; expected a finite value > 0");
   }
   ++impl_->series_count;
   impl_->markers.push_back({x, y, style});
@@ -106,12 +107,12 @@ void Axes::AddCircle(double cx, double cy, double radius, const Color& fill, con
                      const std::string& label) {
   const std::string name = SeriesName(label, impl_->series_count);
   if (!std::isfinite(cx) || !std::isfinite(cy)) {
-    throw std::invalid_argument("Axes::AddCircle: " + name + ": centre (" + NumberText(cx) + ", " +
-                                NumberText(cy) + ") is not finite; expected finite numbers");
+    throw base::InputError("Axes::AddCircle: " + name + ": centre (" + NumberText(cx) + ", " +
+                           NumberText(cy) + ") is not finite; expected finite numbers");
   }
   if (!std::isfinite(radius) || !(radius > 0.0)) {
-    throw std::invalid_argument("Axes::AddCircle: " + name + ": radius is " + NumberText(radius) +
-                                "; expected a finite value > 0");
+    throw base::InputError("Axes::AddCircle: " + name + ": radius is " + NumberText(radius) +
+                           "; expected a finite value > 0");
   }
   if (edge.color.a > 0) CheckStyle("Axes::AddCircle", name, edge);
   ++impl_->series_count;
@@ -126,16 +127,16 @@ void Axes::AddBand(const std::vector<double>& x, const std::vector<double>& lo,
   const std::string name = SeriesName(label, impl_->series_count);
   CheckXY("Axes::AddBand", name, x, lo);
   if (hi.size() != x.size()) {
-    throw std::invalid_argument("Axes::AddBand: " + name + ": x has " + std::to_string(x.size()) +
-                                " values but hi has " + std::to_string(hi.size()) +
-                                "; expected equal lengths");
+    throw base::InputError("Axes::AddBand: " + name + ": x has " + std::to_string(x.size()) +
+                           " values but hi has " + std::to_string(hi.size()) +
+                           "; expected equal lengths");
   }
   CheckFinite("Axes::AddBand", name, "hi", hi);
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (lo[i] > hi[i]) {
-      throw std::invalid_argument("Axes::AddBand: " + name + ": lo[" + std::to_string(i) +
-                                  "] = " + NumberText(lo[i]) + " is above hi[" + std::to_string(i) +
-                                  "] = " + NumberText(hi[i]) + "; expected lo <= hi");
+      throw base::InputError("Axes::AddBand: " + name + ": lo[" + std::to_string(i) +
+                             "] = " + NumberText(lo[i]) + " is above hi[" + std::to_string(i) +
+                             "] = " + NumberText(hi[i]) + "; expected lo <= hi");
     }
   }
   ++impl_->series_count;
@@ -149,8 +150,8 @@ void Axes::AddBand(const std::vector<double>& x, const std::vector<double>& lo,
 void Axes::AddHLine(double y, const LineStyle& style, const std::string& label) {
   const std::string name = SeriesName(label, impl_->series_count);
   if (!std::isfinite(y)) {
-    throw std::invalid_argument("Axes::AddHLine: " + name + ": y is " + NumberText(y) +
-                                "; expected a finite number");
+    throw base::InputError("Axes::AddHLine: " + name + ": y is " + NumberText(y) +
+                           "; expected a finite number");
   }
   CheckStyle("Axes::AddHLine", name, style);
   ++impl_->series_count;
@@ -164,34 +165,34 @@ void Axes::AddBars(const std::vector<std::string>& categories, const std::vector
                    const BarChartOptions& options) {
   options.Validate();
   if (categories.empty()) {
-    throw std::invalid_argument("Axes::AddBars: no categories; expected at least 1");
+    throw base::InputError("Axes::AddBars: no categories; expected at least 1");
   }
   if (series.empty()) {
-    throw std::invalid_argument("Axes::AddBars: no bar series; expected at least 1");
+    throw base::InputError("Axes::AddBars: no bar series; expected at least 1");
   }
   if (!impl_->bars.empty()) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "Axes::AddBars: these axes already hold a bar chart; expected one "
         "AddBars call per axes");
   }
   for (std::size_t s = 0; s < series.size(); ++s) {
     const std::string name = SeriesName(series[s].label, impl_->series_count + static_cast<int>(s));
     if (series[s].values.size() != categories.size()) {
-      throw std::invalid_argument("Axes::AddBars: " + name + " has " +
-                                  std::to_string(series[s].values.size()) + " values; expected " +
-                                  std::to_string(categories.size()) + " (one per category)");
+      throw base::InputError("Axes::AddBars: " + name + " has " +
+                             std::to_string(series[s].values.size()) + " values; expected " +
+                             std::to_string(categories.size()) + " (one per category)");
     }
     if (!series[s].errors.empty() && series[s].errors.size() != categories.size()) {
-      throw std::invalid_argument("Axes::AddBars: " + name + " has " +
-                                  std::to_string(series[s].errors.size()) + " errors; expected " +
-                                  std::to_string(categories.size()) + " (one per category) or 0");
+      throw base::InputError("Axes::AddBars: " + name + " has " +
+                             std::to_string(series[s].errors.size()) + " errors; expected " +
+                             std::to_string(categories.size()) + " (one per category) or 0");
     }
     CheckFinite("Axes::AddBars", name, "values", series[s].values);
     CheckFinite("Axes::AddBars", name, "errors", series[s].errors);
     for (std::size_t i = 0; i < series[s].errors.size(); ++i) {
       if (series[s].errors[i] < 0) {
-        throw std::invalid_argument("Axes::AddBars: " + name + ": errors[" + std::to_string(i) +
-                                    "] is " + NumberText(series[s].errors[i]) + "; expected >= 0");
+        throw base::InputError("Axes::AddBars: " + name + ": errors[" + std::to_string(i) +
+                               "] is " + NumberText(series[s].errors[i]) + "; expected >= 0");
       }
     }
   }
@@ -207,12 +208,12 @@ void Axes::AddBars(const std::vector<std::string>& categories, const std::vector
 void Axes::AddText(double x, double y, const std::string& text, Coords coords, TextAnchor anchor,
                    double size, const Color& color) {
   if (!std::isfinite(x) || !std::isfinite(y)) {
-    throw std::invalid_argument("Axes::AddText: position of '" + text + "' is (" + NumberText(x) +
-                                ", " + NumberText(y) + "); expected finite numbers");
+    throw base::InputError("Axes::AddText: position of '" + text + "' is (" + NumberText(x) + ", " +
+                           NumberText(y) + "); expected finite numbers");
   }
   if (!std::isfinite(size) || !(size > 0)) {
-    throw std::invalid_argument("Axes::AddText: size of '" + text + "' is " + NumberText(size) +
-                                "; expected a finite value > 0");
+    throw base::InputError("Axes::AddText: size of '" + text + "' is " + NumberText(size) +
+                           "; expected a finite value > 0");
   }
   impl_->texts.push_back({x, y, text, coords, anchor, size, color});
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "render/figures/checks.h"
 #include "render/figures/legend.h"
 #include "render/figures/ranges.h"
@@ -54,10 +55,10 @@ void DrawAxes(cairo_t* cr, const Axes::Impl& a, const std::string& name, const R
   Frame f;
   f.box = {cell.x + m.left, cell.y + m.top, cell.w - m.left - m.right, cell.h - m.top - m.bottom};
   if (f.box.w < 10 || f.box.h < 10) {
-    throw std::invalid_argument(name + ": a panel of " + NumberText(cell.w) + " x " +
-                                NumberText(cell.h) +
-                                " points leaves no room for the plot; expected a larger figure or "
-                                "a smaller font");
+    throw base::InputError(name + ": a panel of " + NumberText(cell.w) + " x " +
+                           NumberText(cell.h) +
+                           " points leaves no room for the plot; expected a larger figure or "
+                           "a smaller font");
   }
   f.xlo = xlo;
   f.xhi = xhi;

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "base/input_error.h"
 #include "render/figures/axes_impl.h"
 #include "render/figures/draw.h"
 
@@ -20,7 +21,7 @@ struct Margins {
 /// Without `draw`: the margins one Axes needs, in *margins. With `draw`: draws it in `cell` with
 /// the given *margins (the grid's shared ones, at least as large). Tick counts follow
 /// `nominal`, the cell size before sharing, so both passes choose the same ticks. `name` names
-/// the axes in messages; throws std::invalid_argument for data the axes cannot show (see
+/// the axes in messages; throws base::InputError for data the axes cannot show (see
 /// ComputeRanges) or a cell too small for a plot.
 void DrawAxes(cairo_t* cr, const Axes::Impl& a, const std::string& name, const Rect& nominal,
               const Rect& cell, double fs, Margins* margins, bool draw);

@@ -1,11 +1,12 @@
 #pragma once
 // Internal to render/figures/: the argument checks of the plotting layer and the wording of
 // their messages ("Axes::AddLine: series 'demo': y[3] is nan; expected a finite number"), shared
-// by the tick functions, the Axes and the Figure. Every check throws std::invalid_argument.
+// by the tick functions, the Axes and the Figure. Every check throws base::InputError.
 
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/figures/plot.h"
 
 namespace ltldmp::figures::internal {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
 #include "render/figures/checks.h"
 #include "render/figures/plot.h"
 
@@ -14,8 +15,8 @@ using internal::NumberText;
 void FigureOptions::Validate() const {
   auto positive = [](const char* field, double v, double max) {
     if (!std::isfinite(v) || !(v > 0.0) || v > max) {
-      throw std::invalid_argument(std::string("FigureOptions.") + field + " is " + NumberText(v) +
-                                  "; expected a value in (0, " + NumberText(max) + "]");
+      throw base::InputError(std::string("FigureOptions.") + field + " is " + NumberText(v) +
+                             "; expected a value in (0, " + NumberText(max) + "]");
     }
   };
   positive("width", width, 10000.0);
@@ -23,16 +24,16 @@ void FigureOptions::Validate() const {
   positive("png_scale", png_scale, 8.0);
   positive("font_size", font_size, 100.0);
   if (!std::isfinite(margin) || margin < 0.0 || 2 * margin >= std::min(width, height)) {
-    throw std::invalid_argument("FigureOptions.margin is " + NumberText(margin) +
-                                "; expected >= 0 and less than half the width and height");
+    throw base::InputError("FigureOptions.margin is " + NumberText(margin) +
+                           "; expected >= 0 and less than half the width and height");
   }
 }
 
 Figure::Figure(int rows, int cols, const FigureOptions& options)
     : rows_(rows), cols_(cols), options_(options) {
   if (rows < 1 || rows > 16 || cols < 1 || cols > 16) {
-    throw std::invalid_argument("Figure: grid is " + std::to_string(rows) + " x " +
-                                std::to_string(cols) + "; expected 1..16 rows and columns");
+    throw base::InputError("Figure: grid is " + std::to_string(rows) + " x " +
+                           std::to_string(cols) + "; expected 1..16 rows and columns");
   }
   options_.Validate();
   for (int i = 0; i < rows * cols; ++i) axes_.push_back(std::make_unique<Axes>());

@@ -8,13 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/figures/axes_impl.h"
 #include "render/figures/plot.h"
 
 namespace ltldmp::figures::internal {
 
 /// Draws the figure onto `cr` in points (a PNG surface is scaled by the caller). `panels` are
-/// the rows x cols Axes in row-major order. Throws std::invalid_argument for data an Axes
+/// the rows x cols Axes in row-major order. Throws base::InputError for data an Axes
 /// cannot show or a panel too small for a plot.
 void DrawFigure(cairo_t* cr, const FigureOptions& options, const std::string& title, int rows,
                 int cols, const std::vector<const Axes::Impl*>& panels);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "base/atomic_file.h"
+#include "base/input_error.h"
 #include "render/figures/axes_impl.h"
 #include "render/figures/figure_layout.h"
 #include "render/figures/plot.h"
@@ -30,7 +31,7 @@ std::string Lowercase(std::string s) {
   return s;
 }
 
-// The format `path` asks for; throws std::invalid_argument for another extension.
+// The format `path` asks for; throws base::InputError for another extension.
 Format FormatOf(const std::string& path) {
   const std::size_t dot = path.find_last_of('.');
   const std::size_t slash = path.find_last_of('/');
@@ -40,8 +41,8 @@ Format FormatOf(const std::string& path) {
   if (ext == ".png") return Format::kPng;
   if (ext == ".svg") return Format::kSvg;
   if (ext == ".pdf") return Format::kPdf;
-  throw std::invalid_argument("Figure::Save: '" + path + "' has extension '" + ext +
-                              "'; expected .png, .svg or .pdf");
+  throw base::InputError("Figure::Save: '" + path + "' has extension '" + ext +
+                         "'; expected .png, .svg or .pdf");
 }
 
 cairo_status_t WriteToFile(void* closure, const unsigned char* data, unsigned int length) {

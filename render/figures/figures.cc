@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/input_error.h"
+
 namespace ltldmp::figures {
 namespace {
 
@@ -19,18 +21,18 @@ void CheckMatrix(const std::string& where, const std::string& name, const Eigen:
                  Eigen::Index cols, bool required) {
   if (m.rows() == 0 && !required) return;
   if (m.rows() == 0) {
-    throw std::invalid_argument(where + ": " + name + " is empty; expected at least 1 row, got 0");
+    throw base::InputError(where + ": " + name + " is empty; expected at least 1 row, got 0");
   }
   if (m.cols() != cols) {
-    throw std::invalid_argument(where + ": " + name + " has " + std::to_string(m.cols()) +
-                                " columns; expected " + std::to_string(cols));
+    throw base::InputError(where + ": " + name + " has " + std::to_string(m.cols()) +
+                           " columns; expected " + std::to_string(cols));
   }
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
     for (Eigen::Index j = 0; j < m.cols(); ++j) {
       if (!std::isfinite(m(i, j))) {
-        throw std::invalid_argument(where + ": " + name + "(" + std::to_string(i) + ", " +
-                                    std::to_string(j) + ") is " + Num(m(i, j)) +
-                                    "; expected a finite number");
+        throw base::InputError(where + ": " + name + "(" + std::to_string(i) + ", " +
+                               std::to_string(j) + ") is " + Num(m(i, j)) +
+                               "; expected a finite number");
       }
     }
   }
@@ -39,8 +41,8 @@ void CheckMatrix(const std::string& where, const std::string& name, const Eigen:
 void CheckValues(const std::string& where, const std::string& name, const std::vector<double>& v) {
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) {
-      throw std::invalid_argument(where + ": " + name + "[" + std::to_string(i) + "] is " +
-                                  Num(v[i]) + "; expected a finite number");
+      throw base::InputError(where + ": " + name + "[" + std::to_string(i) + "] is " + Num(v[i]) +
+                             "; expected a finite number");
     }
   }
 }
@@ -58,28 +60,28 @@ void ValidatePanel(const std::string& where, const TrajectoryPanel& p) {
   for (std::size_t i = 0; i < p.keep_out.size(); ++i) {
     const Disc& d = p.keep_out[i];
     if (!d.center.allFinite() || !std::isfinite(d.radius) || !(d.radius > 0)) {
-      throw std::invalid_argument(where + ": keep_out[" + std::to_string(i) + "] has centre (" +
-                                  Num(d.center.x()) + ", " + Num(d.center.y()) + ") and radius " +
-                                  Num(d.radius) + "; expected a finite centre and radius > 0");
+      throw base::InputError(where + ": keep_out[" + std::to_string(i) + "] has centre (" +
+                             Num(d.center.x()) + ", " + Num(d.center.y()) + ") and radius " +
+                             Num(d.radius) + "; expected a finite centre and radius > 0");
     }
   }
   for (std::size_t i = 0; i < p.visit.size(); ++i) {
     if (!p.visit[i].allFinite()) {
-      throw std::invalid_argument(where + ": visit[" + std::to_string(i) + "] is (" +
-                                  Num(p.visit[i].x()) + ", " + Num(p.visit[i].y()) +
-                                  "); expected finite numbers");
+      throw base::InputError(where + ": visit[" + std::to_string(i) + "] is (" +
+                             Num(p.visit[i].x()) + ", " + Num(p.visit[i].y()) +
+                             "); expected finite numbers");
     }
   }
   if (p.y_bounds && (!std::isfinite(p.y_bounds->lower) || !std::isfinite(p.y_bounds->upper) ||
                      p.y_bounds->lower > p.y_bounds->upper)) {
-    throw std::invalid_argument(where + ": y_bounds is [" + Num(p.y_bounds->lower) + ", " +
-                                Num(p.y_bounds->upper) + "]; expected finite lower <= upper");
+    throw base::InputError(where + ": y_bounds is [" + Num(p.y_bounds->lower) + ", " +
+                           Num(p.y_bounds->upper) + "]; expected finite lower <= upper");
   }
   if (!std::isfinite(p.x_min) || !std::isfinite(p.x_max) || !(p.x_min < p.x_max) ||
       !std::isfinite(p.y_min) || !std::isfinite(p.y_max) || !(p.y_min < p.y_max)) {
-    throw std::invalid_argument(where + ": range x [" + Num(p.x_min) + ", " + Num(p.x_max) +
-                                "], y [" + Num(p.y_min) + ", " + Num(p.y_max) +
-                                "] is invalid; expected finite min < max");
+    throw base::InputError(where + ": range x [" + Num(p.x_min) + ", " + Num(p.x_max) + "], y [" +
+                           Num(p.y_min) + ", " + Num(p.y_max) +
+                           "] is invalid; expected finite min < max");
   }
 }
 
@@ -136,8 +138,8 @@ template <typename F>
 void WithContext(const std::string& where, F&& f) {
   try {
     f();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(where + ": " + e.what());
+  } catch (const base::InputError& e) {
+    throw base::InputError(where + ": " + e.what());
   }
 }
 
@@ -150,7 +152,7 @@ Color DefaultColor(std::size_t i) {
 
 void ColumnMeanStd(const Eigen::MatrixXd& samples, Eigen::VectorXd* mean, Eigen::VectorXd* std) {
   if (samples.rows() == 0) {
-    throw std::invalid_argument("ColumnMeanStd: samples has 0 rows; expected at least 1");
+    throw base::InputError("ColumnMeanStd: samples has 0 rows; expected at least 1");
   }
   *mean = samples.colwise().mean().transpose();
   const Eigen::MatrixXd centred = samples.rowwise() - mean->transpose();
@@ -162,12 +164,12 @@ void ColumnMeanStd(const Eigen::MatrixXd& samples, Eigen::VectorXd* mean, Eigen:
 void OneShotFigure(const OneShotFigureData& data, const std::string& path) {
   const std::string fig = "OneShotFigure";
   if (data.panels.empty() || data.panels.size() > 8) {
-    throw std::invalid_argument(fig + ": " + std::to_string(data.panels.size()) +
-                                " panels; expected 1..8");
+    throw base::InputError(fig + ": " + std::to_string(data.panels.size()) +
+                           " panels; expected 1..8");
   }
   if (data.columns < 1 || data.columns > 8) {
-    throw std::invalid_argument(fig + ": columns is " + std::to_string(data.columns) +
-                                "; expected 1..8");
+    throw base::InputError(fig + ": columns is " + std::to_string(data.columns) +
+                           "; expected 1..8");
   }
   for (std::size_t i = 0; i < data.panels.size(); ++i) {
     ValidatePanel(PanelName(fig, i, data.panels[i].title), data.panels[i]);
@@ -198,7 +200,7 @@ void ElaborationFigure(const ElaborationFigureData& data, const std::string& pat
 void LossCurveFigure(const LossCurveFigureData& data, const std::string& path) {
   const std::string fig = "LossCurveFigure";
   if (data.curves.empty()) {
-    throw std::invalid_argument(fig + ": no curves; expected at least 1");
+    throw base::InputError(fig + ": no curves; expected at least 1");
   }
   const Eigen::Index epochs = data.curves.front().losses.cols();
   for (std::size_t c = 0; c < data.curves.size(); ++c) {
@@ -206,19 +208,19 @@ void LossCurveFigure(const LossCurveFigureData& data, const std::string& path) {
     const std::string where = fig + ": curve '" + curve.label + "'";
     CheckMatrix(where, "losses", curve.losses, curve.losses.cols(), true);
     if (curve.losses.cols() == 0) {
-      throw std::invalid_argument(where + ": losses has 0 epochs (columns); expected at least 1");
+      throw base::InputError(where + ": losses has 0 epochs (columns); expected at least 1");
     }
     if (curve.losses.cols() != epochs) {
-      throw std::invalid_argument(where + ": losses has " + std::to_string(curve.losses.cols()) +
-                                  " epochs (columns); expected " + std::to_string(epochs) +
-                                  " like curve '" + data.curves.front().label + "'");
+      throw base::InputError(where + ": losses has " + std::to_string(curve.losses.cols()) +
+                             " epochs (columns); expected " + std::to_string(epochs) +
+                             " like curve '" + data.curves.front().label + "'");
     }
   }
   if (!data.epochs.empty()) {
     if (static_cast<Eigen::Index>(data.epochs.size()) != epochs) {
-      throw std::invalid_argument(fig + ": epochs has " + std::to_string(data.epochs.size()) +
-                                  " values; expected " + std::to_string(epochs) +
-                                  " (one per column of losses)");
+      throw base::InputError(fig + ": epochs has " + std::to_string(data.epochs.size()) +
+                             " values; expected " + std::to_string(epochs) +
+                             " (one per column of losses)");
     }
     CheckValues(fig, "epochs", data.epochs);
   }
@@ -246,9 +248,9 @@ void LossCurveFigure(const LossCurveFigureData& data, const std::string& path) {
       hi[e] = mean[e] + sd[e];
       if (data.log_y) {
         if (!(mean[e] > 0)) {
-          throw std::invalid_argument(where + ": the mean loss at epoch index " +
-                                      std::to_string(e) + " is " + Num(mean[e]) +
-                                      "; a log y-axis expects > 0 (set log_y = false)");
+          throw base::InputError(where + ": the mean loss at epoch index " + std::to_string(e) +
+                                 " is " + Num(mean[e]) +
+                                 "; a log y-axis expects > 0 (set log_y = false)");
         }
         // The band would reach 0 (-inf on the axis) when std >= mean; a tenth of the mean is
         // a decade below the line, which reads as "spread reaches down to here or further".
@@ -274,8 +276,8 @@ void PoseDimensionsFigure(const PoseDimensionsFigureData& data, const std::strin
   const std::string fig = "PoseDimensionsFigure";
   const auto dims = static_cast<Eigen::Index>(data.names.size());
   if (dims < 1 || dims > 16) {
-    throw std::invalid_argument(fig + ": names has " + std::to_string(dims) +
-                                " entries; expected 1..16 (one per pose column)");
+    throw base::InputError(fig + ": names has " + std::to_string(dims) +
+                           " entries; expected 1..16 (one per pose column)");
   }
   struct Named {
     const char* name;
@@ -289,13 +291,13 @@ void PoseDimensionsFigure(const PoseDimensionsFigureData& data, const std::strin
     CheckMatrix(fig, s.name + std::string(" pose"), s.series->pose, dims, s.required);
     if (s.series->pose.rows() == 0) continue;
     if (s.series->time.size() != s.series->pose.rows()) {
-      throw std::invalid_argument(
-          fig + ": " + s.name + " has " + std::to_string(s.series->time.size()) + " times but " +
-          std::to_string(s.series->pose.rows()) + " poses; expected equal lengths");
+      throw base::InputError(fig + ": " + s.name + " has " + std::to_string(s.series->time.size()) +
+                             " times but " + std::to_string(s.series->pose.rows()) +
+                             " poses; expected equal lengths");
     }
     if (!s.series->time.allFinite()) {
-      throw std::invalid_argument(fig + ": " + s.name +
-                                  " time has a non-finite value; expected finite numbers");
+      throw base::InputError(fig + ": " + s.name +
+                             " time has a non-finite value; expected finite numbers");
     }
   }
   Figure figure(static_cast<int>(dims), 1, data.figure);
@@ -338,7 +340,7 @@ void PoseDimensionsFigure(const PoseDimensionsFigureData& data, const std::strin
 void SpillChart(const SpillChartData& data, const std::string& path) {
   const std::string fig = "SpillChart";
   if (data.modes.empty()) {
-    throw std::invalid_argument(fig + ": no modes; expected at least 1");
+    throw base::InputError(fig + ": no modes; expected at least 1");
   }
   std::vector<std::string> categories;
   BarSeries spilled{"spilled", {}, {}, colors::kConstraint};
@@ -348,13 +350,13 @@ void SpillChart(const SpillChartData& data, const std::string& path) {
     const std::string where = fig + ": mode '" + mode.name + "'";
     const std::size_t seeds = mode.spilled.size();
     if (seeds == 0) {
-      throw std::invalid_argument(where + ": spilled is empty; expected one count per seed");
+      throw base::InputError(where + ": spilled is empty; expected one count per seed");
     }
     if (mode.poured.size() != seeds || mode.in_cup.size() != seeds) {
-      throw std::invalid_argument(
-          where + ": spilled, poured, in_cup have " + std::to_string(seeds) + ", " +
-          std::to_string(mode.poured.size()) + ", " + std::to_string(mode.in_cup.size()) +
-          " values; expected one per seed in each");
+      throw base::InputError(where + ": spilled, poured, in_cup have " + std::to_string(seeds) +
+                             ", " + std::to_string(mode.poured.size()) + ", " +
+                             std::to_string(mode.in_cup.size()) +
+                             " values; expected one per seed in each");
     }
     CheckValues(where, "spilled", mode.spilled);
     CheckValues(where, "poured", mode.poured);

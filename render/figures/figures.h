@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/figures/plot.h"
 
 namespace ltldmp::figures {
@@ -50,7 +51,7 @@ struct OneShotFigureData {
   FigureOptions figure{520.0, 520.0};
 };
 
-/// Fig. 3. Throws std::invalid_argument (naming "panel <i> '<title>'" and the series) for an empty
+/// Fig. 3. Throws base::InputError (naming "panel <i> '<title>'" and the series) for an empty
 /// demonstration, a matrix without 2 columns, non-finite values or bad options; std::runtime_error
 /// if `path` cannot be written.
 void OneShotFigure(const OneShotFigureData& data, const std::string& path);
@@ -81,7 +82,7 @@ struct LossCurveFigureData {
 };
 
 /// Fig. 6: mean over seeds as a line, mean +- std as a band (with more than one seed; on a log
-/// axis the band's lower edge is clipped at a tenth of the mean). Throws std::invalid_argument
+/// axis the band's lower edge is clipped at a tenth of the mean). Throws base::InputError
 /// naming the curve for empty or mismatched data, non-finite values, or (log_y) a mean <= 0.
 void LossCurveFigure(const LossCurveFigureData& data, const std::string& path);
 
@@ -101,7 +102,7 @@ struct PoseDimensionsFigureData {
 };
 
 /// Fig. 8: one stacked panel per pose dimension sharing the time axis. Throws
-/// std::invalid_argument naming the series when the column count differs from names.size(), the
+/// base::InputError naming the series when the column count differs from names.size(), the
 /// time and pose lengths differ, or values are not finite.
 void PoseDimensionsFigure(const PoseDimensionsFigureData& data, const std::string& path);
 
@@ -121,7 +122,7 @@ struct SpillChartData {
 };
 
 /// Grouped bars per mode (spilled red, poured green, left in cup grey): mean over seeds with a
-/// std error bar and the mean printed above each bar. Throws std::invalid_argument naming the
+/// std error bar and the mean printed above each bar. Throws base::InputError naming the
 /// mode for empty, mismatched or non-finite counts.
 void SpillChart(const SpillChartData& data, const std::string& path);
 

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
+
 namespace ltldmp::figures {
 
 /// An sRGB colour with alpha, every channel in [0, 1].
@@ -79,17 +81,17 @@ struct BarChartOptions {
   double group_width = 0.8;  // fraction of the category spacing that a group fills, (0, 1]
   bool value_labels = true;  // print each bar's value above it
   int value_decimals = 1;    // digits after the point in the value labels, 0..6
-  void Validate() const;     // throws std::invalid_argument naming the field
+  void Validate() const;     // throws base::InputError naming the field
 };
 
 /// "Nice" ticks for [lo, hi]: multiples of a step 1, 2, 2.5 or 5 times a power of ten, all
-/// inside [lo, hi], between 3 and 10 of them for target in [3, 8]. Throws std::invalid_argument
+/// inside [lo, hi], between 3 and 10 of them for target in [3, 8]. Throws base::InputError
 /// if lo or hi is not finite, lo >= hi, or target is outside [2, 10].
 std::vector<double> NiceTicks(double lo, double hi, int target = 6);
 
 /// Ticks of a log axis over [lo, hi] (0 < lo < hi): the powers of ten inside the range (every
 /// k-th decade if there are more than 8); when fewer than 2 decades fall inside, also 2x and 5x
-/// multiples. Throws std::invalid_argument for non-positive, non-finite or empty ranges.
+/// multiples. Throws base::InputError for non-positive, non-finite or empty ranges.
 std::vector<double> LogTicks(double lo, double hi);
 
 /// A tick label for `value` on an axis whose ticks are `step` apart: as many decimals as the
@@ -109,7 +111,7 @@ class Axes {
   void SetTitle(const std::string& title);
   void SetXLabel(const std::string& label);
   void SetYLabel(const std::string& label);
-  /// Fixed ranges; throws std::invalid_argument unless lo < hi, both finite (and > 0 on a log
+  /// Fixed ranges; throws base::InputError unless lo < hi, both finite (and > 0 on a log
   /// axis, checked when drawing).
   void SetXRange(double lo, double hi);
   void SetYRange(double lo, double hi);
@@ -125,7 +127,7 @@ class Axes {
   void SetXTickLabelsVisible(bool visible);
 
   /// A polyline through (x[i], y[i]). `label` names the series in messages and (when non-empty)
-  /// in the legend. Throws std::invalid_argument("... series '<label>' ...") if the series is
+  /// in the legend. Throws base::InputError("... series '<label>' ...") if the series is
   /// empty, x and y differ in length, or a value is not finite.
   void AddLine(const std::vector<double>& x, const std::vector<double>& y, const LineStyle& style,
                const std::string& label = "");
@@ -169,14 +171,14 @@ struct FigureOptions {
   double png_scale = 2.0;   // pixels per point in PNG output, (0, 8]
   double font_size = 10.0;  // points: tick labels; titles and axis labels are derived from it
   double margin = 6.0;      // points of blank border around the figure
-  /// Throws std::invalid_argument("FigureOptions.<field> ...") for bad values.
+  /// Throws base::InputError("FigureOptions.<field> ...") for bad values.
   void Validate() const;
 };
 
 /// A figure: a rows x cols grid of Axes, an optional super-title, saved as PNG/SVG/PDF.
 class Figure {
  public:
-  /// Throws std::invalid_argument if rows or cols is outside [1, 16] or options are bad.
+  /// Throws base::InputError if rows or cols is outside [1, 16] or options are bad.
   Figure(int rows, int cols, const FigureOptions& options = {});
   ~Figure();
   Figure(const Figure&) = delete;
@@ -194,7 +196,7 @@ class Figure {
   /// file in the same folder first, which is renamed to `path` when complete (base::AtomicFile),
   /// so `path` is either the old file or the complete new one, and a failed save leaves no
   /// temporary file. Throws std::runtime_error naming the path (and cairo's status string or
-  /// the system error) if it cannot be written, and std::invalid_argument for an unknown
+  /// the system error) if it cannot be written, and base::InputError for an unknown
   /// extension or data a log axis cannot show.
   void Save(const std::string& path) const;
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/figures/checks.h"
 
 namespace ltldmp::figures::internal {
@@ -24,9 +25,8 @@ void CheckLogValues(const std::string& axes, const std::string& series, const ch
                     const std::vector<double>& v) {
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!(v[i] > 0)) {
-      throw std::invalid_argument(axes + ": the log y-axis cannot show " + series + ": " + name +
-                                  "[" + std::to_string(i) + "] is " + NumberText(v[i]) +
-                                  "; expected > 0");
+      throw base::InputError(axes + ": the log y-axis cannot show " + series + ": " + name + "[" +
+                             std::to_string(i) + "] is " + NumberText(v[i]) + "; expected > 0");
     }
   }
 }
@@ -59,13 +59,13 @@ void ComputeRanges(const std::string& name, const Axes::Impl& a, double* xlo, do
       CheckLogValues(name, a.band_names[i], "lo", a.bands[i].lo);
     }
     if (!a.bars.empty()) {
-      throw std::invalid_argument(name +
-                                  ": bars on a log y-axis are not supported; expected a "
-                                  "linear y-axis");
+      throw base::InputError(name +
+                             ": bars on a log y-axis are not supported; expected a "
+                             "linear y-axis");
     }
     if (a.fixed_y && !(a.ylo > 0)) {
-      throw std::invalid_argument(name + ": the log y-axis range [" + NumberText(a.ylo) + ", " +
-                                  NumberText(a.yhi) + "] is invalid; expected 0 < lo < hi");
+      throw base::InputError(name + ": the log y-axis range [" + NumberText(a.ylo) + ", " +
+                             NumberText(a.yhi) + "] is invalid; expected 0 < lo < hi");
     }
   }
   Extent ex, ey;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "base/input_error.h"
 #include "render/figures/axes_impl.h"
 #include "render/figures/draw.h"
 
@@ -23,7 +24,7 @@ struct Frame {
 };
 
 /// The data ranges of `a`: fixed, or from its series with padding. `name` names the axes in
-/// messages: throws std::invalid_argument if a log y-axis cannot show a series, holds bars, or
+/// messages: throws base::InputError if a log y-axis cannot show a series, holds bars, or
 /// has a fixed range that is not positive.
 void ComputeRanges(const std::string& name, const Axes::Impl& a, double* xlo, double* xhi,
                    double* ylo, double* yhi);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "render/figures/checks.h"
 #include "render/figures/plot.h"
 
@@ -59,8 +60,7 @@ using internal::NumberText;
 std::vector<double> NiceTicks(double lo, double hi, int target) {
   CheckRange("NiceTicks", lo, hi);
   if (target < 2 || target > 10) {
-    throw std::invalid_argument("NiceTicks: target is " + std::to_string(target) +
-                                "; expected 2..10");
+    throw base::InputError("NiceTicks: target is " + std::to_string(target) + "; expected 2..10");
   }
   Step step = NiceStepAtLeast((hi - lo) / target);
   std::vector<double> ticks = TicksWithStep(lo, hi, step.value());
@@ -79,8 +79,8 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
 std::vector<double> LogTicks(double lo, double hi) {
   CheckRange("LogTicks", lo, hi);
   if (!(lo > 0)) {
-    throw std::invalid_argument("LogTicks: range [" + NumberText(lo) + ", " + NumberText(hi) +
-                                "] is invalid; expected 0 < lo < hi");
+    throw base::InputError("LogTicks: range [" + NumberText(lo) + ", " + NumberText(hi) +
+                           "] is invalid; expected 0 < lo < hi");
   }
   const int e0 = static_cast<int>(std::ceil(std::log10(lo) - 1e-9));
   const int e1 = static_cast<int>(std::floor(std::log10(hi) + 1e-9));

@@ -19,6 +19,7 @@
 #include <array>
 #include <string>
 
+#include "base/input_error.h"
 #include "base/name_table.h"
 #include "sim/robot/dynamics_scratch.h"
 #include "sim/robot/pr2_mjcf.h"
@@ -70,7 +71,7 @@ struct ArmControllerOptions {
   /// Damping of kPositionServo on the velocity error, N m s / rad (>= 0): 20 N m s / rad on
   /// every joint, as passive joint damping with the planned velocity fed forward.
   double servo_kd = 20.0;
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws base::InputError naming the first bad field.
   void Validate() const;
 };
 
@@ -87,7 +88,7 @@ struct ControlStep {
 /// One arm's torque controller. Holds indices and gains only; the model must outlive it.
 class ArmController {
  public:
-  /// Throws std::invalid_argument if the model lacks the arm's joints or motors, a motor has no
+  /// Throws base::InputError if the model lacks the arm's joints or motors, a motor has no
   /// positive ctrl range (the effort limit), or the model has too little userdata.
   ArmController(const mjModel& model, Arm arm, const ArmGains& gains = Pr2ArmGains());
 
@@ -154,7 +155,7 @@ class ArmFeedforward {
                     const Eigen::Ref<const Eigen::VectorXd>& qdd, Eigen::VectorXd& torque);
 
  private:
-  // Puts the arm of the scratch at (q, qd, qdd); throws std::invalid_argument unless each has
+  // Puts the arm of the scratch at (q, qd, qdd); throws base::InputError unless each has
   // 7 finite values.
   void SetPlannedState(const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& qd,

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "base/input_error.h"
 #include "sim/robot/pr2_mjcf.h"
 
 namespace ltldmp::sim {
@@ -27,7 +28,7 @@ struct IkOptions {
   double rotation_tolerance_rad = 1e-3;
   /// Largest joint step per iteration (max-norm, rad; > 0): keeps far targets stable.
   double max_step_rad = 0.3;
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws base::InputError naming the first bad field.
   void Validate() const;
 };
 
@@ -48,13 +49,13 @@ struct IkResult {
 /// twin configuration with the neighbouring roll joints turned by pi (the same tool pose).
 class ArmIk {
  public:
-  /// Throws std::invalid_argument if the model lacks the arm's joints, tool site, actuators or
+  /// Throws base::InputError if the model lacks the arm's joints, tool site, actuators or
   /// the torso body.
   ArmIk(const mjModel& model, Arm arm, const IkOptions& options = IkOptions());
 
   /// Solves for `target_in_torso` (tool frame in the torso frame) from `q_start` (7 joints,
   /// rad). `scratch` is any mjData of the model: its qpos (other joints) is used as is and its
-  /// arm joints are overwritten. Throws std::invalid_argument if q_start is not 7 finite values.
+  /// arm joints are overwritten. Throws base::InputError if q_start is not 7 finite values.
   IkResult Solve(const Eigen::Isometry3d& target_in_torso, const Eigen::VectorXd& q_start,
                  mjData& scratch) const;
 

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "sim/mujoco_model.h"
 #include "sim/robot/dynamics_scratch.h"
 #include "sim/robot/joint_spline.h"
@@ -61,13 +62,13 @@ void ExecutionOptions::Validate() const {
   control.Validate();
   retiming.Validate();
   if (substeps < 0) {
-    throw std::invalid_argument("ExecutionOptions.substeps: expected a value >= 0, got " +
-                                std::to_string(substeps));
+    throw base::InputError("ExecutionOptions.substeps: expected a value >= 0, got " +
+                           std::to_string(substeps));
   }
   if (!std::isfinite(settle_s) || settle_s < 0.0) {
     std::ostringstream message;
     message << "ExecutionOptions.settle_s: expected a value >= 0 s, got " << settle_s;
-    throw std::invalid_argument(message.str());
+    throw base::InputError(message.str());
   }
 }
 
@@ -75,17 +76,17 @@ void ValidateTrajectory(const PoseTrajectory& trajectory) {
   if (!std::isfinite(trajectory.duration_s) || trajectory.duration_s <= 0.0) {
     std::ostringstream message;
     message << "PoseTrajectory.duration_s: expected a value > 0 s, got " << trajectory.duration_s;
-    throw std::invalid_argument(message.str());
+    throw base::InputError(message.str());
   }
   if (trajectory.poses.cols() != 6) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "PoseTrajectory.poses: expected 6 columns (x y z roll pitch "
         "yaw), got " +
         std::to_string(trajectory.poses.cols()));
   }
   if (trajectory.poses.rows() < 2) {
-    throw std::invalid_argument("PoseTrajectory.poses: expected at least 2 samples, got " +
-                                std::to_string(trajectory.poses.rows()));
+    throw base::InputError("PoseTrajectory.poses: expected at least 2 samples, got " +
+                           std::to_string(trajectory.poses.rows()));
   }
   static constexpr const char* kColumn[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
   for (Eigen::Index t = 0; t < trajectory.poses.rows(); ++t) {
@@ -94,7 +95,7 @@ void ValidateTrajectory(const PoseTrajectory& trajectory) {
         std::ostringstream message;
         message << "PoseTrajectory.poses: sample " << t << " column " << k << " (" << kColumn[k]
                 << "): expected a finite value, got " << trajectory.poses(t, k);
-        throw std::invalid_argument(message.str());
+        throw base::InputError(message.str());
       }
     }
   }
@@ -102,9 +103,9 @@ void ValidateTrajectory(const PoseTrajectory& trajectory) {
 
 void SetArmJoints(const mjModel& model, mjData& data, Arm arm, const Eigen::VectorXd& q) {
   if (q.size() != 7 || !q.allFinite()) {
-    throw std::invalid_argument("SetArmJoints: expected 7 finite joint angles, got " +
-                                std::to_string(q.size()) + " values" +
-                                (q.allFinite() ? "" : " (not all finite)"));
+    throw base::InputError("SetArmJoints: expected 7 finite joint angles, got " +
+                           std::to_string(q.size()) + " values" +
+                           (q.allFinite() ? "" : " (not all finite)"));
   }
   const ArmIk ik(model, arm);
   const ArmController controller(model, arm);
@@ -121,7 +122,7 @@ std::optional<SimIssue> MoveArmTo(const mjModel& model, mjData& data, const XyzR
                                   const ExecutionOptions& options) {
   options.Validate();
   if (!pose.allFinite()) {
-    throw std::invalid_argument("MoveArmTo: expected a finite pose");
+    throw base::InputError("MoveArmTo: expected a finite pose");
   }
   DynamicsScratch scratch(model);
   scratch.CopyPositions(data);
@@ -272,7 +273,7 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
   ValidateTrajectory(trajectory);
   options.Validate();
   if (model.opt.integrator != mjINT_EULER) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "ExecuteTrajectory: expected a model with the Euler integrator (the controller "
         "uses mj_step1/mj_step2), got integrator " +
         std::to_string(model.opt.integrator));

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "sim/robot/arm_controller.h"
 #include "sim/robot/arm_ik.h"
 #include "sim/robot/arm_retiming.h"
@@ -58,7 +59,7 @@ struct ExecutionOptions {
   /// If set, called after every physics step (settling and trajectory), e.g. to grab video
   /// frames. Empty (the default): nothing is called. Results are bit-identical either way.
   StepObserver step_observer;
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws base::InputError naming the first bad field.
   void Validate() const;
 };
 
@@ -126,7 +127,7 @@ using SampleObserver = std::function<void(int, const mjModel&, const mjData&)>;
 /// goes on: the arm does what its motors can). Retimed (options.timing), a path the arm cannot
 /// follow at any speed (RetimingInfeasible) is an issue at sample -1 naming the plan time, the
 /// joint and the limit, and nothing runs (completed = false).
-/// Throws std::invalid_argument for a bad trajectory (T < 2, columns != 6, non-finite value:
+/// Throws base::InputError for a bad trajectory (T < 2, columns != 6, non-finite value:
 /// message names the sample and column; duration <= 0) or bad options, or if the model lacks
 /// the robot. IK that does not converge at a sample gives a SimIssue and the best q is used;
 /// a MuJoCo warning or MujocoError stops the run with a SimIssue (completed = false).
@@ -143,10 +144,10 @@ std::optional<SimIssue> MoveArmTo(const mjModel& model, mjData& data, const XyzR
 
 /// Sets one arm's joints (7 values, rad) in qpos and as its controller's hold target (integral
 /// cleared, ctrl 0), zeroes all velocities, mj_forward.
-/// Throws std::invalid_argument if q is not 7 finite values.
+/// Throws base::InputError if q is not 7 finite values.
 void SetArmJoints(const mjModel& model, mjData& data, Arm arm, const Eigen::VectorXd& q);
 
-/// Throws std::invalid_argument if `trajectory` is not executable (see ExecuteTrajectory).
+/// Throws base::InputError if `trajectory` is not executable (see ExecuteTrajectory).
 void ValidateTrajectory(const PoseTrajectory& trajectory);
 
 }  // namespace ltldmp::sim

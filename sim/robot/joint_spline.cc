@@ -5,31 +5,32 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/input_error.h"
+
 namespace ltldmp::sim {
 
 JointSpline::JointSpline(const Eigen::VectorXd& times, const Eigen::MatrixXd& knots)
     : times_(times), knots_(knots) {
   const Eigen::Index k = times.size();
   if (k < 2) {
-    throw std::invalid_argument("JointSpline: expected at least 2 knots, got " +
-                                std::to_string(k));
+    throw base::InputError("JointSpline: expected at least 2 knots, got " + std::to_string(k));
   }
   if (knots.rows() != k || knots.cols() < 1) {
     std::ostringstream message;
     message << "JointSpline: expected " << k << " knot rows with at least one joint, got "
             << knots.rows() << " x " << knots.cols();
-    throw std::invalid_argument(message.str());
+    throw base::InputError(message.str());
   }
   for (Eigen::Index i = 0; i < k; ++i) {
     if (!std::isfinite(times(i)) || !knots.row(i).allFinite()) {
-      throw std::invalid_argument("JointSpline: knot " + std::to_string(i) +
-                                  ": expected finite time and joint values");
+      throw base::InputError("JointSpline: knot " + std::to_string(i) +
+                             ": expected finite time and joint values");
     }
     if (i > 0 && !(times(i) > times(i - 1))) {
       std::ostringstream message;
       message << "JointSpline: knot " << i << ": expected a time after " << times(i - 1)
               << " s, got " << times(i) << " s";
-      throw std::invalid_argument(message.str());
+      throw base::InputError(message.str());
     }
   }
   // Second derivatives M at the knots from the clamped-end conditions (S'(t_0) = S'(t_K-1) = 0)

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "base/input_error.h"
+
 namespace ltldmp::sim {
 
 /// Position, velocity and acceleration of every joint at one time.
@@ -19,7 +21,7 @@ struct JointSetpoint {
 class JointSpline {
  public:
   /// `times`: K >= 2 strictly increasing knot times (s); `knots`: K x J joint values (rad).
-  /// Throws std::invalid_argument for fewer than 2 knots, a size mismatch, non-finite values
+  /// Throws base::InputError for fewer than 2 knots, a size mismatch, non-finite values
   /// or times that do not increase (the message names the first bad knot).
   JointSpline(const Eigen::VectorXd& times, const Eigen::MatrixXd& knots);
 

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
+
 namespace ltldmp::sim {
 namespace {
 
@@ -83,10 +85,10 @@ XyzRpy XyzRpyNear(const Eigen::Isometry3d& pose, const XyzRpy& reference) {
 
 void UnwrapAngles(Eigen::MatrixXd& samples, int first_angle_column) {
   if (first_angle_column < 0 || first_angle_column + 3 > samples.cols()) {
-    throw std::invalid_argument("UnwrapAngles: expected angle columns [" +
-                                std::to_string(first_angle_column) + ", " +
-                                std::to_string(first_angle_column + 3) + ") in a matrix with " +
-                                std::to_string(samples.cols()) + " columns");
+    throw base::InputError("UnwrapAngles: expected angle columns [" +
+                           std::to_string(first_angle_column) + ", " +
+                           std::to_string(first_angle_column + 3) + ") in a matrix with " +
+                           std::to_string(samples.cols()) + " columns");
   }
   for (Eigen::Index t = 1; t < samples.rows(); ++t) {
     for (int k = first_angle_column; k < first_angle_column + 3; ++k) {

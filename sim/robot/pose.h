@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "base/input_error.h"
+
 namespace ltldmp::sim {
 
 /// A 6-D pose: (x, y, z, roll, pitch, yaw), metres and radians.
@@ -42,7 +44,7 @@ XyzRpy XyzRpyNear(const Eigen::Isometry3d& pose, const XyzRpy& reference);
 
 /// Unwraps columns [first_angle_column, first_angle_column + 3) of `samples` (T x D) in place:
 /// each angle is shifted by a multiple of 2*pi to be within pi of the previous sample's.
-/// Throws std::invalid_argument if the columns do not exist.
+/// Throws base::InputError if the columns do not exist.
 void UnwrapAngles(Eigen::MatrixXd& samples, int first_angle_column = 3);
 
 /// Pose of torso_lift_link in base_link for a torso lift (m): the URDF's torso_lift_joint

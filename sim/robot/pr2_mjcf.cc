@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "sim/data_dir.h"
 #include "sim/mjcf_writer.h"
 
@@ -49,8 +50,8 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
 
 void Require(bool ok, const std::string& field, double value, const std::string& expected) {
   if (!ok) {
-    throw std::invalid_argument("RobotMjcfOptions." + field + ": expected " + expected + ", got " +
-                                Num(value));
+    throw base::InputError("RobotMjcfOptions." + field + ": expected " + expected + ", got " +
+                           Num(value));
   }
 }
 
@@ -171,8 +172,8 @@ class Generator {
     }
     for (const auto& [link, text] : options_.attachments) {
       if (!model_.getLink(link)) {
-        throw std::invalid_argument("RobotMjcfOptions.attachments: link '" + link + "' is not in " +
-                                    source_);
+        throw base::InputError("RobotMjcfOptions.attachments: link '" + link + "' is not in " +
+                               source_);
       }
     }
     // Frozen values must respect the URDF limits of their joints.

@@ -21,6 +21,8 @@
 #include <map>
 #include <string>
 
+#include "base/input_error.h"
+
 namespace ltldmp::sim {
 
 /// Which PR-2 arm.
@@ -87,7 +89,7 @@ struct RobotMjcfOptions {
   /// objects (cup, container) are attached as grasped. The link must exist in the URDF.
   std::map<std::string, std::string> attachments;
 
-  /// Throws std::invalid_argument naming the first bad field, its value and the valid range.
+  /// Throws base::InputError naming the first bad field, its value and the valid range.
   void Validate() const;
 };
 
@@ -112,7 +114,7 @@ std::string DefaultPr2UrdfPath();
 
 /// Reads options.urdf_path (empty: DefaultPr2UrdfPath()) with urdfdom and generates the MJCF
 /// pieces.
-/// Throws std::invalid_argument for bad options (see Validate, and a frozen value outside the
+/// Throws base::InputError for bad options (see Validate, and a frozen value outside the
 /// URDF's joint limits, or an attachment to an unknown link) and std::runtime_error
 /// "<path>: <reason>" for a missing/unreadable file, malformed URDF, or missing required
 /// links/joints.

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/input_error.h"
+
 namespace ltldmp::sim {
 namespace {
 
@@ -69,8 +71,8 @@ std::vector<Waypoint> ReachWaypoints(const SceneLayout& layout) {
 
 void DemonstratorOptions::Validate() const {
   auto bad = [](const std::string& field, const std::string& expected, double got) {
-    throw std::invalid_argument("DemonstratorOptions." + field + ": expected " + expected +
-                                ", got " + Str(got));
+    throw base::InputError("DemonstratorOptions." + field + ": expected " + expected + ", got " +
+                           Str(got));
   };
   if (!(tremor_position_m >= 0 && std::isfinite(tremor_position_m)))
     bad("tremor_position_m", ">= 0", tremor_position_m);

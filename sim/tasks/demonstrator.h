@@ -9,6 +9,7 @@
 
 #include <cstdint>
 
+#include "base/input_error.h"
 #include "base/name_table.h"
 #include "sim/robot/execute.h"
 #include "sim/tasks/scene_spec.h"
@@ -33,13 +34,13 @@ struct DemonstratorOptions {
   /// Pour: height of the cup bottom above the container rim while pouring (m, > 0).
   double pour_clearance_m = 0.06;
 
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws base::InputError naming the bad field.
   void Validate() const;
 };
 
 /// A demonstration with spec.episode_samples samples over spec.episode_duration_s, tool poses
 /// in the torso frame. The first pose is exactly layout.left_start (the tremor fades in).
-/// Deterministic in (spec, layout, seed, options). Throws std::invalid_argument for bad
+/// Deterministic in (spec, layout, seed, options). Throws base::InputError for bad
 /// options or spec.
 PoseTrajectory ScriptedDemonstration(const SceneSpec& spec, const SceneLayout& layout,
                                      std::uint64_t seed, const DemonstratorOptions& options = {});

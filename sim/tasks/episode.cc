@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "sim/robot/joint_spline.h"
 #include "sim/robot/pose.h"
 
@@ -41,7 +42,7 @@ void EpisodeOptions::Validate() const {
   if (!(std::isfinite(hold_after_s) && hold_after_s >= 0)) {
     std::ostringstream got;
     got << hold_after_s;
-    throw std::invalid_argument("EpisodeOptions.hold_after_s: expected >= 0, got " + got.str());
+    throw base::InputError("EpisodeOptions.hold_after_s: expected >= 0, got " + got.str());
   }
 }
 

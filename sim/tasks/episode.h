@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "sim/robot/execute.h"
 #include "sim/tasks/metrics.h"
 #include "sim/tasks/scene.h"
@@ -27,7 +28,7 @@ struct EpisodeOptions {
   /// execution.step_observer, which is called too if set), e.g. to grab video frames. It only
   /// sees const data: metrics and executed path are bit-identical with and without it.
   StepObserver step_observer;
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws base::InputError naming the bad field.
   void Validate() const;
 };
 
@@ -77,7 +78,7 @@ struct EpisodeResult {
 /// weld; reach metrics use the tool at every physics step. With the PR-2 the left arm runs it
 /// through ExecuteTrajectory (IK, joint trajectory controller by default,
 /// options.execution.control); reach metrics use the tool at the samples. Bad trajectories or
-/// options throw std::invalid_argument; MuJoCo warnings stop the run with a reason (completed =
+/// options throw base::InputError; MuJoCo warnings stop the run with a reason (completed =
 /// false).
 EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
                          const EpisodeOptions& options = {});

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "base/input_error.h"
+
 namespace ltldmp::sim {
 namespace {
 
@@ -38,8 +40,8 @@ BallPlace ClassifyBall(const PourSpec& spec, const Eigen::Vector3d& ball_world,
 
 PourMetrics MeasurePour(const Scene& scene, const mjData& data) {
   if (scene.spec().task != Task::kPour) {
-    throw std::invalid_argument("MeasurePour: expected a pour scene, got a " +
-                                TaskName(scene.spec().task) + " scene");
+    throw base::InputError("MeasurePour: expected a pour scene, got a " +
+                           TaskName(scene.spec().task) + " scene");
   }
   // The live classification refines kSpilled only (ClassifyBallState), so its in-flight and
   // spilled balls together are the balls outside the cup and the container.
@@ -78,8 +80,8 @@ BallState ClassifyBallState(const PourSpec& spec, const Eigen::Vector3d& ball_wo
 
 LivePourMetrics MeasureLivePour(const Scene& scene, const mjData& data) {
   if (scene.spec().task != Task::kPour) {
-    throw std::invalid_argument("MeasureLivePour: expected a pour scene, got a " +
-                                TaskName(scene.spec().task) + " scene");
+    throw base::InputError("MeasureLivePour: expected a pour scene, got a " +
+                           TaskName(scene.spec().task) + " scene");
   }
   const mjModel& m = scene.model();
   Eigen::Vector3d cup_origin;
@@ -115,9 +117,9 @@ LivePourMetrics MeasureLivePour(const Scene& scene, const mjData& data) {
 ReachMetrics MeasureReach(const ReachSpec& spec, const SceneLayout& layout,
                           const Eigen::MatrixXd& tool_positions) {
   if (tool_positions.cols() != 3 || tool_positions.rows() < 1) {
-    throw std::invalid_argument("MeasureReach tool_positions: expected N x 3 with N >= 1, got " +
-                                std::to_string(tool_positions.rows()) + " x " +
-                                std::to_string(tool_positions.cols()));
+    throw base::InputError("MeasureReach tool_positions: expected N x 3 with N >= 1, got " +
+                           std::to_string(tool_positions.rows()) + " x " +
+                           std::to_string(tool_positions.cols()));
   }
   ReachMetrics metrics;
   metrics.min_bowl_distance_m = std::numeric_limits<double>::infinity();

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "base/input_error.h"
 #include "sim/tasks/scene.h"
 #include "sim/tasks/scene_spec.h"
 
@@ -77,7 +78,7 @@ struct LivePourMetrics {
 /// Classifies every ball of a pour scene in `data` (ClassifyBallState): positions and
 /// velocities as of the last mj_step / mj_forward.
 /// balls_in_flight + balls_spilled is MeasurePour's balls_spilled of the same state; the other
-/// counts are MeasurePour's. Throws std::invalid_argument for a reach scene.
+/// counts are MeasurePour's. Throws base::InputError for a reach scene.
 LivePourMetrics MeasureLivePour(const Scene& scene, const mjData& data);
 
 struct ReachMetrics {
@@ -90,7 +91,7 @@ struct ReachMetrics {
 };
 
 /// Reach metrics of a tool path: `tool_positions` is N x 3 (N >= 1), positions in the torso
-/// frame, in time order (the last row is the end). Throws std::invalid_argument for a bad shape.
+/// frame, in time order (the last row is the end). Throws base::InputError for a bad shape.
 ReachMetrics MeasureReach(const ReachSpec& spec, const SceneLayout& layout,
                           const Eigen::MatrixXd& tool_positions);
 

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "sim/mujoco_model.h"
 #include "sim/robot/arm_controller.h"
 #include "sim/tasks/scene_mjcf.h"
@@ -31,7 +32,7 @@ namespace ltldmp::sim {
 class Scene {
  public:
   /// Builds the document (SceneMjcf), compiles it and looks up the ids. Validates the spec
-  /// (std::invalid_argument naming the field); throws MujocoError if the scene file is missing or
+  /// (base::InputError naming the field); throws MujocoError if the scene file is missing or
   /// MuJoCo rejects the document.
   Scene(const SceneSpec& spec, const SceneLayout& layout,
         Carrier carrier = Carrier::kFloatingHands);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "sim/tasks/scene_spec.h"
 
 namespace ltldmp::sim {
@@ -31,7 +32,7 @@ std::string SceneMjcfPath(Task task);
 /// random packing instead of balancing in columns. spec.ball_count of them.
 std::vector<Eigen::Vector3d> BallLattice(const PourSpec& spec, std::uint64_t seed);
 
-/// The whole document for `spec` (validated: std::invalid_argument naming the field) placed as
+/// The whole document for `spec` (validated: base::InputError naming the field) placed as
 /// `layout` says, with the tools carried by `carrier`. Throws MujocoError if the scene file is
 /// missing or lacks its <mujoco>, </worldbody> or </mujoco>.
 std::string SceneMjcf(const SceneSpec& spec, const SceneLayout& layout, Carrier carrier);

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
 #include "base/name_table.h"
 #include "sim/robot/pose.h"
 
@@ -112,11 +113,11 @@ struct SceneSpec {
 
 /// What SceneSpec::Validate throws: the message, and its parts as data, so a reader of a scene
 /// file can point at the field's place without reading the message back.
-class InvalidSceneSpec : public std::invalid_argument {
+class InvalidSceneSpec : public base::InputError {
  public:
   /// `field`: the path below SceneSpec, e.g. "pour.ball_count", "reach.table_size_xy[1]".
   InvalidSceneSpec(const std::string& field, const std::string& expected, const std::string& got)
-      : std::invalid_argument("SceneSpec." + field + ": expected " + expected + ", got " + got),
+      : base::InputError("SceneSpec." + field + ": expected " + expected + ", got " + got),
         field_(field),
         expected_(expected),
         got_(got) {}

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "base/check.h"
+#include "base/input_error.h"
 #include "sim/robot/execute.h"
 
 namespace ltldmp::sim {
@@ -62,14 +64,14 @@ std::string Number(double value) {
 
 void SteppedEpisodeOptions::Validate() const {
   if (!(std::isfinite(control_period_s) && control_period_s >= 0)) {
-    throw std::invalid_argument(
+    throw base::InputError(
         "SteppedEpisodeOptions.control_period_s: expected >= 0 s (0: the scene's sample "
         "period), got " +
         Number(control_period_s));
   }
   if (!(std::isfinite(settle_s) && settle_s >= 0)) {
-    throw std::invalid_argument("SteppedEpisodeOptions.settle_s: expected >= 0 s, got " +
-                                Number(settle_s));
+    throw base::InputError("SteppedEpisodeOptions.settle_s: expected >= 0 s, got " +
+                           Number(settle_s));
   }
   ik.Validate();
 }
@@ -92,7 +94,7 @@ double SteppedEpisode::control_period_s() const {
 }
 
 const mjData& SteppedEpisode::data() const {
-  if (!data_) throw std::logic_error("SteppedEpisode: call Reset() first");
+  if (!data_) throw base::UsageError("SteppedEpisode: call Reset() first");
   return *data_;
 }
 
@@ -101,16 +103,12 @@ double SteppedEpisode::time_s() const { return data().time - start_time_; }
 XyzRpy SteppedEpisode::ToolPose() const { return scene_.ToolPoseInTorso(data()); }
 
 PourMetrics SteppedEpisode::Pour() const {
-  if (scene_.spec().task != Task::kPour) {
-    throw std::logic_error("SteppedEpisode::Pour: the scene is a reach scene");
-  }
+  LTLDMP_DEMAND(scene_.spec().task == Task::kPour);  // callers ask for their scene's task
   return MeasurePour(scene_, data());
 }
 
 ReachMetrics SteppedEpisode::Reach() const {
-  if (scene_.spec().task != Task::kReach) {
-    throw std::logic_error("SteppedEpisode::Reach: the scene is a pour scene");
-  }
+  LTLDMP_DEMAND(scene_.spec().task == Task::kReach);
   data();  // throws before Reset()
   Eigen::MatrixXd positions(static_cast<Eigen::Index>(path_.size()), 3);
   for (size_t i = 0; i < path_.size(); ++i) {
@@ -184,14 +182,14 @@ void SteppedEpisode::Reset() {
 }
 
 StepOutcome SteppedEpisode::Step(const XyzRpy& target) {
-  if (!data_) throw std::logic_error("SteppedEpisode::Step: call Reset() first");
+  if (!data_) throw base::UsageError("SteppedEpisode::Step: call Reset() first");
   if (stopped_) {
-    throw std::logic_error(
+    throw base::UsageError(
         "SteppedEpisode::Step: the episode stopped (a MuJoCo warning or error, or an exception "
         "in an earlier step); call Reset() to start a new one");
   }
   if (!target.allFinite()) {
-    throw std::invalid_argument("SteppedEpisode::Step: expected a finite target pose");
+    throw base::InputError("SteppedEpisode::Step: expected a finite target pose");
   }
   StepOutcome outcome;
   try {

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "sim/mujoco_model.h"
 #include "sim/robot/arm_controller.h"
 #include "sim/robot/arm_ik.h"
@@ -42,7 +43,7 @@ struct SteppedEpisodeOptions {
   IkOptions ik;
   /// PR-2 feedback gains (the joint trajectory controller's; the position servo is not offered).
   ArmGains gains = Pr2ArmGains();
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws base::InputError naming the bad field.
   void Validate() const;
 };
 
@@ -63,7 +64,7 @@ struct StepOutcome {
 
 class SteppedEpisode {
  public:
-  /// `scene` must outlive this object. Throws std::invalid_argument for bad options. Call
+  /// `scene` must outlive this object. Throws base::InputError for bad options. Call
   /// Reset() before the first Step().
   explicit SteppedEpisode(const Scene& scene, SteppedEpisodeOptions options = {});
   ~SteppedEpisode();
@@ -76,7 +77,7 @@ class SteppedEpisode {
   void Reset();
 
   /// Moves the tool towards `target` (torso frame) over one control period. Throws
-  /// std::invalid_argument for a non-finite target and std::logic_error before Reset() or after
+  /// base::InputError for a non-finite target and base::UsageError before Reset() or after
   /// the episode stopped (ok = false), both before anything changes. Any other exception comes
   /// from inside the step, after part of its physics ran: the episode is then stopped.
   StepOutcome Step(const XyzRpy& target);
@@ -89,16 +90,20 @@ class SteppedEpisode {
   /// Steps taken since Reset().
   int steps() const { return steps_; }
   bool stopped() const { return stopped_; }
+  /// Reset() has made a state (data(), ToolPose(), Pour(), Reach() and Step() need one; they
+  /// throw base::UsageError without).
+  bool has_state() const { return data_ != nullptr; }
   /// The simulation state (kinematics current). Valid after Reset().
   const mjData& data() const;
   /// Simulated time since Reset() returned (s).
   double time_s() const;
   /// Tool pose now (torso frame, angles wrapped to (-pi, pi]).
   XyzRpy ToolPose() const;
-  /// Pour: where the balls are now (a ball in the air counts as spilled until it lands).
+  /// Pour scenes only (LTLDMP_DEMAND): where the balls are now (a ball in the air counts as spilled
+  /// until it lands).
   PourMetrics Pour() const;
-  /// Reach: metrics of the tool path since Reset() (PR-2: the tool at every Step; floating
-  /// hands: at every physics step, as RunEpisode).
+  /// Reach scenes only (LTLDMP_DEMAND): metrics of the tool path since Reset() (PR-2: the tool at
+  /// every Step; floating hands: at every physics step, as RunEpisode).
   ReachMetrics Reach() const;
 
  private:

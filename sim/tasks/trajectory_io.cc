@@ -24,15 +24,15 @@ std::string Where(const std::string& name, int line) { return name + ":" + std::
 void CheckShape(const PoseTrajectory& trajectory) {
   const Eigen::MatrixXd& p = trajectory.poses;
   if (p.cols() != 6 || p.rows() < 2) {
-    throw std::invalid_argument("trajectory poses: expected T x 6 with T >= 2, got " +
-                                std::to_string(p.rows()) + " x " + std::to_string(p.cols()));
+    throw base::InputError("trajectory poses: expected T x 6 with T >= 2, got " +
+                           std::to_string(p.rows()) + " x " + std::to_string(p.cols()));
   }
   if (!p.allFinite())
-    throw std::invalid_argument("trajectory poses: expected finite values, got NaN or inf");
+    throw base::InputError("trajectory poses: expected finite values, got NaN or inf");
   if (!(std::isfinite(trajectory.duration_s) && trajectory.duration_s > 0)) {
     std::ostringstream got;
     got << trajectory.duration_s;
-    throw std::invalid_argument("trajectory duration_s: expected > 0, got " + got.str());
+    throw base::InputError("trajectory duration_s: expected > 0, got " + got.str());
   }
 }
 

@@ -26,7 +26,7 @@ class TrajectoryFormatError : public base::InputError {
 
 /// CSV text of a trajectory; t of row i is duration_s * i / (T - 1). Numbers are the shortest
 /// text that reads back as the same double (base::FormatShortest), whatever the locale.
-/// Throws std::invalid_argument if poses is not T x 6 with T >= 2 or holds non-finite values.
+/// Throws base::InputError if poses is not T x 6 with T >= 2 or holds non-finite values.
 std::string FormatTrajectoryCsv(const PoseTrajectory& trajectory);
 
 /// Parses CSV text; `name` is the file name used in messages. Requires the exact header, 7

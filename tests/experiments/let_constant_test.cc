@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "tests/support/error_message.h"
 
 namespace ltldmp::experiments {
@@ -17,7 +18,7 @@ using ::testing::HasSubstr;
 
 std::string ParseError(const std::string& argument) {
   SCOPED_TRACE("argument: " + argument);
-  return ::ltldmp::test::ThrowMessage<std::invalid_argument>([&] { ParseLetConstant(argument); });
+  return ::ltldmp::test::ThrowMessage<base::InputError>([&] { ParseLetConstant(argument); });
 }
 
 TraceData TraceWithSignalP() {
@@ -79,7 +80,7 @@ TEST(AddLetConstants, NameOfASignalIsAnError) {
   try {
     AddLetConstants({ParseLetConstant("o=1"), ParseLetConstant("p=1,2")}, "t.csv", &data);
     FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               "--let p: expected a name that is not a signal of the trace, got 'p', a signal "
               "(column) of t.csv");
@@ -93,7 +94,7 @@ TEST(AddLetConstants, NameGivenTwiceIsAnError) {
   try {
     AddLetConstants({ParseLetConstant("o=1"), ParseLetConstant("o=2")}, "t.csv", &data);
     FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()), "--let o: expected each constant name once, got 'o' twice");
   }
 }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
 #include "tests/support/error_message.h"
 #include "tests/support/random_bytes.h"
 #include "tests/support/scratch_dir.h"
@@ -26,10 +27,10 @@ class TraceCsvTest : public ::testing::Test {
     scratch_.Write("trace.csv", content);
     return ReadTraceCsv(path_);
   }
-  // The message of the std::invalid_argument that reading `content` throws ("" if none).
+  // The message of the base::InputError that reading `content` throws ("" if none).
   std::string ErrorOf(const std::string& content) {
     SCOPED_TRACE("content:\n" + content);
-    return ::ltldmp::test::ThrowMessage<std::invalid_argument>([&] { Read(content); });
+    return ::ltldmp::test::ThrowMessage<base::InputError>([&] { Read(content); });
   }
   const std::string& path() const { return path_; }
 
@@ -77,7 +78,7 @@ TEST_F(TraceCsvTest, ParsesFromAStreamWithTheGivenSourceName) {
   try {
     ParseTraceCsv(in, "inline.csv");
     FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(std::string(e.what()), StartsWith("inline.csv:3: column 1 ('p'): "));
   }
 }
@@ -188,7 +189,7 @@ TEST_F(TraceCsvTest, UnreadableFileIsAnError) {
   try {
     ReadTraceCsv(missing);
     FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               "cannot read trace file '" + missing + "': No such file or directory");
   }
@@ -196,7 +197,7 @@ TEST_F(TraceCsvTest, UnreadableFileIsAnError) {
   try {
     ReadTraceCsv(scratch.path());
     FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()), "cannot read trace file '" + scratch.path().string() +
                                          "': expected a CSV file, got a directory");
   }

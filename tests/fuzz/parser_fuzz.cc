@@ -1,6 +1,6 @@
 // libFuzzer target for the temporal-logic front end and evaluators (learn/ltl). Arbitrary
 // bytes go to ltl::Parse. Bad input may only ever throw the documented exceptions
-// (ParseError from Parse, ParseError/CompileError from Compile, std::invalid_argument from
+// (ParseError from Parse, ParseError/CompileError from Compile, base::InputError from
 // evaluation); any other exception, a crash or a sanitizer report is a bug. On a parse the
 // target also checks:
 //   - round trip: Parse(ToString(tree)) == tree, and ToString of that is the same text;
@@ -20,6 +20,7 @@
 #include <string>
 #include <string_view>
 
+#include "base/input_error.h"
 #include "learn/ltl/ast.h"
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
@@ -182,7 +183,7 @@ void CheckEvaluation(std::string_view input, const FormulaPtr& tree,
   std::shared_ptr<const CompiledFormula> nnf;
   try {
     nnf = CompiledFormula::Compile(nnf_text, FuzzSignature());
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     Fail("NnfString() compiles", input, "nnf: " + nnf_text + "\n  error: " + e.what());
   }
 
@@ -222,7 +223,7 @@ void CheckEvaluation(std::string_view input, const FormulaPtr& tree,
         Fail("SoftLoss<double> == Evaluator::Loss", input,
              where + ": " + std::to_string(forward) + " vs " + std::to_string(loss));
       }
-    } catch (const std::invalid_argument&) {
+    } catch (const base::InputError&) {
       // Documented for bad traces/options/at; none of ours is bad, but tolerate it.
     }
   }

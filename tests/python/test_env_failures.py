@@ -146,7 +146,7 @@ def test_env_whose_first_reset_fails_raises_until_a_reset_works(tmp_path):
     for read in (episode.tool_pose, episode.metrics, lambda: episode.time_s,
                  lambda: episode.step(env.start_pose),
                  lambda: episode.render("overview", 80, 60)):
-        with pytest.raises(RuntimeError, match=r"call Reset\(\) first"):
+        with pytest.raises(RuntimeError, match=r"no state yet: call reset\(\) first"):
             read()
     assert episode.steps == 0 and not episode.stopped and env.seed == bad
     assert env.control_period_s == pytest.approx(0.05)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/png.h"
 #include "sim/tasks/demonstrator.h"
 #include "tests/support/episode_equality.h"
@@ -122,7 +123,7 @@ TEST(EpisodeVideoOptions, NegativeEndHoldIsRejected) {
   EpisodeVideoOptions video = SmallVideo("/tmp/x.mp4");
   video.end_hold_s = -1;
   EXPECT_THAT([&] { video.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   "EpisodeVideoOptions.end_hold_s: expected a value >= 0 s, got -1"));
 }
 
@@ -187,14 +188,14 @@ TEST(EpisodeVideoOptions, OddWidthIsRejectedWithTheField) {
   EpisodeVideoOptions video = SmallVideo("/tmp/x.mp4");
   video.width = 321;
   EXPECT_THAT([&] { video.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   "EpisodeVideoOptions.width: expected an even number >= 2, got 321"));
 }
 
 TEST(EpisodeVideoOptions, PathWithoutMp4IsRejected) {
   EpisodeVideoOptions video = SmallVideo("/tmp/x.avi");
   EXPECT_THAT([&] { video.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   "EpisodeVideoOptions.path: expected a file name ending in .mp4, got "
                   "'/tmp/x.avi'"));
 }
@@ -206,7 +207,7 @@ TEST(RecordEpisode, UnknownCameraIsRejectedWithTheSceneCameras) {
   video.camera = "side";
   EXPECT_THAT(
       [&] { RecordEpisode(*pour.scene, pour.planned, {}, video); },
-      ::testing::ThrowsMessage<std::invalid_argument>(AllOf(
+      ::testing::ThrowsMessage<base::InputError>(AllOf(
           HasSubstr("EpisodeVideoOptions.camera"), HasSubstr("'side'"), HasSubstr("overview"))));
 }
 
@@ -328,7 +329,7 @@ TEST(PourRegions, ZoneSitsAboveTheContainerRim) {
               1e-12);
   EXPECT_NEAR((regions[0].half_size - Eigen::Vector3d(0.08, 0.08, 0.1)).norm(), 0, 1e-12);
   EXPECT_THAT([&] { ReachRegions(*pour.scene, 0.1); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   "ReachRegions: expected a reach scene, got a pour scene"));
 }
 

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
+
 namespace ltldmp::render {
 namespace {
 
@@ -29,7 +31,7 @@ TEST(OsmesaContext, RejectsABadSizeWithTheValues) {
   try {
     OsmesaContext context(0, 48);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("0x48"));
     EXPECT_THAT(e.what(), HasSubstr("[1, 16384]"));
   }

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
 #include "render/renderer.h"
 #include "sim/mujoco_model.h"
 #include "tests/render/test_scenes.h"
@@ -152,7 +153,7 @@ TEST(LocateByColor, FrameWithoutDepthIsRejectedWithAHint) {
   try {
     LocateByColor(frame, CameraPose(), LocateOptions());
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("RenderOptions.depth = true"));
     EXPECT_THAT(e.what(), HasSubstr("got 0"));
   }
@@ -164,13 +165,13 @@ TEST(LocateOptions, ValidateNamesTheBadField) {
   try {
     options.Validate();
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("ColorSegmentation.hue_deg"));
     EXPECT_THAT(e.what(), HasSubstr("400"));
   }
   options = LocateOptions();
   options.min_pixels = 0;
-  EXPECT_THROW(options.Validate(), std::invalid_argument);
+  EXPECT_THROW(options.Validate(), base::InputError);
 }
 
 TEST(GetCameraPose, UnknownCameraListsTheCameras) {
@@ -179,7 +180,7 @@ TEST(GetCameraPose, UnknownCameraListsTheCameras) {
   try {
     GetCameraPose(*model, *data, "kinect");
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("'kinect'"));
     EXPECT_THAT(e.what(), HasSubstr("front, overhead, oblique"));
   }

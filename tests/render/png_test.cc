@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "base/atomic_file.h"
+#include "base/input_error.h"
 #include "render/renderer.h"
 #include "tests/support/scratch_dir.h"
 
@@ -97,7 +98,7 @@ TEST(Png, WrongBufferSizeSaysExpectedAndGot) {
   try {
     WritePng(dir.File("bad.png"), 2, 2, std::vector<uint8_t>(11, 0));
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("expected 12 bytes"));
     EXPECT_THAT(e.what(), HasSubstr("got 11"));
   }

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
 #include "render/perception.h"
 #include "sim/mujoco_model.h"
 #include "tests/render/test_scenes.h"
@@ -126,7 +127,7 @@ TEST(Renderer, UnknownCameraListsTheModelsCameras) {
   try {
     renderer.Render(*s.data, "head");
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("unknown camera 'head'"));
     EXPECT_THAT(e.what(), HasSubstr("front, overhead, oblique"));
     EXPECT_THAT(e.what(), HasSubstr("\"free\""));
@@ -138,7 +139,7 @@ TEST(Renderer, SizeAboveTheOffscreenBufferNamesOffwidth) {
   try {
     Renderer renderer(*s.model, Sized(640, 480));
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("640x480 exceeds the model's offscreen buffer 320x240"));
     EXPECT_THAT(e.what(), HasSubstr("offwidth=\"640\""));
   }
@@ -151,7 +152,7 @@ TEST(RenderOptions, ValidateNamesTheBadField) {
   try {
     options.Validate();
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("RenderOptions.height"));
     EXPECT_THAT(e.what(), HasSubstr("got 0"));
   }
@@ -179,7 +180,7 @@ TEST(RenderOptions, MultisamplesMustBeAPowerOfTwo) {
   try {
     options.Validate();
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("RenderOptions.multisamples"));
     EXPECT_THAT(e.what(), HasSubstr("got 3"));
   }
@@ -252,7 +253,7 @@ TEST(Renderer, BadDecorationsSayWhichOne) {
   try {
     renderer.Render(*s.data, "front", decorations);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("need 4 geoms"));
     EXPECT_THAT(e.what(), HasSubstr("max_decoration_geoms = 3"));
   }
@@ -261,7 +262,7 @@ TEST(Renderer, BadDecorationsSayWhichOne) {
   try {
     renderer.Render(*s.data, "front", decorations);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("Decorations.paths[0].rgba"));
   }
 }

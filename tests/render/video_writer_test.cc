@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/renderer.h"
 #include "sim/mujoco_model.h"
 #include "tests/render/test_scenes.h"
@@ -103,13 +104,13 @@ TEST(VideoOptions, OddSizeIsRejectedWithTheReason) {
   try {
     VideoWriter writer(dir.File("odd.mp4"), Small(641, 480, 30.0));
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("VideoOptions.width"));
     EXPECT_THAT(e.what(), HasSubstr("even"));
     EXPECT_THAT(e.what(), HasSubstr("got 641"));
   }
-  EXPECT_THROW(Small(640, 481, 30.0).Validate(), std::invalid_argument);
-  EXPECT_THROW(Small(640, 480, 0.0).Validate(), std::invalid_argument);
+  EXPECT_THROW(Small(640, 481, 30.0).Validate(), base::InputError);
+  EXPECT_THROW(Small(640, 480, 0.0).Validate(), base::InputError);
 }
 
 TEST(VideoWriter, UnwritablePathNamesThePath) {
@@ -132,7 +133,7 @@ TEST(VideoWriter, WrongFrameSizeSaysExpectedAndGot) {
   try {
     writer.AddFrame(std::vector<uint8_t>(10, 0));
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("expected 3072 bytes (32x32 RGB), got 10"));
   }
 }
@@ -205,7 +206,7 @@ TEST(FrameClock, NextFrameTimeAdvances) {
   EXPECT_EQ(clock.FramesDue(0.05), 0);
   EXPECT_EQ(clock.FramesDue(0.35), 3);
   EXPECT_EQ(clock.frames_emitted(), 4);
-  EXPECT_THROW(FrameClock(0.0), std::invalid_argument);
+  EXPECT_THROW(FrameClock(0.0), base::InputError);
 }
 
 TEST(FrameTimes, FiveSecondsAtThirtyFpsIs150Frames) {
@@ -214,7 +215,7 @@ TEST(FrameTimes, FiveSecondsAtThirtyFpsIs150Frames) {
   EXPECT_DOUBLE_EQ(times.front(), 0.0);
   EXPECT_NEAR(times.back(), 149.0 / 30.0, 1e-12);
   EXPECT_TRUE(FrameTimes(0.0, 30.0).empty());
-  EXPECT_THROW(FrameTimes(1.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(FrameTimes(1.0, -1.0), base::InputError);
 }
 
 // Reported, never asserted: a 5 s, 30 fps, 640x480 video of 100 falling spheres, physics

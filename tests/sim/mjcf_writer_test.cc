@@ -11,6 +11,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "sim/mujoco_model.h"
 
 namespace ltldmp::sim {
@@ -71,10 +72,10 @@ TEST(MjcfNumber, WritesTheDigitsAskedFor) {
 
 TEST(MjcfNumber, RejectsADigitCountOutside1To17) {
   EXPECT_THAT([] { MjcfNumber(1.0, 0); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   "MjcfNumber: expected 1..17 significant digits, got 0"));
   EXPECT_THAT([] { MjcfElement("geom", 18); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   "MjcfNumber: expected 1..17 significant digits, got 18"));
 }
 

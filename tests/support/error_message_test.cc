@@ -6,12 +6,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
+
 namespace ltldmp::test {
 namespace {
 
 TEST(ThrowMessage, ReturnsTheMessageOfTheExpectedType) {
-  EXPECT_EQ(ThrowMessage<std::invalid_argument>([] { throw std::invalid_argument("bad x"); }),
-            "bad x");
+  EXPECT_EQ(ThrowMessage<base::InputError>([] { throw base::InputError("bad x"); }), "bad x");
   // A derived type is an E too; without E any std::exception counts.
   EXPECT_EQ(ThrowMessage<std::logic_error>([] { throw std::out_of_range("index 3"); }), "index 3");
   EXPECT_EQ(ThrowMessage([] { throw std::runtime_error("disk full"); }), "disk full");
@@ -19,7 +20,7 @@ TEST(ThrowMessage, ReturnsTheMessageOfTheExpectedType) {
 
 TEST(ThrowMessage, NothingThrownIsAFailure) {
   std::string message = "unset";
-  EXPECT_NONFATAL_FAILURE(message = ThrowMessage<std::invalid_argument>([] {}),
+  EXPECT_NONFATAL_FAILURE(message = ThrowMessage<base::InputError>([] {}),
                           "expected an exception, but nothing was thrown");
   EXPECT_EQ(message, "");
 }
@@ -27,7 +28,7 @@ TEST(ThrowMessage, NothingThrownIsAFailure) {
 TEST(ThrowMessage, AnotherTypeIsAFailureThatShowsItsMessage) {
   std::string message = "unset";
   EXPECT_NONFATAL_FAILURE(
-      message = ThrowMessage<std::invalid_argument>([] { throw std::runtime_error("disk full"); }),
+      message = ThrowMessage<base::InputError>([] { throw std::runtime_error("disk full"); }),
       "expected an exception of another type, got one with the message: disk full");
   EXPECT_EQ(message, "");
   EXPECT_NONFATAL_FAILURE(ThrowMessage([] { throw 42; }), "(not a std::exception)");

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
 #include "experiments/robot/robot_learning.h"
 #include "experiments/robot/robot_run.h"
 #include "experiments/robot/scene_config.h"
@@ -145,8 +146,8 @@ TEST(CameraInputsOptions, ValidateNamesTheBadField) {
   options.width = 0;
   try {
     options.Validate();
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
+    FAIL() << "expected base::InputError";
+  } catch (const base::InputError& e) {
     EXPECT_STREQ(e.what(), "CameraInputsOptions.width: expected >= 1, got 0");
   }
   options = CameraInputsOptions();
@@ -155,24 +156,24 @@ TEST(CameraInputsOptions, ValidateNamesTheBadField) {
       {
         try {
           options.Validate();
-        } catch (const std::invalid_argument& e) {
+        } catch (const base::InputError& e) {
           EXPECT_THAT(e.what(), HasSubstr("CameraInputsOptions.component_fraction"));
           throw;
         }
       },
-      std::invalid_argument);
+      base::InputError);
   options = CameraInputsOptions();
   options.bowl.hue_tolerance_deg = -1.0;
   EXPECT_THROW(
       {
         try {
           options.Validate();
-        } catch (const std::invalid_argument& e) {
+        } catch (const base::InputError& e) {
           EXPECT_THAT(e.what(), HasSubstr("CameraInputsOptions.bowl: "));
           throw;
         }
       },
-      std::invalid_argument);
+      base::InputError);
 }
 
 TEST(EstimateSceneObjects, RejectsAContainerWithoutASquareFootprint) {
@@ -184,8 +185,8 @@ TEST(EstimateSceneObjects, RejectsAContainerWithoutASquareFootprint) {
   const sim::MjDataPtr data = scene.MakeInitialState();
   try {
     EstimateSceneObjects(scene, *data);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
+    FAIL() << "expected base::InputError";
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("SceneSpec.pour.container_inner_size: expected a square"));
   }
 }
@@ -199,13 +200,13 @@ TEST(EstimateSceneObjects, UnknownCameraThrowsNamingIt) {
       {
         try {
           EstimateSceneObjects(*scene, *data, options);
-        } catch (const std::invalid_argument& e) {
+        } catch (const base::InputError& e) {
           EXPECT_THAT(e.what(), HasSubstr("no_such_camera"));
           EXPECT_THAT(e.what(), HasSubstr("head_camera"));
           throw;
         }
       },
-      std::invalid_argument);
+      base::InputError);
 }
 
 // Error statistics over 20 layouts of each scene and the time per call (the report's numbers):

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <random>
 
+#include "base/input_error.h"
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
 
@@ -47,7 +48,7 @@ TEST(ToLearned, ScalesTheAnglesByPiAndBack) {
   EXPECT_NEAR(learned(3, 4), poses(3, 4) / M_PI, 1e-15);
   EXPECT_LT((FromLearned(learned) - poses).cwiseAbs().maxCoeff(), 1e-14);
   EXPECT_THAT([] { ToLearned(Eigen::MatrixXd(3, 2)); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("T x 6")));
+              ::testing::ThrowsMessage<base::InputError>(HasSubstr("T x 6")));
 }
 
 TEST(RobotInputs, TakesStartAndGoalFromTheDemonstrationAndObjectsByName) {
@@ -57,8 +58,11 @@ TEST(RobotInputs, TakesStartAndGoalFromTheDemonstrationAndObjectsByName) {
   EXPECT_EQ(inputs.head(6), demo.row(0).transpose());
   EXPECT_EQ(inputs.segment(6, 6), demo.row(49).transpose());
   EXPECT_EQ(inputs.tail(3), Eigen::Vector3d(0.5, -0.3, 0.0));
-  EXPECT_THAT([&] { RobotInputs(RobotTask::kReach, demo, {{"bowl", Eigen::Vector3d::Zero()}}); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("'green'")));
+  EXPECT_THAT(
+      [&] {
+        RobotInputs(RobotTask::kReach, demo, {{"bowl", Eigen::Vector3d::Zero()}});
+      },
+      ::testing::ThrowsMessage<base::InputError>(HasSubstr("'green'")));
 }
 
 // The pour spec judges when the cup tips: early tipping violates it, tipping over the

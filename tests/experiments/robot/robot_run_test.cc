@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "base/input_error.h"
 #include "experiments/robot/scene_config.h"
 #include "tests/experiments/run_cli.h"
 #include "tests/support/episode_equality.h"
@@ -95,11 +96,11 @@ TEST(RunRobot, BadSettingsAreRejectedWithTheirName) {
   RobotConfig config = SmallPour(RobotMode::kConstrained);
   config.dmp.samples = 100;
   EXPECT_THAT([&] { RunRobot(config); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("episode_samples")));
+              ::testing::ThrowsMessage<base::InputError>(HasSubstr("episode_samples")));
   config = SmallPour(RobotMode::kConstrained);
   config.train_scenes = 0;
   EXPECT_THAT([&] { RunRobot(config); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("train_scenes")));
+              ::testing::ThrowsMessage<base::InputError>(HasSubstr("train_scenes")));
 }
 
 TEST(RunRobot, CameraInputsFindTheReachObjectsWithinACentimetre) {
@@ -118,8 +119,9 @@ TEST(RunRobot, CameraInputsFindTheReachObjectsWithinACentimetre) {
 
 TEST(ParseRobotMode, ListsTheModesForAnUnknownOne) {
   EXPECT_EQ(ParseRobotMode("refined"), RobotMode::kRefined);
-  EXPECT_THAT([] { ParseRobotMode("careful"); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("expected one of demo, unconstrained")));
+  EXPECT_THAT(
+      [] { ParseRobotMode("careful"); },
+      ::testing::ThrowsMessage<base::InputError>(HasSubstr("expected one of demo, unconstrained")));
 }
 
 std::string ReadFile(const std::filesystem::path& path) {

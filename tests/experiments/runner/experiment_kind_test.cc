@@ -15,10 +15,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string KindError(const ExperimentKind& kind) {
-  return ::ltldmp::test::ThrowMessage<std::logic_error>([&] { ValidateKind(kind); });
-}
-
 ExperimentKind Minimal() {
   ExperimentKind kind;
   kind.name = "minimal";
@@ -32,40 +28,41 @@ TEST(ValidateKind, AcceptsTheFakeKind) {
   EXPECT_NO_THROW(ValidateKind(Minimal()));
 }
 
+// A malformed kind is a bug in its code: the process stops with a message naming the field.
+void ExpectBadKind(const ExperimentKind& kind, const std::string& message) {
+  EXPECT_DEATH(ValidateKind(kind), message) << message;
+}
+
 TEST(ValidateKind, NamesTheBadField) {
   ExperimentKind kind = Minimal();
   kind.settings[0].default_value = "zero";
-  EXPECT_EQ(KindError(kind),
-            "experiment kind 'minimal': the default of setting 'seed' of kind 'minimal': setting "
-            "'seed': expected an integer, got 'zero'");
+  ExpectBadKind(kind,
+                "experiment kind 'minimal': the default of setting 'seed' of kind 'minimal': "
+                "setting 'seed': expected an integer, got 'zero'");
   kind = Minimal();
   kind.settings.push_back(kind.settings[0]);
-  EXPECT_EQ(KindError(kind), "experiment kind 'minimal': setting 'seed' is declared twice");
+  ExpectBadKind(kind, "experiment kind 'minimal': setting 'seed' is declared twice");
   kind = Minimal();
   kind.settings[0].name = "status";
-  EXPECT_EQ(KindError(kind),
-            "experiment kind 'minimal': setting name 'status' is a column the runner adds");
+  ExpectBadKind(kind,
+                "experiment kind 'minimal': setting name 'status' is a column the runner adds");
   kind = Minimal();
   kind.settings[0].name = "Seed";
-  EXPECT_THAT(KindError(kind), HasSubstr("setting name 'Seed': expected [a-z][a-z0-9_]*"));
+  ExpectBadKind(kind, "setting name 'Seed': expected \\[a-z\\]\\[a-z0-9_\\]\\*");
   kind = Minimal();
   kind.settings[0].choices = {"1", "2"};
-  EXPECT_THAT(KindError(kind), HasSubstr("expected one of 1, 2, got '0'"));
+  ExpectBadKind(kind, "expected one of 1, 2, got '0'");
   kind = Minimal();
   kind.run = nullptr;
-  EXPECT_EQ(KindError(kind), "experiment kind 'minimal': run: expected a function, got none");
+  ExpectBadKind(kind, "experiment kind 'minimal': run: expected a function, got none");
   kind = Minimal();
   kind.metrics = {"seed"};
-  EXPECT_THAT(KindError(kind), HasSubstr("metric 'seed': expected a unique name"));
+  ExpectBadKind(kind, "metric 'seed': expected a unique name");
 }
 
 TEST(ValidateKinds, RejectsTwoKindsOfOneName) {
-  try {
-    ValidateKinds({Minimal(), Minimal()});
-    FAIL() << "no error";
-  } catch (const std::logic_error& e) {
-    EXPECT_EQ(std::string(e.what()), "experiment kind 'minimal': two kinds have this name");
-  }
+  EXPECT_DEATH(ValidateKinds({Minimal(), Minimal()}),
+               "experiment kind 'minimal': two kinds have this name");
 }
 
 TEST(RunContext, CreatesTheOutputFolderOnFirstUseAndForwardsProgress) {

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "base/input_error.h"
 #include "experiments/runner/demo_kind.h"
 #include "tests/experiments/runner/fake_kind.h"
 #include "tests/experiments/runner/registered_command.h"
@@ -297,7 +298,7 @@ TEST(ShardFromSlurm, CountsFromTheArraysFirstIdInSteps) {
     try {
       shard(values);
       ADD_FAILURE() << "no error, expected: " << message;
-    } catch (const std::invalid_argument& e) {
+    } catch (const base::InputError& e) {
       EXPECT_THAT(e.what(), HasSubstr(message));
     }
   };
@@ -328,7 +329,7 @@ TEST(ParseShard, AcceptsKOfNFromOne) {
   try {
     ParseShard("11/10");
     FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               "--shard: expected K/N with 1 <= K <= N, e.g. 2/8, got '11/10'");
   }

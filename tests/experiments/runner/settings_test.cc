@@ -95,23 +95,13 @@ TEST(Settings, TypedGettersReturnTheValues) {
   EXPECT_EQ(settings.Location("task").ToString(), "the default of setting 'task' of kind 'fake'");
 }
 
-TEST(Settings, WrongGetterNamesTheValuesLocation) {
+TEST(Settings, WrongGetterIsABugThatNamesTheValuesLocation) {
   const Settings settings = Example();
-  try {
-    settings.GetDouble("seed");
-    FAIL() << "no error";
-  } catch (const std::logic_error& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "exp.yaml:4:9: setting 'seed' is declared int by its experiment kind, which read "
-              "it with the wrong getter: expected GetInt, got GetDouble");
-  }
-  try {
-    settings.GetInt("sed");
-    FAIL() << "no error";
-  } catch (const std::logic_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("setting 'sed', which it does not declare (its settings: "
-                                    "seed, lr, task, on)"));
-  }
+  EXPECT_DEATH(settings.GetDouble("seed"),
+               "exp.yaml:4:9: setting 'seed' is declared int by its experiment kind, which read "
+               "it with the wrong getter: expected GetInt, got GetDouble");
+  EXPECT_DEATH(settings.GetInt("sed"),
+               "setting 'sed', which it does not declare \\(its settings: seed, lr, task, on\\)");
 }
 
 TEST(Settings, RejectGivesAKindsOwnCheckTheSameMessageShape) {

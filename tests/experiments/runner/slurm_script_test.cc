@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
 #include "tests/support/error_message.h"
 
 namespace ltldmp::experiments::runner {
@@ -107,7 +108,7 @@ TEST(SlurmScriptTest, AcceptsSlurmsTimeFormats) {
 TEST(SlurmScriptTest, RefusesOtherTimes) {
   for (const char* time :
        {"", "1h", "2:60:00", "1:2:3:4", "1-24", "1-2:61", "-5", "1.5", "2 h", "unlimited", ":30"}) {
-    EXPECT_EQ(ThrowMessage<std::invalid_argument>([&] { CheckSlurmTime(time); }),
+    EXPECT_EQ(ThrowMessage<base::InputError>([&] { CheckSlurmTime(time); }),
               "--time: expected a Slurm time limit: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, "
               "D-HH:MM:SS or UNLIMITED (e.g. 90, 2:00:00, 1-12), got '" +
                   std::string(time) + "'")
@@ -119,7 +120,7 @@ TEST(SlurmScriptTest, RefusesWhatTheScriptsCannotHold) {
   const auto message = [](void (*change)(SlurmJobOptions&)) {
     SlurmJobOptions options = Options();
     change(options);
-    return ThrowMessage<std::invalid_argument>([&] { CheckSlurmJobOptions(options); });
+    return ThrowMessage<base::InputError>([&] { CheckSlurmJobOptions(options); });
   };
   EXPECT_NO_THROW(CheckSlurmJobOptions(Options()));
   EXPECT_EQ(message([](SlurmJobOptions& o) { o.shards = 0; }),
@@ -138,7 +139,7 @@ TEST(SlurmScriptTest, RefusesWhatTheScriptsCannotHold) {
   for (const char* arg : {"mem=4G", "-", "--", "--mem=4G\n#SBATCH --x", "--comment=a \"b\""}) {
     SlurmJobOptions options = Options();
     options.sbatch_args = {"--mem=1G", arg};
-    EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { CheckSlurmJobOptions(options); }),
+    EXPECT_THAT(ThrowMessage<base::InputError>([&] { CheckSlurmJobOptions(options); }),
                 HasSubstr("--sbatch-arg: expected one sbatch option on one line, in its long "
                           "form with '=' when it has a value (e.g. --sbatch-arg=--mem=4G "
                           "--sbatch-arg=--account=proj); with spaces, no '\"' or '\\', got '" +

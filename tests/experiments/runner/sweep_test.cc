@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "base/build_info.h"
+#include "base/input_error.h"
 #include "experiments/runner/config.h"
 #include "tests/experiments/runner/fake_kind.h"
 #include "tests/experiments/runner/sync.h"
@@ -511,7 +512,7 @@ TEST(SweepOptions, ValidateNamesTheField) {
   try {
     options.Validate();
     FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               "SweepOptions.shard_index/shard_count: expected 1 <= K <= N, got 4/3");
   }

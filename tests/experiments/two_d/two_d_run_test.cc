@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "base/input_error.h"
 #include "experiments/two_d/two_d_kind.h"
 #include "tests/experiments/run_cli.h"
 #include "tests/support/scratch_dir.h"
@@ -83,7 +84,7 @@ TEST(RunTwoD, RejectsAnEmptyTrainingSet) {
   TwoDConfig config = SmallConfig(learn::demos::Task::kAvoid, TwoDMode::kTrain);
   config.train_count = 0;
   EXPECT_THAT([&] { RunTwoD(config); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("train_count")));
+              ::testing::ThrowsMessage<base::InputError>(HasSubstr("train_count")));
 }
 
 std::string ReadFile(const std::filesystem::path& path) {

@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "base/input_error.h"
 #include "tests/support/error_message.h"
 
 namespace ltldmp::learn::dmp {
@@ -37,16 +38,15 @@ Eigen::MatrixXd SmoothDemonstration(int samples) {
 TEST(DmpOptions, ValidateNamesTheBadField) {
   DmpOptions options;
   options.basis = 1;
-  EXPECT_NE(
-      ThrowMessage<std::invalid_argument>([&] { options.Validate(); }).find("DmpOptions.basis"),
-      std::string::npos);
+  EXPECT_NE(ThrowMessage<base::InputError>([&] { options.Validate(); }).find("DmpOptions.basis"),
+            std::string::npos);
   options = DmpOptions();
   options.dt = -0.01;
-  EXPECT_NE(ThrowMessage<std::invalid_argument>([&] { options.Validate(); }).find("DmpOptions.dt"),
+  EXPECT_NE(ThrowMessage<base::InputError>([&] { options.Validate(); }).find("DmpOptions.dt"),
             std::string::npos);
   options = DmpOptions();
   options.alpha_x = 200;  // alpha_x * dt = 2: the canonical system would flip sign
-  EXPECT_NE(ThrowMessage<std::invalid_argument>([&] { Dmp dmp(options); }).find("overshoot"),
+  EXPECT_NE(ThrowMessage<base::InputError>([&] { Dmp dmp(options); }).find("overshoot"),
             std::string::npos);
 }
 
@@ -218,19 +218,18 @@ TEST(Dmp, JetRolloutCarriesExactDerivatives) {
 TEST(Dmp, BadShapesAreRejectedWithTheSizes) {
   const Dmp dmp;
   const Eigen::VectorXd y0 = Eigen::VectorXd::Zero(2);
-  const std::string message = ThrowMessage<std::invalid_argument>(
+  const std::string message = ThrowMessage<base::InputError>(
       [&] { dmp.Rollout<double>(y0, y0, Eigen::MatrixXd::Zero(29, 2)); });
   EXPECT_NE(message.find("expected weights 30 x D"), std::string::npos) << message;
   EXPECT_NE(message.find("got weights 29 x 2"), std::string::npos) << message;
-  const std::string fit = ThrowMessage<std::invalid_argument>(
-      [&] { dmp.FitLeastSquares(Eigen::MatrixXd::Zero(50, 2)); });
+  const std::string fit =
+      ThrowMessage<base::InputError>([&] { dmp.FitLeastSquares(Eigen::MatrixXd::Zero(50, 2)); });
   EXPECT_NE(fit.find("expected a demonstration of 100 samples"), std::string::npos) << fit;
   Eigen::MatrixXd nan_demo = Eigen::MatrixXd::Zero(100, 2);
   nan_demo(3, 1) = std::nan("");
-  EXPECT_NE(ThrowMessage<std::invalid_argument>([&] {
-              dmp.FitLocallyWeighted(nan_demo);
-            }).find("non-finite"),
-            std::string::npos);
+  EXPECT_NE(
+      ThrowMessage<base::InputError>([&] { dmp.FitLocallyWeighted(nan_demo); }).find("non-finite"),
+      std::string::npos);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "learn/ltl/evaluate.h"
 #include "learn/ltl/parser.h"
 #include "learn/ltl/program.h"
@@ -92,15 +93,15 @@ TEST(Signature, RejectsEmptyDuplicateAndZeroDimensionalEntries) {
   Signature s;
   s.AddSignal("p", 2);
   s.AddConstant("o", 2);
-  EXPECT_THROW(s.AddSignal("", 1), std::invalid_argument);
-  EXPECT_THROW(s.AddSignal("p", 2), std::invalid_argument);
-  EXPECT_THROW(s.AddConstant("p", 2), std::invalid_argument);  // one name space
-  EXPECT_THROW(s.AddSignal("o", 1), std::invalid_argument);
-  EXPECT_THROW(s.AddSignal("r", 0), std::invalid_argument);
-  EXPECT_THROW(s.AddConstant("k", -1), std::invalid_argument);
+  EXPECT_THROW(s.AddSignal("", 1), base::InputError);
+  EXPECT_THROW(s.AddSignal("p", 2), base::InputError);
+  EXPECT_THROW(s.AddConstant("p", 2), base::InputError);  // one name space
+  EXPECT_THROW(s.AddSignal("o", 1), base::InputError);
+  EXPECT_THROW(s.AddSignal("r", 0), base::InputError);
+  EXPECT_THROW(s.AddConstant("k", -1), base::InputError);
   try {
     s.AddSignal("p", 1);
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("p"), std::string::npos) << e.what();
   }
 }
@@ -200,12 +201,12 @@ std::shared_ptr<const CompiledFormula> TraceFormula() {
   return CompiledFormula::Compile("G(roll <= 1 & dist(pos, bowl) >= gain)", TraceSignature());
 }
 
-// Expects CheckTrace to throw an invalid_argument whose message contains all `needles`.
+// Expects CheckTrace to throw an InputError whose message contains all `needles`.
 void ExpectBadTrace(const Trace& trace, const std::vector<std::string>& needles) {
   try {
     TraceFormula()->CheckTrace(trace);
     ADD_FAILURE() << "CheckTrace accepted the trace";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     for (const std::string& needle : needles) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
           << "'" << needle << "' not in: " << e.what();
@@ -274,14 +275,14 @@ TEST(CheckTrace, EvaluatorMethodsCheckTheTrace) {
   t.signals[1](2, 0) = std::numeric_limits<double>::quiet_NaN();
   const LossOptions options;
   Trace gradient;
-  EXPECT_THROW(eval.Loss(t, options), std::invalid_argument);
-  EXPECT_THROW(eval.Satisfied(t), std::invalid_argument);
-  EXPECT_THROW(eval.Evaluate(t, options), std::invalid_argument);
-  EXPECT_THROW(eval.LossAndGradient(t, options, 0, &gradient), std::invalid_argument);
-  EXPECT_THROW(EvaluateBatch(f, {GoodTrace(5), t}, options), std::invalid_argument);
+  EXPECT_THROW(eval.Loss(t, options), base::InputError);
+  EXPECT_THROW(eval.Satisfied(t), base::InputError);
+  EXPECT_THROW(eval.Evaluate(t, options), base::InputError);
+  EXPECT_THROW(eval.LossAndGradient(t, options, 0, &gradient), base::InputError);
+  EXPECT_THROW(EvaluateBatch(f, {GoodTrace(5), t}, options), base::InputError);
   std::vector<Trace> gradients;
-  EXPECT_THROW(LossAndGradientBatch(f, {t}, options, 0, &gradients), std::invalid_argument);
-  EXPECT_THROW(eval.Loss(GoodTrace(0), options), std::invalid_argument);
+  EXPECT_THROW(LossAndGradientBatch(f, {t}, options, 0, &gradients), base::InputError);
+  EXPECT_THROW(eval.Loss(GoodTrace(0), options), base::InputError);
   // The evaluator still works after rejecting bad input.
   EXPECT_NO_THROW(eval.Loss(GoodTrace(5), options));
 }

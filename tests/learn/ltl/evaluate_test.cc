@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "learn/ltl/compile.h"
 #include "tests/learn/ltl/random_formula.h"
 
@@ -111,16 +112,16 @@ void ExpectInvalidOptions(const LossOptions& options, const std::string& field) 
   try {
     options.Validate();
     ADD_FAILURE() << "Validate accepted a bad " << field;
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
   }
   // Evaluation checks the options too.
   Evaluator eval(CompiledFormula::Compile("G(q <= 1)", QSignature()));
-  EXPECT_THROW(eval.Loss(QTrace({0, 1}), options), std::invalid_argument) << field;
+  EXPECT_THROW(eval.Loss(QTrace({0, 1}), options), base::InputError) << field;
   Trace gradient;
-  EXPECT_THROW(eval.LossAndGradient(QTrace({0, 1}), options, 0, &gradient), std::invalid_argument)
+  EXPECT_THROW(eval.LossAndGradient(QTrace({0, 1}), options, 0, &gradient), base::InputError)
       << field;
-  EXPECT_THROW(eval.Evaluate(QTrace({0, 1}), options), std::invalid_argument) << field;
+  EXPECT_THROW(eval.Evaluate(QTrace({0, 1}), options), base::InputError) << field;
 }
 
 TEST(LossOptions, DefaultsAreThoseOfTheDesign) {
@@ -167,13 +168,13 @@ TEST(Evaluator, RejectsAnIndexOutsideTheTrace) {
   for (int at : {-1, 3, 4, 1000, std::numeric_limits<int>::min()}) {
     SCOPED_TRACE(at);
     Trace gradient;
-    EXPECT_THROW(eval.Loss(t, options, at), std::invalid_argument);
-    EXPECT_THROW(eval.Satisfied(t, at), std::invalid_argument);
-    EXPECT_THROW(eval.Evaluate(t, options, at), std::invalid_argument);
-    EXPECT_THROW(eval.LossAndGradient(t, options, at, &gradient), std::invalid_argument);
-    EXPECT_THROW(EvaluateBatch(f, {t}, options, at), std::invalid_argument);
+    EXPECT_THROW(eval.Loss(t, options, at), base::InputError);
+    EXPECT_THROW(eval.Satisfied(t, at), base::InputError);
+    EXPECT_THROW(eval.Evaluate(t, options, at), base::InputError);
+    EXPECT_THROW(eval.LossAndGradient(t, options, at, &gradient), base::InputError);
+    EXPECT_THROW(EvaluateBatch(f, {t}, options, at), base::InputError);
     std::vector<Trace> gradients;
-    EXPECT_THROW(LossAndGradientBatch(f, {t}, options, at, &gradients), std::invalid_argument);
+    EXPECT_THROW(LossAndGradientBatch(f, {t}, options, at, &gradients), base::InputError);
   }
   EXPECT_NO_THROW(eval.Loss(t, options, 2));
 }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
 #include "learn/nn/mlp.h"
 #include "tests/support/error_message.h"
 
@@ -18,7 +19,7 @@ using ::ltldmp::test::ExpectContainsAll;
 using ::ltldmp::test::ThrowMessage;
 
 std::string ValidateMessage(const AdamOptions& options) {
-  return ThrowMessage<std::invalid_argument>([&] { options.Validate(); });
+  return ThrowMessage<base::InputError>([&] { options.Validate(); });
 }
 
 TEST(AdamOptions, ValidateNamesTheBadField) {
@@ -39,7 +40,7 @@ TEST(AdamOptions, ValidateNamesTheBadField) {
   options = AdamOptions();
   options.epsilon = 0;
   ExpectContainsAll(ValidateMessage(options), {"AdamOptions.epsilon", "got 0"});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { Adam adam(options); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { Adam adam(options); }),
                     {"AdamOptions.epsilon"});
 }
 
@@ -176,17 +177,15 @@ TEST(Adam, TrainingIsBitReproducible) {
 TEST(Adam, RejectsBadStepsAndLeavesEverythingUnchanged) {
   Adam adam;
   Eigen::Vector3d p(1, 2, 3);
-  ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([&] { adam.Step(Eigen::Vector2d(1, 1), p); }),
-      {"Adam::Step", "expected 3 entries", "got 2"});
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { adam.Step(Eigen::Vector2d(1, 1), p); }),
+                    {"Adam::Step", "expected 3 entries", "got 2"});
   adam.Step(Eigen::Vector3d(1, 1, 1), p);
   const Eigen::Vector3d after_one = p;
   Eigen::Vector2d q(0, 0);
-  ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([&] { adam.Step(Eigen::Vector2d(1, 1), q); }),
-      {"expected 3 entries (the size at the first step)", "got 2"});
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { adam.Step(Eigen::Vector2d(1, 1), q); }),
+                    {"expected 3 entries (the size at the first step)", "got 2"});
   Eigen::Vector3d bad(0, std::numeric_limits<double>::quiet_NaN(), 0);
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { adam.Step(bad, p); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { adam.Step(bad, p); }),
                     {"expected finite values", "got nan", "index 1"});
   EXPECT_EQ(adam.step_count(), 1);
   EXPECT_EQ(p, after_one);
@@ -194,11 +193,11 @@ TEST(Adam, RejectsBadStepsAndLeavesEverythingUnchanged) {
   std::mt19937_64 rng(1);
   Mlp mlp(MlpShape{2, {3}, 1}, rng);
   const Gradients wrong(MlpShape{2, {4}, 1});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { adam.Step(wrong, &mlp); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { adam.Step(wrong, &mlp); }),
                     {"expected the network's shape 2 -> 3 -> 1", "got 2 -> 4 -> 1"});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { adam.Step(Gradients(), &mlp); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { adam.Step(Gradients(), &mlp); }),
                     {"got an empty set"});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { adam.Step(wrong, nullptr); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { adam.Step(wrong, nullptr); }),
                     {"null network"});
 }
 

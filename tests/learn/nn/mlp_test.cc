@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "tests/support/error_message.h"
 
 namespace ltldmp::learn::nn {
@@ -108,21 +109,21 @@ void ExpectClose(double finite_difference, double backprop, const std::string& w
 // ---------------------------------------------------------------------------------------
 
 TEST(MlpShape, ValidateNamesTheBadField) {
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([] {
                       MlpShape{0, {4}, 2}.Validate();
                     }),
                     {"MlpShape.inputs", "expected a width >= 1", "got 0"});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([] {
                       MlpShape{3, {4, 0}, 2}.Validate();
                     }),
                     {"MlpShape.hidden[1]", "got 0"});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([] {
                       MlpShape{3, {4}, -2}.Validate();
                     }),
                     {"MlpShape.outputs", "got -2"});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] { MlpShape().Validate(); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([] { MlpShape().Validate(); }),
                     {"MlpShape.inputs"});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([] {
                       MlpShape{10, {100000, 100000}, 3}.Validate();
                     }),
                     {"MlpShape", "expected at most 134217728 parameters", "got 10001500003"});
@@ -141,11 +142,11 @@ TEST(MlpShape, CountsParametersAndPrints) {
 
 TEST(Mlp, ConstructorRejectsABadShapeNamingTheField) {
   std::mt19937_64 rng(1);
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       static_cast<void>(Mlp(MlpShape{2, {0}, 1}, rng));
                     }),
                     {"MlpShape.hidden[0]"});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       static_cast<void>(Mlp(MlpShape{2, {3}, 0}, Eigen::VectorXd::Zero(13)));
                     }),
                     {"MlpShape.outputs"});
@@ -443,13 +444,13 @@ TEST(Mlp, ForwardRejectsTheWrongInputRowsNamingExpectedAndGot) {
   std::mt19937_64 rng(1);
   const Mlp mlp(MlpShape{3, {4}, 2}, rng);
   Workspace workspace;
-  const std::string message = ThrowMessage<std::invalid_argument>(
-      [&] { mlp.Forward(Eigen::MatrixXd::Zero(4, 2), &workspace); });
+  const std::string message =
+      ThrowMessage<base::InputError>([&] { mlp.Forward(Eigen::MatrixXd::Zero(4, 2), &workspace); });
   ExpectContainsAll(message, {"Mlp::Forward", "expected 3 rows", "one example per column",
                               "3 -> 4 -> 2", "got 4 x 2"});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>(
-                        [&] { mlp.Forward(Eigen::MatrixXd::Zero(3, 2), nullptr); }),
-                    {"null workspace"});
+  ExpectContainsAll(
+      ThrowMessage<base::InputError>([&] { mlp.Forward(Eigen::MatrixXd::Zero(3, 2), nullptr); }),
+      {"null workspace"});
 }
 
 TEST(Mlp, ForwardRejectsNonFiniteInputsNamingTheEntry) {
@@ -458,11 +459,11 @@ TEST(Mlp, ForwardRejectsNonFiniteInputsNamingTheEntry) {
   Workspace workspace;
   Eigen::MatrixXd x = Eigen::MatrixXd::Zero(3, 4);
   x(1, 2) = std::numeric_limits<double>::quiet_NaN();
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { mlp.Forward(x, &workspace); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { mlp.Forward(x, &workspace); }),
                     {"expected finite values", "got nan", "row 1, column 2"});
   x(1, 2) = 0;
   x(2, 3) = -std::numeric_limits<double>::infinity();
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { mlp.Forward(x, &workspace); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { mlp.Forward(x, &workspace); }),
                     {"got -inf", "row 2, column 3"});
 }
 
@@ -471,14 +472,14 @@ TEST(Mlp, SetParametersRejectsBadVectorsAndKeepsTheOldValues) {
   Mlp mlp(MlpShape{3, {4}, 2}, rng);  // 26 parameters
   const Eigen::VectorXd before = mlp.parameters();
   ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([&] { mlp.SetParameters(Eigen::VectorXd::Zero(25)); }),
+      ThrowMessage<base::InputError>([&] { mlp.SetParameters(Eigen::VectorXd::Zero(25)); }),
       {"Mlp::SetParameters", "expected 26 parameters", "got 25"});
   Eigen::VectorXd bad = Eigen::VectorXd::Zero(26);
   bad[5] = std::numeric_limits<double>::infinity();
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { mlp.SetParameters(bad); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { mlp.SetParameters(bad); }),
                     {"expected finite values", "got inf", "index 5"});
   EXPECT_EQ(mlp.parameters(), before);
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] { mlp.weight(2); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { mlp.weight(2); }),
                     {"expected a layer index in [0, 2)", "got 2"});
 }
 
@@ -490,25 +491,25 @@ TEST(Mlp, BackwardRejectsBadArgumentsNamingExpectedAndGot) {
   Gradients gradients;
   const Eigen::MatrixXd d = Eigen::MatrixXd::Ones(2, 4);
   ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([&] { mlp.Backward(&workspace, d, &gradients); }),
+      ThrowMessage<base::InputError>([&] { mlp.Backward(&workspace, d, &gradients); }),
       {"Mlp::Backward", "workspace", "got no Forward"});
   other.Forward(Eigen::MatrixXd::Zero(3, 4), &workspace);
   ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([&] { mlp.Backward(&workspace, d, &gradients); }),
+      ThrowMessage<base::InputError>([&] { mlp.Backward(&workspace, d, &gradients); }),
       {"3 -> 4 -> 2", "got one of another shape"});
   mlp.Forward(Eigen::MatrixXd::Zero(3, 4), &workspace);
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>(
+  ExpectContainsAll(ThrowMessage<base::InputError>(
                         [&] { mlp.Backward(&workspace, Eigen::MatrixXd::Ones(2, 3), &gradients); }),
                     {"d_outputs", "expected 2 x 4", "got 2 x 3"});
   ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([&] { mlp.Backward(&workspace, d, nullptr, nullptr); }),
+      ThrowMessage<base::InputError>([&] { mlp.Backward(&workspace, d, nullptr, nullptr); }),
       {"expected gradients or d_inputs"});
   Gradients wrong(other.shape());
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       mlp.Backward(&workspace, d, &wrong, nullptr, GradientMode::kAccumulate);
                     }),
                     {"gradients", "expected the shape 3 -> 4 -> 2", "got 3 -> 5 -> 2"});
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       mlp.Backward(&workspace, d, &gradients, nullptr, GradientMode::kAccumulate);
                     }),
                     {"got an empty set"});

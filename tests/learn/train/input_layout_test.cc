@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
 #include "tests/learn/train/test_support.h"
@@ -34,7 +35,7 @@ Eigen::VectorXd Values(std::initializer_list<double> values) {
 
 std::string LayoutError(std::vector<InputSlice> slices, const std::string& start,
                         const std::string& goal) {
-  return ThrowMessage<std::invalid_argument>(
+  return ThrowMessage<base::InputError>(
       [&] { InputLayout layout(std::move(slices), start, goal); });
 }
 
@@ -107,7 +108,7 @@ TEST(InputLayout, RejectsStartAndGoalOfDifferentSizes) {
 TEST(InputLayout, ADuplicateOrSignalNameIsRejectedByTheLatestAtTheSignature) {
   // The constructor may accept these (it checks the tiling); the signature cannot hold two
   // entries of one name, and the message names it.
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([] {
                       InputLayout layout(
                           {{"start", 0, 2}, {"goal", 2, 2}, {"o", 4, 2}, {"o", 6, 2}}, "start",
                           "goal");
@@ -115,7 +116,7 @@ TEST(InputLayout, ADuplicateOrSignalNameIsRejectedByTheLatestAtTheSignature) {
                     }),
                     {"'o'"});
   ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([] {
+      ThrowMessage<base::InputError>([] {
         InputLayout layout({{"start", 0, 2}, {"goal", 2, 2}, {"p", 4, 2}}, "start", "goal");
         layout.MakeSignature("p");
       }),

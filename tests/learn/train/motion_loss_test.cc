@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "learn/demos/tasks.h"
 #include "learn/dmp/dmp.h"
 #include "learn/ltl/compile.h"
@@ -312,30 +313,30 @@ TEST_F(MotionLossFixture, BadSizesGiveMessages) {
   Eigen::VectorXd d_inputs;
 
   const Eigen::VectorXd short_inputs = scenario.inputs.head(9);
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       loss.Evaluate(short_inputs, scenario.weights, nullptr, 1, 1, &d_weights,
                                     &d_inputs);
                     }),
                     {"MotionLoss", "expected 10 inputs, got 9"});
   ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([&] { loss.Rollout(short_inputs, scenario.weights); }),
+      ThrowMessage<base::InputError>([&] { loss.Rollout(short_inputs, scenario.weights); }),
       {"expected 10 inputs, got 9"});
 
   const Eigen::MatrixXd short_demonstration = scenario.demonstration.topRows(99);
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       loss.Evaluate(scenario.inputs, scenario.weights, &short_demonstration, 1, 1,
                                     &d_weights, &d_inputs);
                     }),
                     {"demonstration is 99 x 2", "rollout 100 x 2"});
   const Eigen::MatrixXd wide_demonstration = Eigen::MatrixXd::Zero(100, 3);
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       loss.Evaluate(scenario.inputs, scenario.weights, &wide_demonstration, 1, 1,
                                     nullptr, nullptr);
                     }),
                     {"demonstration is 100 x 3"});
 
   const Eigen::MatrixXd few_weights = scenario.weights.topRows(29);
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       loss.Evaluate(scenario.inputs, few_weights, nullptr, 1, 1, &d_weights,
                                     &d_inputs);
                     }),
@@ -343,7 +344,7 @@ TEST_F(MotionLossFixture, BadSizesGiveMessages) {
 
   ltl::LossOptions bad = SmoothOptions();
   bad.gamma = -1;
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       MotionLoss unused(dmp, layout_, nullptr, bad, ImitationLoss::kSquared);
                     }),
                     {"LossOptions.gamma", "got -1"});
@@ -355,7 +356,7 @@ TEST_F(MotionLossFixture, BadSizesGiveMessages) {
   MotionLoss mismatched(dmp, layout_,
                         ltl::CompiledFormula::Compile(test_support::Spec(Task::kAvoid), other),
                         SmoothOptions(), ImitationLoss::kSquared);
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       mismatched.Evaluate(scenario.inputs, scenario.weights, nullptr, 1, 1,
                                           &d_weights, &d_inputs);
                     }),
@@ -364,7 +365,7 @@ TEST_F(MotionLossFixture, BadSizesGiveMessages) {
   // A non-finite object is named by the evaluator's check.
   Eigen::VectorXd nan_inputs = scenario.inputs;
   nan_inputs(7) = std::nan("");
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       loss.Evaluate(nan_inputs, scenario.weights, nullptr, 1, 1, &d_weights,
                                     &d_inputs);
                     }),

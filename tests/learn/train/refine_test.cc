@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "learn/demos/tasks.h"
 #include "learn/dmp/dmp.h"
 #include "learn/ltl/compile.h"
@@ -64,7 +65,7 @@ Measured Measure(const dmp::Dmp& dmp, const InputLayout& layout, const std::stri
 }
 
 std::string ValidateError(const RefineOptions& options) {
-  return ThrowMessage<std::invalid_argument>([&] { options.Validate(); });
+  return ThrowMessage<base::InputError>([&] { options.Validate(); });
 }
 
 TEST(RefineOptions, DefaultsAreValid) { EXPECT_NO_THROW(RefineOptions{}.Validate()); }
@@ -284,7 +285,7 @@ TEST_F(RefineTest, BadSizesGiveMessagesAndLeaveTheWeightsAlone) {
   Eigen::MatrixXd weights = problem.weights;
   auto error = [&](const Eigen::VectorXd& inputs, const Eigen::MatrixXd& demonstration,
                    Eigen::MatrixXd* w) {
-    return ThrowMessage<std::invalid_argument>(
+    return ThrowMessage<base::InputError>(
         [&] { Refine(dmp_, layout_, spec, inputs, demonstration, options, w); });
   };
   ExpectContainsAll(error(problem.inputs, problem.demonstration, nullptr), {"null weights"});
@@ -304,14 +305,14 @@ TEST_F(RefineTest, BadSizesGiveMessagesAndLeaveTheWeightsAlone) {
 
   RefineOptions bad = options;
   bad.rounds = 0;
-  ExpectContainsAll(ThrowMessage<std::invalid_argument>([&] {
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] {
                       Refine(dmp_, layout_, spec, problem.inputs, problem.demonstration, bad,
                              &weights);
                     }),
                     {"RefineOptions.rounds"});
   EXPECT_THROW(Refine(dmp_, layout_, "G(norm(p - o7) >= 0.1)", problem.inputs,
                       problem.demonstration, options, &weights),
-               std::invalid_argument);
+               base::InputError);
   EXPECT_EQ(weights, problem.weights);
 }
 

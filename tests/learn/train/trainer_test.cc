@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "learn/demos/tasks.h"
 #include "learn/dmp/dmp.h"
 #include "learn/train/model.h"
@@ -72,9 +73,9 @@ void ExpectSameMetrics(const SetMetrics& a, const SetMetrics& b) {
   EXPECT_EQ(a.count, b.count);
 }
 
-// The message of the invalid_argument that Validate throws for `options`.
+// The message of the InputError that Validate throws for `options`.
 std::string ValidateError(const TrainOptions& options) {
-  return ThrowMessage<std::invalid_argument>([&] { options.Validate(); });
+  return ThrowMessage<base::InputError>([&] { options.Validate(); });
 }
 
 TEST(TrainOptions, DefaultsAreValid) { EXPECT_NO_THROW(TrainOptions{}.Validate()); }
@@ -121,7 +122,7 @@ TEST_F(TrainerTest, TrainRejectsBadOptionsBeforeTraining) {
   TrainOptions options = SmallOptions(TrainMode::kTrain);
   options.batch_size = 0;
   ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([&] { Train(&model, avoid_, train_, test_, options); }),
+      ThrowMessage<base::InputError>([&] { Train(&model, avoid_, train_, test_, options); }),
       {"TrainOptions.batch_size"});
   EXPECT_EQ(model.network().parameters(), before);
 }
@@ -131,12 +132,11 @@ TEST_F(TrainerTest, BadArgumentsAndExamplesThrowWithMessages) {
   const Eigen::VectorXd before = model.network().parameters();
   const TrainOptions options = SmallOptions(TrainMode::kTrain);
   auto train_error = [&](const std::vector<Example>& train, const std::vector<Example>& test) {
-    return ThrowMessage<std::invalid_argument>(
-        [&] { Train(&model, avoid_, train, test, options); });
+    return ThrowMessage<base::InputError>([&] { Train(&model, avoid_, train, test, options); });
   };
 
   ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([&] { Train(nullptr, avoid_, train_, test_, options); }),
+      ThrowMessage<base::InputError>([&] { Train(nullptr, avoid_, train_, test_, options); }),
       {"null model"});
   ExpectContainsAll(train_error({}, test_), {"no training examples"});
 
@@ -161,15 +161,13 @@ TEST_F(TrainerTest, BadArgumentsAndExamplesThrowWithMessages) {
   ExpectContainsAll(train_error(bad, test_), {"training example 4", "non-finite"});
 
   // A specification that does not compile against the layout.
-  EXPECT_THROW(Train(&model, "G(norm(p - o9) >= 0.1)", train_, test_, options),
-               std::invalid_argument);
+  EXPECT_THROW(Train(&model, "G(norm(p - o9) >= 0.1)", train_, test_, options), base::InputError);
   EXPECT_EQ(model.network().parameters(), before);
 
   bad = test_;
   bad[0].inputs = Eigen::VectorXd::Zero(11);
-  ExpectContainsAll(
-      ThrowMessage<std::invalid_argument>([&] { Evaluate(model, avoid_, bad, options); }),
-      {"evaluation example 0", "expected 10 inputs, got 11"});
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { Evaluate(model, avoid_, bad, options); }),
+                    {"evaluation example 0", "expected 10 inputs, got 11"});
 }
 
 TEST_F(TrainerTest, EvaluateMeasuresTheModelsRollouts) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/figures/plot.h"
 #include "tests/render/figures/image_checks.h"
 #include "tests/support/error_message.h"
@@ -87,10 +88,10 @@ TEST(Figure, SaveReplacesAnExistingFileAndLeavesNoTemporary) {
 TEST(Figure, UnknownExtensionIsRejectedWithThePath) {
   ScratchDir dir;
   const std::string path = dir.File("figure.bmp");
-  const std::string message = ThrowMessage<std::invalid_argument>([&] { DiagonalFigure(path); });
+  const std::string message = ThrowMessage<base::InputError>([&] { DiagonalFigure(path); });
   EXPECT_THAT(message, HasSubstr("'" + path + "' has extension '.bmp'"));
   EXPECT_THAT(message, HasSubstr("expected .png, .svg or .pdf"));
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { DiagonalFigure(dir.File("noext")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { DiagonalFigure(dir.File("noext")); }),
               HasSubstr("has extension ''"));
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "tests/render/figures/image_checks.h"
 #include "tests/support/error_message.h"
 #include "tests/support/scratch_dir.h"
@@ -115,23 +116,23 @@ TEST(OneShotFigure, BadPanelDataNamesPanelAndSeries) {
   ScratchDir dir;
   OneShotFigureData data = FourPanels(true);
   data.panels[1].learned(3, 1) = std::nan("");
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { OneShotFigure(data, dir.File("x.png")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { OneShotFigure(data, dir.File("x.png")); }),
               HasSubstr("OneShotFigure: panel 1 'patrol': learned(3, 1) is nan; expected a finite "
                         "number"));
   data = FourPanels(true);
   data.panels[2].demonstration.resize(0, 2);
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { OneShotFigure(data, dir.File("x.png")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { OneShotFigure(data, dir.File("x.png")); }),
               HasSubstr("panel 2 'steady': demonstration is empty; expected at least 1 row"));
   data = FourPanels(true);
   data.panels[0].unconstrained = Eigen::MatrixXd::Zero(10, 3);
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { OneShotFigure(data, dir.File("x.png")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { OneShotFigure(data, dir.File("x.png")); }),
               HasSubstr("panel 0 'avoid': unconstrained has 3 columns; expected 2"));
   data = FourPanels(true);
   data.panels[0].keep_out[0].radius = 0;
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { OneShotFigure(data, dir.File("x.png")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { OneShotFigure(data, dir.File("x.png")); }),
               HasSubstr("panel 0 'avoid': keep_out[0] has centre (0.6, 0.4) and radius 0"));
   data.panels.clear();
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { OneShotFigure(data, dir.File("x.png")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { OneShotFigure(data, dir.File("x.png")); }),
               HasSubstr("0 panels; expected 1..8"));
   EXPECT_TRUE(dir.List().empty());
 }
@@ -198,27 +199,23 @@ TEST(LossCurveFigure, BadCurvesAreNamed) {
   ScratchDir dir;
   LossCurveFigureData data = TwoCurves(3, 20);
   data.curves[1].losses = Eigen::MatrixXd::Ones(3, 19);
-  EXPECT_THAT(
-      ThrowMessage<std::invalid_argument>([&] { LossCurveFigure(data, dir.File("x.png")); }),
-      HasSubstr("curve 'adversarial': losses has 19 epochs (columns); expected 20"));
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { LossCurveFigure(data, dir.File("x.png")); }),
+              HasSubstr("curve 'adversarial': losses has 19 epochs (columns); expected 20"));
   data = TwoCurves(3, 20);
   data.curves[0].losses.setConstant(-1.0);
-  EXPECT_THAT(
-      ThrowMessage<std::invalid_argument>([&] { LossCurveFigure(data, dir.File("x.png")); }),
-      HasSubstr("curve 'train-only': the mean loss at epoch index 0 is -1; a log y-axis "
-                "expects > 0"));
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { LossCurveFigure(data, dir.File("x.png")); }),
+              HasSubstr("curve 'train-only': the mean loss at epoch index 0 is -1; a log y-axis "
+                        "expects > 0"));
   data.log_y = false;
   EXPECT_NO_THROW(LossCurveFigure(data, dir.File("linear.png")));
   data = TwoCurves(3, 20);
   data.curves[0].losses(2, 5) = INFINITY;
-  EXPECT_THAT(
-      ThrowMessage<std::invalid_argument>([&] { LossCurveFigure(data, dir.File("x.png")); }),
-      HasSubstr("curve 'train-only': losses(2, 5) is inf"));
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { LossCurveFigure(data, dir.File("x.png")); }),
+              HasSubstr("curve 'train-only': losses(2, 5) is inf"));
   data = TwoCurves(3, 20);
   data.epochs = {1, 2, 3};
-  EXPECT_THAT(
-      ThrowMessage<std::invalid_argument>([&] { LossCurveFigure(data, dir.File("x.png")); }),
-      HasSubstr("epochs has 3 values; expected 20"));
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { LossCurveFigure(data, dir.File("x.png")); }),
+              HasSubstr("epochs has 3 values; expected 20"));
 }
 
 PoseDimensionsFigureData Poses(bool learned) {
@@ -266,12 +263,12 @@ TEST(PoseDimensionsFigure, BadShapesAreNamed) {
   PoseDimensionsFigureData data = Poses(true);
   data.learned.pose.conservativeResize(Eigen::NoChange, 5);
   EXPECT_THAT(
-      ThrowMessage<std::invalid_argument>([&] { PoseDimensionsFigure(data, dir.File("x.png")); }),
+      ThrowMessage<base::InputError>([&] { PoseDimensionsFigure(data, dir.File("x.png")); }),
       HasSubstr("PoseDimensionsFigure: learned pose has 5 columns; expected 6"));
   data = Poses(true);
   data.demonstration.time.conservativeResize(39);
   EXPECT_THAT(
-      ThrowMessage<std::invalid_argument>([&] { PoseDimensionsFigure(data, dir.File("x.png")); }),
+      ThrowMessage<base::InputError>([&] { PoseDimensionsFigure(data, dir.File("x.png")); }),
       HasSubstr("demonstration has 39 times but 40 poses; expected equal lengths"));
 }
 
@@ -302,14 +299,14 @@ TEST(SpillChart, BadCountsNameTheMode) {
   ScratchDir dir;
   SpillChartData data = ThreeModes();
   data.modes[2].poured.pop_back();
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { SpillChart(data, dir.File("x.png")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { SpillChart(data, dir.File("x.png")); }),
               HasSubstr("SpillChart: mode 'refined': spilled, poured, in_cup have 3, 2, 3 values"));
   data = ThreeModes();
   data.modes[0].in_cup[1] = std::nan("");
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { SpillChart(data, dir.File("x.png")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { SpillChart(data, dir.File("x.png")); }),
               HasSubstr("mode 'unconstrained': in_cup[1] is nan"));
   data.modes.clear();
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { SpillChart(data, dir.File("x.png")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { SpillChart(data, dir.File("x.png")); }),
               HasSubstr("SpillChart: no modes"));
 }
 
@@ -324,7 +321,7 @@ TEST(ColumnMeanStd, MatchesHandComputedValues) {
   EXPECT_DOUBLE_EQ(sd[0], 1.0);
   EXPECT_DOUBLE_EQ(sd[1], 0.0);
   EXPECT_DOUBLE_EQ(sd[2], 2.0);
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([] {
+  EXPECT_THAT(ThrowMessage<base::InputError>([] {
                 Eigen::VectorXd m, s;
                 ColumnMeanStd(Eigen::MatrixXd(0, 3), &m, &s);
               }),

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "tests/render/figures/image_checks.h"
 #include "tests/support/error_message.h"
 #include "tests/support/scratch_dir.h"
@@ -86,7 +87,7 @@ TEST(Figure, LogAxisWithNonPositiveValueNamesTheSeriesAndWritesNothing) {
   ax.SetYScale(Scale::kLog);
   ax.AddLine(std::vector<double>{1, 2, 3}, std::vector<double>{1, 0.1, -0.01}, {}, "train-only");
   const std::string message =
-      ThrowMessage<std::invalid_argument>([&] { figure.Save(dir.File("log.png")); });
+      ThrowMessage<base::InputError>([&] { figure.Save(dir.File("log.png")); });
   EXPECT_THAT(message, HasSubstr("axes (0, 0) 'loss': the log y-axis cannot show series "
                                  "'train-only': y[2] is -0.01; expected > 0"));
   EXPECT_TRUE(dir.List().empty());
@@ -191,18 +192,18 @@ TEST(Figure, BarsAndBandsAreDrawnInTheirColours) {
 }
 
 TEST(Figure, BadGridAndOptionsNameTheField) {
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([] { Figure f(0, 2); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([] { Figure f(0, 2); }),
               HasSubstr("grid is 0 x 2; expected 1..16 rows and columns"));
   FigureOptions options;
   options.png_scale = 0;
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { Figure f(1, 1, options); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { Figure f(1, 1, options); }),
               HasSubstr("FigureOptions.png_scale is 0"));
   Figure figure(2, 3);
   EXPECT_THAT(ThrowMessage<std::out_of_range>([&] { figure.At(2, 0); }),
               HasSubstr("(2, 0) is outside the 2 x 3 grid"));
   BarChartOptions bars;
   bars.group_width = 1.5;
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { bars.Validate(); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { bars.Validate(); }),
               HasSubstr("BarChartOptions.group_width is 1.5; expected (0, 1]"));
 }
 
@@ -213,7 +214,7 @@ TEST(Figure, TooSmallPanelIsReportedNotDrawnGarbled) {
   options.height = 40;
   Figure figure(3, 3, options);
   figure.At(0, 0).AddLine({0, 1}, {0, 1}, {});
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([&] { figure.Save(dir.File("small.png")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([&] { figure.Save(dir.File("small.png")); }),
               HasSubstr("leaves no room for the plot"));
   EXPECT_TRUE(dir.List().empty());
 }

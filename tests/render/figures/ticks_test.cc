@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "render/figures/plot.h"
 #include "tests/support/error_message.h"
 
@@ -67,11 +68,11 @@ TEST(NiceTicks, RandomRangesGiveThreeToTenRoundTicksInside) {
 }
 
 TEST(NiceTicks, BadRangeNamesTheRange) {
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([] { NiceTicks(1.0, 1.0); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([] { NiceTicks(1.0, 1.0); }),
               HasSubstr("NiceTicks: range [1, 1] is invalid; expected finite lo < hi"));
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([] { NiceTicks(0.0, std::nan("")); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([] { NiceTicks(0.0, std::nan("")); }),
               HasSubstr("range [0, nan]"));
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([] { NiceTicks(0.0, 1.0, 11); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([] { NiceTicks(0.0, 1.0, 11); }),
               HasSubstr("target is 11; expected 2..10"));
 }
 
@@ -120,7 +121,7 @@ TEST(LogTicks, RandomRangesGiveAtLeastTwoTicksInside) {
 }
 
 TEST(LogTicks, NonPositiveRangeIsRejected) {
-  EXPECT_THAT(ThrowMessage<std::invalid_argument>([] { LogTicks(0.0, 1.0); }),
+  EXPECT_THAT(ThrowMessage<base::InputError>([] { LogTicks(0.0, 1.0); }),
               HasSubstr("LogTicks: range [0, 1] is invalid; expected 0 < lo < hi"));
 }
 

@@ -6,6 +6,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "sim/mujoco_model.h"
 #include "sim/robot/arm_ik.h"
 #include "sim/robot/dynamics_scratch.h"
@@ -221,20 +222,20 @@ TEST(ArmController, RejectsModelsWithoutTorqueMotors) {
       </body></worldbody></mujoco>)";
   const MjModelPtr model = LoadMjcfString(position_servos, "bare");
   EXPECT_THAT([&] { ArmController(*model, Arm::kLeft); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
-                  HasSubstr("ArmController: the model has no motor on joint 'l_shoulder_pan_joint'")));
+              ::testing::ThrowsMessage<base::InputError>(HasSubstr(
+                  "ArmController: the model has no motor on joint 'l_shoulder_pan_joint'")));
   EXPECT_THAT([&] { ArmController(*model, Arm::kRight); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("ArmController: the model has no hinge joint 'r_shoulder_pan_joint'")));
   ArmControllerOptions options;
   options.gains[3].d = -1.0;
   EXPECT_THAT([&] { options.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr(
-                  "ArmControllerOptions.gains[3].d: expected a value >= 0, got -1")));
+              ::testing::ThrowsMessage<base::InputError>(
+                  HasSubstr("ArmControllerOptions.gains[3].d: expected a value >= 0, got -1")));
   options = ArmControllerOptions();
   options.servo_kp = 0.0;
   EXPECT_THAT([&] { options.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("ArmControllerOptions.servo_kp: expected a value > 0, got 0")));
 }
 

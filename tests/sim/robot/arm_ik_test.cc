@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/input_error.h"
 #include "sim/mujoco_model.h"
 #include "sim/robot/execute.h"
 
@@ -127,17 +128,17 @@ TEST_F(ArmIkTest, ClampsAStartOutsideTheLimits) {
 TEST_F(ArmIkTest, RejectsABadStartAndBadOptions) {
   const ArmIk ik(*model_, Arm::kRight);
   EXPECT_THAT([&] { ik.Solve(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(6), *data_); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("expected q_start with 7 finite joint angles, got 6 values")));
   IkOptions options;
   options.lambda = -1.0;
   EXPECT_THAT([&] { ArmIk(*model_, Arm::kLeft, options); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("IkOptions.lambda: expected a value >= 0, got -1")));
   options = IkOptions();
   options.max_iterations = 0;
   EXPECT_THAT([&] { options.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("IkOptions.max_iterations: expected a value >= 1, got 0")));
 }
 
@@ -145,7 +146,7 @@ TEST(ArmIk, RejectsAModelWithoutTheRobot) {
   const MjModelPtr model = LoadMjcfString(
       "<mujoco><worldbody><geom type=\"sphere\" size=\"1\"/></worldbody></mujoco>", "empty");
   EXPECT_THAT([&] { ArmIk(*model, Arm::kLeft); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("no hinge joint 'l_shoulder_pan_joint'")));
 }
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "sim/mujoco_model.h"
 #include "tests/sim/robot/placed_robot.h"
 
@@ -150,7 +151,7 @@ TEST(ExecuteTrajectory, RejectsNanAndNamesTheSample) {
   PoseTrajectory trajectory = SmoothTrajectory();
   trajectory.poses(7, 4) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT([&] { ExecuteTrajectory(*robot.model, *robot.data, trajectory, ExecutionOptions()); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr(
+              ::testing::ThrowsMessage<base::InputError>(HasSubstr(
                   "PoseTrajectory.poses: sample 7 column 4 (pitch): expected a finite value")));
 }
 
@@ -158,18 +159,18 @@ TEST(ExecuteTrajectory, RejectsTooFewSamplesWrongColumnsAndBadDuration) {
   Robot robot = PlacedRobot();
   PoseTrajectory trajectory = SmoothTrajectory();
   trajectory.poses.conservativeResize(1, 6);
-  EXPECT_THAT([&] { ValidateTrajectory(trajectory); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
-                  HasSubstr("expected at least 2 samples, got 1")));
+  EXPECT_THAT(
+      [&] { ValidateTrajectory(trajectory); },
+      ::testing::ThrowsMessage<base::InputError>(HasSubstr("expected at least 2 samples, got 1")));
   trajectory = SmoothTrajectory();
   trajectory.poses.conservativeResize(61, 3);
   EXPECT_THAT([&] { ValidateTrajectory(trajectory); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("expected 6 columns (x y z roll pitch yaw), got 3")));
   trajectory = SmoothTrajectory();
   trajectory.duration_s = 0.0;
   EXPECT_THAT([&] { ExecuteTrajectory(*robot.model, *robot.data, trajectory, ExecutionOptions()); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("PoseTrajectory.duration_s: expected a value > 0 s, got 0")));
 }
 
@@ -177,22 +178,22 @@ TEST(ExecuteTrajectory, RejectsBadOptions) {
   ExecutionOptions options;
   options.settle_s = -1.0;
   EXPECT_THAT([&] { options.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("ExecutionOptions.settle_s: expected a value >= 0 s, got -1")));
   options = ExecutionOptions();
   options.substeps = -2;
   EXPECT_THAT([&] { options.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("ExecutionOptions.substeps: expected a value >= 0, got -2")));
   options = ExecutionOptions();
   options.control.servo_kp = -3.0;
   EXPECT_THAT([&] { options.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("ArmControllerOptions.servo_kp: expected a value > 0, got -3")));
   options = ExecutionOptions();
   options.ik.max_step_rad = 0.0;
   EXPECT_THAT([&] { options.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("IkOptions.max_step_rad: expected a value > 0, got 0")));
 }
 

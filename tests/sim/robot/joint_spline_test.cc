@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
-#include <vector>
 #include <stdexcept>
+#include <vector>
+
+#include "base/input_error.h"
 
 namespace ltldmp::sim {
 namespace {
@@ -140,18 +142,18 @@ TEST(JointSpline, BadKnotsAreRejectedWithTheirIndex) {
   times << 0.0, 0.1, 0.1;
   Eigen::MatrixXd knots = Eigen::MatrixXd::Zero(3, 2);
   EXPECT_THAT([&] { JointSpline(times, knots); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("knot 2: expected a time after 0.1 s, got 0.1 s")));
-  EXPECT_THAT([&] { JointSpline(times.head(1), knots.topRows(1)); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
-                  HasSubstr("expected at least 2 knots, got 1")));
+  EXPECT_THAT(
+      [&] { JointSpline(times.head(1), knots.topRows(1)); },
+      ::testing::ThrowsMessage<base::InputError>(HasSubstr("expected at least 2 knots, got 1")));
   times << 0.0, 0.1, 0.2;
   EXPECT_THAT([&] { JointSpline(times, knots.topRows(2)); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("expected 3 knot rows with at least one joint, got 2 x 2")));
   knots(1, 1) = std::nan("");
   EXPECT_THAT([&] { JointSpline(times, knots); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("knot 1: expected finite time and joint values")));
 }
 

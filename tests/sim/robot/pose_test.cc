@@ -7,6 +7,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "base/input_error.h"
+
 namespace ltldmp::sim {
 namespace {
 
@@ -95,7 +97,7 @@ TEST(Pose, UnwrapAnglesKeepsASequenceContinuousAcrossPi) {
 TEST(Pose, UnwrapAnglesRejectsMissingColumns) {
   Eigen::MatrixXd samples(3, 4);
   EXPECT_THAT([&] { UnwrapAngles(samples, 3); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("expected angle columns [3, 6) in a matrix with 4 columns")));
 }
 

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "base/input_error.h"
 #include "sim/mujoco_model.h"
 
 namespace ltldmp::sim {
@@ -319,19 +320,19 @@ TEST(Pr2Mjcf, BadOptionsNameTheField) {
   RobotMjcfOptions options;
   options.torso_lift_m = 0.5;
   EXPECT_THAT([&] { options.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("RobotMjcfOptions.torso_lift_m: expected a value in [0, 0.33] m, "
                             "got 0.5")));
   options = RobotMjcfOptions();
   options.head_tilt_rad = 2.0;
   EXPECT_THAT([&] { GeneratePr2Mjcf(options); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("RobotMjcfOptions.head_tilt_rad: expected a value within the "
                             "limits of head_tilt_joint")));
   options = RobotMjcfOptions();
   options.attachments["no_such_link"] = "<body/>";
   EXPECT_THAT([&] { GeneratePr2Mjcf(options); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("RobotMjcfOptions.attachments: link 'no_such_link'")));
 }
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "base/input_error.h"
 #include "sim/tasks/metrics.h"
 
 namespace ltldmp::sim {
@@ -95,7 +96,7 @@ TEST(DemonstratorOptions, BadValuesAreNamed) {
   DemonstratorOptions options;
   options.tremor_cutoff_hz = 20;
   EXPECT_THAT([&] { options.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   "DemonstratorOptions.tremor_cutoff_hz: expected a value in (0, 10), got 20"));
 }
 

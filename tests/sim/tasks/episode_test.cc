@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "base/input_error.h"
 #include "sim/tasks/demonstrator.h"
 #include "tests/support/episode_equality.h"
 
@@ -123,7 +124,7 @@ TEST(RunEpisode, NanInTheTrajectoryIsRejectedWithItsPlace) {
   const Scene scene(spec, layout);
   PoseTrajectory t = Piecewise({{0, layout.left_start}, {1, layout.left_start}}, 1, 10);
   t.poses(3, 4) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT([&] { RunEpisode(scene, t); }, ::testing::ThrowsMessage<std::invalid_argument>(
+  EXPECT_THAT([&] { RunEpisode(scene, t); }, ::testing::ThrowsMessage<base::InputError>(
                                                  AllOf(HasSubstr("sample 3"), HasSubstr("pitch"))));
 }
 
@@ -236,7 +237,7 @@ TEST(EpisodeOptions, NegativeHoldIsRejected) {
   EpisodeOptions options;
   options.hold_after_s = -1;
   EXPECT_THAT([&] { options.Validate(); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   "EpisodeOptions.hold_after_s: expected >= 0, got -1"));
 }
 

@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "tests/support/place_ball.h"
 
 namespace ltldmp::sim {
@@ -176,7 +177,7 @@ TEST(MeasureLivePour, ReachSceneIsRejected) {
   try {
     MeasureLivePour(scene, *data);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_STREQ(e.what(), "MeasureLivePour: expected a pour scene, got a reach scene");
   }
 }
@@ -220,8 +221,7 @@ TEST(MeasureReach, DetourThroughTheGreenCubeKeepsClearAndVisits) {
 }
 
 TEST(MeasureReach, BadShapeIsReported) {
-  EXPECT_THROW(MeasureReach(ReachSpec(), ReachLayout(), Eigen::MatrixXd(4, 2)),
-               std::invalid_argument);
+  EXPECT_THROW(MeasureReach(ReachSpec(), ReachLayout(), Eigen::MatrixXd(4, 2)), base::InputError);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "base/input_error.h"
 #include "sim/robot/pose.h"
 
 namespace ltldmp::sim {
@@ -31,21 +32,21 @@ TEST(SceneSpec, DefaultsAreValidForBothTasks) {
 TEST(SceneSpec, ValidateNamesTheBadFieldAndTheValue) {
   SceneSpec spec;
   spec.pour.ball_count = 0;
-  EXPECT_THAT([&] { spec.Validate(); }, ThrowsMessage<std::invalid_argument>(
-                                            "SceneSpec.pour.ball_count: expected >= 1, got 0"));
+  EXPECT_THAT([&] { spec.Validate(); },
+              ThrowsMessage<base::InputError>("SceneSpec.pour.ball_count: expected >= 1, got 0"));
   spec = SceneSpec();
   spec.reach.bowl_range.lo.x() = 1.0;  // above hi
   EXPECT_THAT([&] { spec.Validate(); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr(
+              ThrowsMessage<base::InputError>(HasSubstr(
                   "SceneSpec.reach.bowl_range: expected lo <= hi in every coordinate, got lo 1")));
   spec = SceneSpec();
   spec.pour.ball_radius_m = 0.03;  // two balls wider than the cup
   EXPECT_THAT([&] { spec.Validate(); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("SceneSpec.pour.ball_radius_m")));
+              ThrowsMessage<base::InputError>(HasSubstr("SceneSpec.pour.ball_radius_m")));
   spec = SceneSpec();
   spec.episode_duration_s = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT([&] { spec.Validate(); },
-              ThrowsMessage<std::invalid_argument>(
+              ThrowsMessage<base::InputError>(
                   HasSubstr("SceneSpec.episode_duration_s: expected a finite value > 0, got nan")));
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "sim/tasks/metrics.h"
 
 namespace ltldmp::sim {
@@ -169,7 +170,7 @@ TEST(Scene, BadSpecIsRejectedBeforeBuilding) {
   SceneSpec spec;
   spec.pour.cup_wall_count = 3;
   EXPECT_THAT([&] { Scene scene(spec, SceneLayout()); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
+              ::testing::ThrowsMessage<base::InputError>(
                   HasSubstr("SceneSpec.pour.cup_wall_count: expected >= 6, got 3")));
 }
 

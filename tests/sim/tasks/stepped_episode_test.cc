@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/input_error.h"
 #include "sim/tasks/demonstrator.h"
 #include "sim/tasks/episode.h"
 
@@ -114,21 +115,21 @@ TEST(SteppedEpisode, BadUseIsReportedWithItsReason) {
   try {
     SteppedEpisode bad(scene, options);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("SteppedEpisodeOptions.control_period_s: expected >= 0 s"));
   }
   SteppedEpisode episode(scene);
   try {
     episode.Step(layout.left_start);
     FAIL() << "no exception";
-  } catch (const std::logic_error& e) {
+  } catch (const base::UsageError& e) {
     EXPECT_THAT(e.what(), HasSubstr("call Reset() first"));
   }
   episode.Reset();
   XyzRpy nan = layout.left_start;
   nan(2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(episode.Step(nan), std::invalid_argument);
-  EXPECT_THROW(episode.Pour(), std::logic_error);  // a reach scene
+  EXPECT_THROW(episode.Step(nan), base::InputError);
+  EXPECT_DEATH(episode.Pour(), "scene_.spec\\(\\).task == Task::kPour");  // a reach scene
 }
 
 TEST(SteppedEpisode, ResetThatFailsLeavesTheEpisodeAsItWas) {
@@ -147,11 +148,12 @@ TEST(SteppedEpisode, ResetThatFailsLeavesTheEpisodeAsItWas) {
   // Still waiting for its first Reset: nothing of the failed one was kept.
   EXPECT_EQ(episode.steps(), 0);
   EXPECT_FALSE(episode.stopped());
-  EXPECT_THROW(episode.data(), std::logic_error);
+  EXPECT_THROW(episode.data(), base::UsageError);
+  EXPECT_FALSE(episode.has_state());
   try {
     episode.Step(layout.left_start);
     FAIL() << "no exception";
-  } catch (const std::logic_error& e) {
+  } catch (const base::UsageError& e) {
     EXPECT_THAT(e.what(), HasSubstr("call Reset() first"));
   }
 }

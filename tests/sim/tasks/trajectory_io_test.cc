@@ -8,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "base/input_error.h"
 #include "tests/support/random_bytes.h"
 #include "tests/support/scratch_dir.h"
 
@@ -93,7 +94,7 @@ TEST(TrajectoryCsv, WritingNonFiniteValuesIsRefused) {
   PoseTrajectory t = Sample();
   t.poses(1, 2) = std::nan("");
   EXPECT_THAT([&] { FormatTrajectoryCsv(t); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("finite")));
+              ThrowsMessage<base::InputError>(HasSubstr("finite")));
 }
 
 TEST(AuthorsDemo, RoundTripWritesStartStateAndRollout) {
