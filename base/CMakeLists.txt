@@ -6,6 +6,7 @@ add_library(ltldmp_base
   build_info.cc
   check.cc
   csv.cc
+  demo_folder.cc
   format_number.cc
   numeric_table.cc
   parse_number.cc

@@ -255,7 +255,7 @@ int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
     if (spec.task == sim::Task::kPour) out << ", style " << StyleName(args.style);
     out << ", " << demo.poses.rows() << " samples over " << Readable(demo.duration_s) << " s\n";
     if (!args.authors_dir.empty()) {
-      sim::WriteAuthorsDemo(demo, args.authors_dir, args.index);
+      sim::WriteAuthorsDemo(demo, args.authors_dir, args.index, args.overwrite);
       const std::filesystem::path dir(args.authors_dir);
       const std::string suffix = std::to_string(args.index) + ".txt";
       out << "wrote " << (dir / ("start-state-" + suffix)).string() << " and "
@@ -367,6 +367,11 @@ void AddSimCommands(CLI::App& app, CommandRunner* runner) {
   demo_command->add_option("--index", demo_args->index, "Index I of the authors' files, >= 0.")
       ->type_name("I")
       ->default_str("0")
+      ->needs(authors_dir);
+  demo_command
+      ->add_flag("--overwrite", demo_args->overwrite,
+                 "Replace start-state-<I>.txt and rollout-<I>.txt if they exist (without it, an "
+                 "existing pair is an error).")
       ->needs(authors_dir);
   demo_command->footer(
       "Exit status: 0 written, 1 bad input (scene file, unwritable output), 2 bad command line.");

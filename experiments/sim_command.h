@@ -6,9 +6,10 @@
 //     scene drawn from the seed and prints the task metrics, tracking error, issues and timing,
 //     as a text block or as one line of JSON;
 //   ltldmp demo --scene scenes/pour.yaml --out FILE.csv [--seed S] [--style tip_early|careful]
-//               [--authors-dir DIR --index I]
+//               [--authors-dir DIR --index I [--overwrite]]
 //     writes the scripted demonstration of the seed's scene (sim/tasks/demonstrator.h) as CSV,
-//     and in the authors' demo folder format when asked.
+//     and in the authors' demo folder format when asked (an existing pair I is replaced only
+//     with --overwrite).
 // `demo` then `sim` with the same scene and seed is the round trip: the demonstration starts at
 // the layout's start pose, so it runs as recorded.
 
@@ -107,6 +108,7 @@ struct DemoArgs {
   std::string authors_dir;  // when not empty, also write start-state-<index>.txt and
                             // rollout-<index>.txt here (created if missing)
   int index = 0;            // >= 0
+  bool overwrite = false;   // replace an existing pair <index> of authors_dir (else an error)
 };
 
 // The scripted demonstration `ltldmp demo` writes (scene file, seed and style of `args`).

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <vector>
 
+#include "base/check.h"
+#include "base/demo_folder.h"
 #include "base/format_number.h"
 #include "base/input_error.h"
 #include "base/numeric_table.h"
@@ -138,58 +140,55 @@ PoseTrajectory ReadTrajectoryCsv(const std::filesystem::path& path) {
 }
 
 void WriteAuthorsDemo(const PoseTrajectory& trajectory, const std::filesystem::path& directory,
-                      int index) {
+                      int index, bool overwrite) {
+  LTLDMP_DEMAND_GE(index, 0);
   CheckShape(trajectory);
-  std::filesystem::create_directories(directory);
-  const std::string suffix = std::to_string(index) + ".txt";
-  WriteFile(directory / ("start-state-" + suffix),
-            FormatRow(trajectory.poses.row(0).transpose(), ' ') + "\n");
-  std::string rollout;
-  for (Eigen::Index i = 0; i < trajectory.poses.rows(); ++i) {
-    rollout += FormatRow(trajectory.poses.row(i).transpose(), ' ') + "\n";
+  // Row-major, as base::DemoPair holds it; the start state is the first pose.
+  const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> poses = trajectory.poses;
+  base::DemoPair pair;
+  pair.inputs.assign(poses.data(), poses.data() + 6);
+  pair.rows = static_cast<std::size_t>(poses.rows());
+  pair.cols = 6;
+  pair.trajectory.assign(poses.data(), poses.data() + poses.size());
+  try {
+    base::WriteDemoPair(directory, static_cast<std::size_t>(index), pair, overwrite);
+  } catch (const base::InputError& error) {
+    throw TrajectoryFormatError(error.what());
   }
-  WriteFile(directory / ("rollout-" + suffix), rollout);
 }
 
 PoseTrajectory ReadAuthorsDemo(const std::filesystem::path& directory, int index,
                                double duration_s) {
-  const std::string suffix = std::to_string(index) + ".txt";
-  const std::filesystem::path rollout_path = directory / ("rollout-" + suffix);
-  const std::filesystem::path start_path = directory / ("start-state-" + suffix);
-  base::NumericTableFormat format;
-  format.separator = base::NumericTableFormat::Separator::kBlanks;
-  const base::NumericTable rollout =
-      ParseTable(ReadFile(rollout_path), rollout_path.string(), format);
-  if (!rollout.rows.empty() && rollout.columns != 6) {
-    Fail(Where(rollout_path.string(), rollout.lines[0]), "row", "6 numbers",
-         std::to_string(rollout.columns) + " numbers");
+  LTLDMP_DEMAND_GE(index, 0);
+  const std::size_t i = static_cast<std::size_t>(index);
+  const std::string rollout_path = (directory / base::DemoRolloutName(i)).string();
+  const std::string start_path = (directory / base::DemoStartStateName(i)).string();
+  base::DemoPair pair;
+  try {
+    pair = base::ReadDemoPair(directory, i);
+  } catch (const base::InputError& error) {
+    throw TrajectoryFormatError(error.what());
   }
-  std::vector<Eigen::Matrix<double, 6, 1>> rows;
-  for (const std::vector<double>& row : rollout.rows) {
-    rows.push_back(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(row.data()));
+  if (pair.cols != 6) {
+    Fail(Where(rollout_path, pair.trajectory_line), "row", "6 numbers",
+         std::to_string(pair.cols) + " numbers");
   }
-  if (rows.size() < 2)
-    Fail(rollout_path.string(), "rows", "at least 2 samples", std::to_string(rows.size()));
-  const base::NumericTable start_table =
-      ParseTable(ReadFile(start_path), start_path.string(), format);
-  const std::string start_where =
-      Where(start_path.string(), start_table.lines.empty() ? 1 : start_table.lines[0]);
-  const std::vector<double> start =
-      start_table.rows.empty() ? std::vector<double>() : start_table.rows[0];
-  if (start.size() != 6)
-    Fail(start_where, "start state", "6 numbers", std::to_string(start.size()) + " numbers");
-  for (int j = 0; j < 6; ++j) {
-    if (std::abs(start[static_cast<size_t>(j)] - rows[0][j]) > 1e-9) {
+  if (pair.rows < 2) Fail(rollout_path, "rows", "at least 2 samples", std::to_string(pair.rows));
+  const std::string start_where = Where(start_path, pair.inputs_line);
+  if (pair.inputs.size() != 6) {
+    Fail(start_where, "start state", "6 numbers", std::to_string(pair.inputs.size()) + " numbers");
+  }
+  for (std::size_t j = 0; j < 6; ++j) {
+    if (std::abs(pair.inputs[j] - pair.trajectory[j]) > 1e-9) {
       Fail(start_where, "field " + std::to_string(j + 1),
-           "the first row of " + rollout_path.filename().string(),
-           FormatRow(Eigen::VectorXd::Constant(1, start[static_cast<size_t>(j)]), ' '));
+           "the first row of " + base::DemoRolloutName(i),
+           FormatRow(Eigen::VectorXd::Constant(1, pair.inputs[j]), ' '));
     }
   }
   PoseTrajectory trajectory;
   trajectory.duration_s = duration_s;
-  trajectory.poses.resize(static_cast<Eigen::Index>(rows.size()), 6);
-  for (size_t i = 0; i < rows.size(); ++i)
-    trajectory.poses.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+  trajectory.poses = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>>(
+      pair.trajectory.data(), static_cast<Eigen::Index>(pair.rows), 6);
   return trajectory;
 }
 

@@ -3,9 +3,9 @@
 // per sample, t in seconds from 0) and the authors' demo folder format (`start-state-<i>.txt`:
 // the first pose, one line of 6 numbers; `rollout-<i>.txt`: T lines of 6 numbers; whitespace
 // separated). Readers check everything a hand-edited file can get wrong and name file:line and
-// the field in the message; both formats are read as base/numeric_table.h's tables, like the
-// demonstration folders of learn/, so a number means the same and is reported the same way
-// everywhere.
+// the field in the message; both formats are read as base/numeric_table.h's tables, and the
+// authors' folders through base/demo_folder.h, the reader and writer learn/ uses too, so a
+// number means the same and is reported the same way everywhere.
 
 #include <filesystem>
 #include <stdexcept>
@@ -39,13 +39,19 @@ PoseTrajectory ParseTrajectoryCsv(const std::string& text, const std::string& na
 void WriteTrajectoryCsv(const PoseTrajectory& trajectory, const std::filesystem::path& path);
 PoseTrajectory ReadTrajectoryCsv(const std::filesystem::path& path);
 
-/// Writes `start-state-<index>.txt` and `rollout-<index>.txt` into `directory` (created if
-/// missing). The format has no time column; the reader takes duration_s from its caller.
+/// Writes `start-state-<index>.txt` (the first pose) and `rollout-<index>.txt` into `directory`
+/// (created if missing) through base/demo_folder.h, which reads and writes the format for
+/// learn/ as well. The format has no time column; the reader takes duration_s from its caller.
+/// Throws std::invalid_argument as FormatTrajectoryCsv; TrajectoryFormatError, before writing
+/// anything, when either file of the pair exists and `overwrite` is false (naming the file),
+/// or when a file cannot be written. Other indices of the folder are left as they are.
+/// index >= 0 (a negative index is a programmer error: aborts).
 void WriteAuthorsDemo(const PoseTrajectory& trajectory, const std::filesystem::path& directory,
-                      int index);
+                      int index, bool overwrite = false);
 
-/// Reads `rollout-<index>.txt` from `directory` (T x 6) and checks that `start-state-<index>.txt`
-/// equals its first row within 1e-9. Throws TrajectoryFormatError with file:line.
+/// Reads `rollout-<index>.txt` from `directory` (T x 6, T >= 2) and checks that
+/// `start-state-<index>.txt` (6 numbers, read in row-major order) equals its first row within
+/// 1e-9. Throws TrajectoryFormatError with file:line. index >= 0 (else aborts).
 PoseTrajectory ReadAuthorsDemo(const std::filesystem::path& directory, int index,
                                double duration_s);
 

@@ -4,6 +4,7 @@ add_executable(base_test
   build_info_test.cc
   check_test.cc
   csv_test.cc
+  demo_folder_test.cc
   format_number_test.cc
   numeric_table_test.cc
   parse_number_test.cc

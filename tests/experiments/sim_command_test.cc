@@ -95,6 +95,41 @@ TEST(DemoCommand, WritesTheAuthorsFormatWhenAsked) {
   EXPECT_EQ(ReadLines(authors / "rollout-3.txt").size(), 100u);
 }
 
+TEST(DemoCommand, AnExistingAuthorsPairNeedsOverwrite) {
+  const ltldmp::test::ScratchDir dir;
+  const std::filesystem::path authors = dir.path() / "authors";
+  const std::string csv = (dir.path() / "demo.csv").string();
+  const auto demo = [&](const std::string& seed, bool overwrite) {
+    std::vector<std::string> args = {
+        "demo", "--scene",       kReachScene,      "--out",   csv, "--seed",
+        seed,   "--authors-dir", authors.string(), "--index", "1"};
+    if (overwrite) args.push_back("--overwrite");
+    return RunCli(args);
+  };
+  ASSERT_EQ(demo("4", false).exit_code, kExitSuccess);
+  const std::vector<std::string> seed4 = ReadLines(authors / "rollout-1.txt");
+
+  const CliResult refused = demo("5", false);
+  EXPECT_EQ(refused.exit_code, kExitInputError);
+  EXPECT_EQ(refused.err, "error: demo folder '" + authors.string() +
+                             "': start-state-1.txt already exists; refusing to overwrite the "
+                             "pair (pass --overwrite, or overwrite = true, to replace it)\n");
+  EXPECT_EQ(ReadLines(authors / "rollout-1.txt"), seed4);
+
+  const CliResult replaced = demo("5", true);
+  ASSERT_EQ(replaced.exit_code, kExitSuccess) << replaced.err;
+  EXPECT_NE(ReadLines(authors / "rollout-1.txt"), seed4);
+}
+
+TEST(DemoCommand, OverwriteWithoutAuthorsDirIsAUsageError) {
+  const ltldmp::test::ScratchDir dir;
+  const CliResult result = RunCli(
+      {"demo", "--scene", kReachScene, "--out", (dir.path() / "d.csv").string(), "--overwrite"});
+  EXPECT_EQ(result.exit_code, kExitUsageError);
+  EXPECT_THAT(result.err, HasSubstr("--overwrite"));
+  EXPECT_THAT(result.err, HasSubstr("--authors-dir"));
+}
+
 TEST(DemoCommand, IndexWithoutAuthorsDirIsAUsageError) {
   const ltldmp::test::ScratchDir dir;
   const CliResult result = RunCli(

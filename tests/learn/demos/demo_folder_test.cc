@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/input_error.h"
 #include "tests/support/error_message.h"
 #include "tests/support/scratch_dir.h"
 
@@ -80,7 +81,7 @@ TEST(DemoFolder, ReadsTheAuthorsLayoutOfOnePointPerLine) {
   EXPECT_EQ(scene.objects[2], Eigen::Vector2d(0.2, 0.3));    // distractor 1
 
   // As a 2-D folder it is refused, with a pointer to the mapping.
-  ExpectContainsAll(ThrowMessage([&] { ReadDemonstrations2d(dir.path()); }),
+  ExpectContainsAll(ThrowMessage<base::InputError>([&] { ReadDemonstrations2d(dir.path()); }),
                     {"start-state-0.txt: expected 10 values", "got 12", "SceneFromAuthorsInputs"});
 }
 
@@ -109,7 +110,7 @@ TEST(DemoFolder, MapsTheAuthorsPatrolSteadyAndSlowStartStates) {
 TEST(DemoFolder, MissingFolderAndEmptyFolderAreNamed) {
   const ScratchDir dir;
   const std::string missing = (dir.path() / "nope").string();
-  EXPECT_EQ(ThrowMessage([&] { ReadDemoFolder(dir.path() / "nope"); }),
+  EXPECT_EQ(ThrowMessage<base::InputError>([&] { ReadDemoFolder(dir.path() / "nope"); }),
             "demo folder '" + missing + "': does not exist");
   dir.Write("notes.txt", "not a demo\n");
   ExpectContainsAll(
@@ -140,7 +141,7 @@ TEST(DemoFolder, WrongFieldCountNamesFileAndLine) {
   const ScratchDir dir;
   WriteTwoPairs(dir);
   dir.Write("rollout-1.txt", "0.1 0\n0.5 0.4 7\n1 0.9\n");
-  EXPECT_EQ(ThrowMessage([&] { ReadDemoFolder(dir.path()); }),
+  EXPECT_EQ(ThrowMessage<base::InputError>([&] { ReadDemoFolder(dir.path()); }),
             (dir.path() / "rollout-1.txt").string() + ":2: expected 2 numbers like line 1, got 3");
 }
 
@@ -210,22 +211,40 @@ TEST(DemoFolder, AcceptsAPlusSignAndIgnoresOtherFiles) {
   EXPECT_EQ(records[0].trajectory(1, 1), 0.5);
 }
 
-TEST(DemoFolder, WriteRefusesAFolderThatHoldsDemos) {
+TEST(DemoFolder, WriteRefusesAFolderThatHoldsDemosUnlessAskedToOverwrite) {
   const ScratchDir dir;
   WriteTwoPairs(dir);
   std::mt19937_64 rng(1);
   const auto demos = GenerateDemonstrations(Task::kAvoid, 1, 10, rng);
-  EXPECT_EQ(ThrowMessage([&] { WriteDemonstrations2d(dir.path(), demos); }),
+  EXPECT_EQ(ThrowMessage<base::InputError>([&] { WriteDemonstrations2d(dir.path(), demos); }),
             "demo folder '" + dir.path().string() +
                 "': already holds demonstrations (start-state-0.txt); write into a new or empty "
-                "folder");
+                "folder, or pass overwrite = true to replace them");
+  EXPECT_EQ(ReadDemonstrations2d(dir.path()).size(), 2u);  // untouched
+
+  // Overwriting replaces the set: the second pair of the old one is gone.
+  WriteDemonstrations2d(dir.path(), demos, /*overwrite=*/true);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "start-state-1.txt"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "rollout-1.txt"));
+  const std::vector<Demonstration> read = ReadDemonstrations2d(dir.path());
+  ASSERT_EQ(read.size(), 1u);
+  EXPECT_EQ(read[0].trajectory, demos[0].trajectory);
+  EXPECT_EQ(read[0].scene.Inputs(), demos[0].scene.Inputs());
+
+  std::vector<DemoRecord> records = {ToRecord(demos[0]), ToRecord(demos[0])};
+  records[1].trajectory *= 2;
+  EXPECT_THROW(WriteDemoFolder(dir.path(), records), base::InputError);
+  WriteDemoFolder(dir.path(), records, /*overwrite=*/true);
+  const std::vector<DemoRecord> back = ReadDemoFolder(dir.path());
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].trajectory, records[1].trajectory);
 }
 
 TEST(DemoFolder, WriteRefusesInconsistentOrNonFiniteRecords) {
   const ScratchDir dir;
   DemoRecord a{Eigen::VectorXd::Zero(10), Eigen::MatrixXd::Zero(5, 2)};
   DemoRecord b{Eigen::VectorXd::Zero(10), Eigen::MatrixXd::Zero(4, 2)};
-  EXPECT_EQ(ThrowMessage([&] {
+  EXPECT_EQ(ThrowMessage<base::InputError>([&] {
               WriteDemoFolder(dir.path() / "x", {a, b});
             }),
             "WriteDemoFolder: record 1 has a 4 x 2 trajectory, expected 5 x 2 like record 0");

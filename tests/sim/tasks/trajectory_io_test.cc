@@ -122,6 +122,52 @@ TEST(AuthorsDemo, StartStateThatDisagreesWithTheRolloutIsReported) {
                   HasSubstr("rollout-0.txt:2:5: field 3: expected a number, got 'x'")));
 }
 
+TEST(AuthorsDemo, AnExistingPairIsReplacedOnlyWhenAsked) {
+  const ScratchDir scratch;
+  const std::filesystem::path dir = scratch.path();
+  const PoseTrajectory first = Sample();
+  WriteAuthorsDemo(first, dir, 1);
+  PoseTrajectory second = Sample();
+  second.poses.array() += 0.5;
+  EXPECT_THAT([&] { WriteAuthorsDemo(second, dir, 1); },
+              ThrowsMessage<TrajectoryFormatError>(
+                  "demo folder '" + dir.string() +
+                  "': start-state-1.txt already exists; refusing to overwrite the pair (pass "
+                  "--overwrite, or overwrite = true, to replace it)"));
+  EXPECT_EQ(ReadAuthorsDemo(dir, 1, 0.1).poses, first.poses);
+  WriteAuthorsDemo(second, dir, 2);  // another index of the same folder
+  WriteAuthorsDemo(second, dir, 1, /*overwrite=*/true);
+  EXPECT_EQ(ReadAuthorsDemo(dir, 1, 0.1).poses, second.poses);
+  EXPECT_EQ(ReadAuthorsDemo(dir, 2, 0.1).poses, second.poses);
+}
+
+TEST(AuthorsDemo, ReadsTheStartStateInRowMajorOrderAndChecksItsSize) {
+  const ScratchDir scratch;
+  const std::filesystem::path dir = scratch.path();
+  std::ofstream(dir / "rollout-0.txt") << "1 2 3 4 5 6\n7 8 9 10 11 12\n";
+  std::ofstream(dir / "start-state-0.txt") << "# x y z\n1 2 3\n4 5 6\n";
+  EXPECT_EQ(ReadAuthorsDemo(dir, 0, 1.0).poses.row(1)(5), 12.0);
+  std::ofstream(dir / "start-state-0.txt") << "\n1 2 3\n4 5\n";
+  EXPECT_THAT([&] { ReadAuthorsDemo(dir, 0, 1.0); },
+              ThrowsMessage<TrajectoryFormatError>(
+                  HasSubstr("start-state-0.txt:3: expected 3 numbers like line 2, got 2")));
+  std::ofstream(dir / "start-state-0.txt") << "\n1 2 3 4 5\n";
+  EXPECT_THAT([&] { ReadAuthorsDemo(dir, 0, 1.0); },
+              ThrowsMessage<TrajectoryFormatError>(HasSubstr(
+                  "start-state-0.txt:2: start state: expected 6 numbers, got 5 numbers")));
+  std::ofstream(dir / "start-state-0.txt") << "1 2 3 4 5 6 7\n";
+  EXPECT_THAT([&] { ReadAuthorsDemo(dir, 0, 1.0); },
+              ThrowsMessage<TrajectoryFormatError>(HasSubstr(
+                  "start-state-0.txt:1: start state: expected 6 numbers, got 7 numbers")));
+  std::ofstream(dir / "rollout-0.txt") << "1 2 3 4 5 6 7\n";
+  EXPECT_THAT([&] { ReadAuthorsDemo(dir, 0, 1.0); },
+              ThrowsMessage<TrajectoryFormatError>(
+                  HasSubstr("rollout-0.txt:1: row: expected 6 numbers, got 7 numbers")));
+  EXPECT_THAT([&] { ReadAuthorsDemo(dir, 3, 1.0); },
+              ThrowsMessage<TrajectoryFormatError>("demo folder '" + dir.string() +
+                                                   "': missing start-state-3.txt"));
+}
+
 // A binary file given as a trajectory (CSV or the authors' format) is refused with a message
 // that is safe to print.
 TEST(TrajectoryCsv, BinaryFileGivesAPrintableMessage) {
