@@ -266,20 +266,281 @@ RetimedPath RetimeTrajectory(const mjModel& model, const mjData& data,
   return RetimeArmPath(scratch, options.arm, spline, options.retiming);
 }
 
-ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
-                                  const PoseTrajectory& trajectory, const ExecutionOptions& options,
-                                  const SampleObserver& observer) {
-  ValidateTrajectory(trajectory);
-  options.Validate();
+namespace {
+
+// The controller steps with mj_step1/mj_step2, which only Euler supports.
+void RequireEulerIntegrator(const mjModel& model) {
   if (model.opt.integrator != mjINT_EULER) {
     throw std::invalid_argument(
         "ExecuteTrajectory: expected a model with the Euler integrator (the controller "
         "uses mj_step1/mj_step2), got integrator " +
         std::to_string(model.opt.integrator));
   }
+}
+
+// The spline's knots sit at the plan's steps, so sample t is planned exactly where the
+// executed pose is read as planned.
+Schedule PlanSchedule(const PoseTrajectory& trajectory, const ExecutionOptions& options,
+                      double dt) {
+  Schedule schedule;
+  schedule.plan_step = PlanSteps(trajectory, options, dt);
+  schedule.period_s = options.substeps > 0 ? static_cast<double>(options.substeps) * dt
+                                           : trajectory.duration_s /
+                                                 static_cast<double>(trajectory.poses.rows() - 1);
+  return schedule;
+}
+
+// Retimed execution: the timing of the joint spline into `schedule`, the scratch's arm back
+// at the start. False if the path cannot be retimed: then `result` says why and holds no
+// executed samples.
+bool RetimeSchedule(const mjData& data, const ExecutionOptions& options, const JointSpline& spline,
+                    DynamicsScratch& scratch, Schedule& schedule, ExecutionResult& result) {
+  try {
+    schedule.timing = RetimeArmPath(scratch, options.arm, spline, options.retiming);
+  } catch (const RetimingInfeasible& e) {
+    result.issues.push_back({-1, e.what()});
+    result.executed = Eigen::MatrixXd(0, 6);
+    result.tracking_error_m.resize(0);
+    result.path_time_s.resize(0);
+    result.completed = false;
+    return false;
+  }
+  scratch.CopyPositions(data);  // the retiming moved the scratch's arm
+  result.executed_duration_s = schedule.timing->duration();
+  return true;
+}
+
+// Step 3 of ExecuteTrajectory: the feed-forward + PID controller (or the servo) at every
+// physics step, the executed pose recorded at the schedule's steps, and saturation, MuJoCo
+// errors and warnings turned into issues. The state the steps share lives here.
+class ControlLoop {
+ public:
+  ControlLoop(const mjModel& model, mjData& data, const PoseTrajectory& trajectory,
+              const ExecutionOptions& options, const ArmIk& ik, const Schedule& schedule,
+              const Eigen::VectorXd& knot_times, const JointSpline& spline,
+              DynamicsScratch& scratch, const SampleObserver& observer, ExecutionResult& result)
+      : model_(model),
+        data_(data),
+        trajectory_(trajectory),
+        options_(options),
+        ik_(ik),
+        schedule_(schedule),
+        knot_times_(knot_times),
+        observer_(observer),
+        result_(result),
+        dt_(model.opt.timestep),
+        setpoints_(spline, schedule.timing),
+        // The commanded tool pose between samples (retimed): the C2 spline of the plan's
+        // poses, the same path the joint spline follows through the IK solutions.
+        pose_spline_(knot_times, trajectory.poses),
+        warnings_before_(WarningCount(data)),
+        start_time_(data.time),
+        servo_(options.control.mode == ArmControl::kPositionServo),
+        controller_(model, options.arm,
+                    servo_ ? ServoGains(options.control) : options.control.gains),
+        other_(model, OtherArm(options.arm)),
+        feedforward_(scratch, options.arm) {
+    for (int i = 0; i < 7; ++i) damping_(i) = model.dof_damping[controller_.dof_index(i)];
+  }
+
+  // Settles at the first sample, then runs every segment, and fills in `result`.
+  void Run() {
+    const Eigen::Index records = static_cast<Eigen::Index>(schedule_.record_step.size());
+    result_.executed.resize(records, 6);
+    result_.tracking_error_m = Eigen::VectorXd::Zero(records);
+    result_.path_time_s.resize(records);
+    for (Eigen::Index k = 0; k < records; ++k) result_.path_time_s(k) = schedule_.record_s[k];
+
+    bool ok = Settle();
+    if (Trouble(-1)) ok = false;
+    if (ok) Record(0);
+    for (Eigen::Index k = 1; k < records && ok; ++k) {
+      const long substeps = schedule_.record_step[k] - schedule_.record_step[k - 1];
+      ok = (servo_ && !schedule_.timing) ? LinearServoSegment(k, substeps) : TimedSegment(substeps);
+      if (Trouble(static_cast<int>(k))) ok = false;
+      if (ok) Record(k);
+    }
+    // From now on the arm holds the last sample's joints.
+    controller_.SetHoldTarget(data_,
+                              result_.joint_targets.row(trajectory_.poses.rows() - 1).transpose());
+    FillUnreached(records);
+    result_.max_tracking_error_m = result_.tracking_error_m.maxCoeff();
+    result_.completed = ok;
+    result_.sim_seconds = data_.time - start_time_;
+  }
+
+ private:
+  // One physics step; `control` (called between mj_step1 and mj_step2) sets the executing
+  // arm's torques. False on a MuJoCo error.
+  template <typename Control>
+  bool Step(Control&& control) {
+    try {
+      mj_step1(&model_, &data_);
+      const ControlStep applied = control();
+      saturation_.Add(applied);
+      if (applied.saturated_joint >= 0) {
+        ++result_.saturated_steps;
+        result_.peak_effort_ratio =
+            std::max(result_.peak_effort_ratio, std::abs(applied.demanded) / applied.limit);
+      }
+      for (int i = 0; i < 7; ++i) {
+        result_.peak_effort_ratio = std::max(
+            result_.peak_effort_ratio, std::abs(applied.torque(i)) / controller_.effort_limit(i));
+      }
+      other_.Hold(data_);
+      mj_step2(&model_, &data_);
+    } catch (const MujocoError& e) {
+      error_ = e.what();
+      return false;
+    }
+    ++steps_in_stretch_;
+    if (options_.step_observer) options_.step_observer(model_, data_);
+    return true;
+  }
+
+  // After a stretch of steps: record saturation, then a MuJoCo error or new warning as issues
+  // at `sample`; true if the run must stop.
+  bool Trouble(int sample) {
+    if (saturation_.steps > 0) {
+      result_.issues.push_back({sample, saturation_.Describe(options_.arm, steps_in_stretch_)});
+    }
+    saturation_ = Saturation();
+    steps_in_stretch_ = 0;
+    if (!error_.empty()) {
+      result_.issues.push_back({sample, "MuJoCo error: " + error_});
+      return true;
+    }
+    if (WarningCount(data_) != warnings_before_) {
+      result_.issues.push_back({sample, "MuJoCo warning: " + DescribeWarnings(data_)});
+      return true;
+    }
+    return false;
+  }
+
+  XyzRpy CommandedPose(Eigen::Index k) const {
+    if (!schedule_.timing) return trajectory_.poses.row(k).transpose();
+    Eigen::VectorXd pose(6), unused_velocity(6), unused_acceleration(6);
+    pose_spline_.Evaluate(schedule_.record_s[k], pose, unused_velocity, unused_acceleration);
+    return pose;
+  }
+
+  void Record(Eigen::Index k) {
+    // mj_step2 leaves the kinematics of the state the step started from; the pose of the state
+    // it reached is one step further along (at 1 m/s, 2 mm). mj_step1 recomputes all of it, so
+    // this changes nothing in the simulation.
+    mj_kinematics(&model_, &data_);
+    const XyzRpy planned = CommandedPose(k);
+    const XyzRpy done = XyzRpyNear(ik_.ToolPoseInTorso(data_), planned);
+    result_.executed.row(k) = done.transpose();
+    result_.tracking_error_m(k) = (done.head<3>() - planned.head<3>()).norm();
+    recorded_ = k + 1;
+    if (observer_) observer_(static_cast<int>(k), model_, data_);
+  }
+
+  // Holds the first sample's joints for options.settle_s. False on a MuJoCo error.
+  bool Settle() {
+    bool ok = true;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+    const Eigen::VectorXd first = result_.joint_targets.row(0).transpose();
+    controller_.SetHoldTarget(data_, first);
+    const long settle_steps = std::lround(options_.settle_s / dt_);
+    for (long s = 0; s < settle_steps && ok; ++s) {
+      ok = Step([&] { return controller_.Apply(first, zero, zero, data_); });
+    }
+    return ok;
+  }
+
+  // The servo as planned: it moves linearly from one IK solution to the next in the segment
+  // that ends at sample k. False on a MuJoCo error.
+  bool LinearServoSegment(Eigen::Index k, long substeps) {
+    bool ok = true;
+    const Eigen::VectorXd from = result_.joint_targets.row(k - 1).transpose();
+    const Eigen::VectorXd to = result_.joint_targets.row(k).transpose();
+    velocity_ = (to - from) / (static_cast<double>(substeps) * dt_);
+    torque_ = damping_.cwiseProduct(velocity_);  // the servo's damping feed-forward
+    for (long s = 1; s <= substeps && ok; ++s, ++step_index_) {
+      // As a MuJoCo position actuator: the target at the end of the step.
+      const double alpha = static_cast<double>(s) / static_cast<double>(substeps);
+      q_ = (1.0 - alpha) * from + alpha * to;
+      ok = Step([&] { return controller_.Apply(q_, velocity_, torque_, data_); });
+    }
+    return ok;
+  }
+
+  // A segment of `substeps` steps along the plan's timing (retimed or as planned): the
+  // feed-forward controller, or the retimed servo. False on a MuJoCo error.
+  bool TimedSegment(long substeps) {
+    bool ok = true;
+    for (long s = 1; s <= substeps && ok; ++s, ++step_index_) {
+      const double t = static_cast<double>(step_index_) * dt_;
+      if (servo_) {
+        // Retimed servo: the linear target at the end of the step, at s(t + dt).
+        const PathTimeSample at = setpoints_.PathAt(t + dt_);
+        q_ = LinearTarget(knot_times_, result_.joint_targets, at.s, &velocity_);
+        velocity_ *= at.s_dot;
+        torque_ = damping_.cwiseProduct(velocity_);
+        ok = Step([&] { return controller_.Apply(q_, velocity_, torque_, data_); });
+      } else {
+        // The setpoint of the state the step starts from (time t); Euler then lands on the
+        // plan at the step's end up to O(dt^2) per step.
+        setpoints_.At(t, q_, qd_, qdd_);
+        feedforward_.MotorTorques(q_, qd_, qdd_, torque_);
+        ok = Step([&] { return controller_.Apply(q_, qd_, torque_, data_); });
+      }
+    }
+    return ok;
+  }
+
+  // Rows never reached repeat the last recorded pose (or the plan if nothing was recorded).
+  void FillUnreached(Eigen::Index records) {
+    for (Eigen::Index k = recorded_; k < records; ++k) {
+      if (recorded_ > 0) {
+        result_.executed.row(k) = result_.executed.row(recorded_ - 1);
+      } else {
+        result_.executed.row(k) = CommandedPose(k).transpose();
+      }
+      result_.tracking_error_m(k) = recorded_ > 0 ? result_.tracking_error_m(recorded_ - 1) : 0.0;
+    }
+  }
+
+  const mjModel& model_;
+  mjData& data_;
+  const PoseTrajectory& trajectory_;
+  const ExecutionOptions& options_;
+  const ArmIk& ik_;
+  const Schedule& schedule_;
+  const Eigen::VectorXd& knot_times_;
+  const SampleObserver& observer_;
+  ExecutionResult& result_;
+  const double dt_;
+  const Setpoints setpoints_;
+  const JointSpline pose_spline_;
+  const long long warnings_before_;
+  const double start_time_;
+  const bool servo_;
+  const ArmController controller_;
+  const ArmController other_;
+  ArmFeedforward feedforward_;
+  Eigen::VectorXd q_ = Eigen::VectorXd(7), qd_ = Eigen::VectorXd(7), qdd_ = Eigen::VectorXd(7);
+  Eigen::VectorXd torque_ = Eigen::VectorXd(7), velocity_ = Eigen::VectorXd(7);
+  Eigen::VectorXd damping_ = Eigen::VectorXd(7);
+  std::string error_;  // a MuJoCo error during the last stretch of steps
+  Saturation saturation_;
+  long steps_in_stretch_ = 0;
+  long step_index_ = 0;  // steps since the first sample
+  Eigen::Index recorded_ = 0;
+};
+
+}  // namespace
+
+ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
+                                  const PoseTrajectory& trajectory, const ExecutionOptions& options,
+                                  const SampleObserver& observer) {
+  ValidateTrajectory(trajectory);
+  options.Validate();
+  RequireEulerIntegrator(model);
   const auto wall_start = std::chrono::steady_clock::now();
   const ArmIk ik(model, options.arm, options.ik);
-  const Eigen::Index samples = trajectory.poses.rows();
   const double dt = model.opt.timestep;
 
   // 1. IK: the joint path through the samples.
@@ -288,188 +549,26 @@ ExecutionResult ExecuteTrajectory(const mjModel& model, mjData& data,
   result.joint_targets = std::move(plan.joint_targets);
   result.issues = std::move(plan.issues);
 
-  // 2. Timing: the spline's knots sit at the plan's steps, so sample t is planned exactly where
-  // the executed pose is read as planned; retimed, the same spline is followed at s(t).
-  Schedule schedule;
-  schedule.plan_step = PlanSteps(trajectory, options, dt);
-  schedule.period_s = options.substeps > 0
-                          ? static_cast<double>(options.substeps) * dt
-                          : trajectory.duration_s / static_cast<double>(samples - 1);
+  // 2. Timing: as planned, or retimed: the same spline followed at s(t).
+  Schedule schedule = PlanSchedule(trajectory, options, dt);
   const Eigen::VectorXd knot_times = KnotTimes(schedule.plan_step, dt);
   const JointSpline spline(knot_times, result.joint_targets);
   DynamicsScratch scratch(model);
   scratch.CopyPositions(data);
-  result.planned_duration_s = knot_times(samples - 1);
+  result.planned_duration_s = knot_times(trajectory.poses.rows() - 1);
   result.executed_duration_s = result.planned_duration_s;
-  if (options.timing == Timing::kRetimed) {
-    try {
-      schedule.timing = RetimeArmPath(scratch, options.arm, spline, options.retiming);
-    } catch (const RetimingInfeasible& e) {
-      result.issues.push_back({-1, e.what()});
-      result.executed = Eigen::MatrixXd(0, 6);
-      result.tracking_error_m.resize(0);
-      result.path_time_s.resize(0);
-      result.completed = false;
-      result.wall_seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-      return result;
-    }
-    scratch.CopyPositions(data);  // the retiming moved the scratch's arm
-    result.executed_duration_s = schedule.timing->duration();
+  if (options.timing == Timing::kRetimed &&
+      !RetimeSchedule(data, options, spline, scratch, schedule, result)) {
+    result.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return result;
   }
   ScheduleRecording(trajectory, dt, schedule);
-  const Setpoints setpoints(spline, schedule.timing);
-  // The commanded tool pose between samples (retimed): the C2 spline of the plan's poses, the
-  // same path the joint spline follows through the IK solutions.
-  const JointSpline pose_spline(knot_times, trajectory.poses);
 
-  // 3. Control: the feed-forward + PID controller (or the servo) at every physics step.
-  const long long warnings_before = WarningCount(data);
-  const double start_time = data.time;
-  const bool servo = options.control.mode == ArmControl::kPositionServo;
-  const ArmController controller(model, options.arm,
-                                 servo ? ServoGains(options.control)
-                                       : options.control.gains);
-  const ArmController other(model, OtherArm(options.arm));
-  ArmFeedforward feedforward(scratch, options.arm);
-  Eigen::VectorXd q(7), qd(7), qdd(7), torque(7), velocity(7);
-  Eigen::VectorXd damping(7);
-  for (int i = 0; i < 7; ++i) damping(i) = model.dof_damping[controller.dof_index(i)];
-
-  // One physics step; `control` (called between mj_step1 and mj_step2) sets the executing
-  // arm's torques. False on a MuJoCo error.
-  std::string error;
-  Saturation saturation;
-  long steps_in_stretch = 0;
-  auto step = [&](auto&& control) {
-    try {
-      mj_step1(&model, &data);
-      const ControlStep applied = control();
-      saturation.Add(applied);
-      if (applied.saturated_joint >= 0) {
-        ++result.saturated_steps;
-        result.peak_effort_ratio =
-            std::max(result.peak_effort_ratio, std::abs(applied.demanded) / applied.limit);
-      }
-      for (int i = 0; i < 7; ++i) {
-        result.peak_effort_ratio = std::max(
-            result.peak_effort_ratio, std::abs(applied.torque(i)) / controller.effort_limit(i));
-      }
-      other.Hold(data);
-      mj_step2(&model, &data);
-    } catch (const MujocoError& e) {
-      error = e.what();
-      return false;
-    }
-    ++steps_in_stretch;
-    if (options.step_observer) options.step_observer(model, data);
-    return true;
-  };
-  // After a stretch of steps: record saturation, then a MuJoCo error or new warning as issues
-  // at `sample`; true if the run must stop.
-  auto trouble = [&](int sample) {
-    if (saturation.steps > 0) {
-      result.issues.push_back({sample, saturation.Describe(options.arm, steps_in_stretch)});
-    }
-    saturation = Saturation();
-    steps_in_stretch = 0;
-    if (!error.empty()) {
-      result.issues.push_back({sample, "MuJoCo error: " + error});
-      return true;
-    }
-    if (WarningCount(data) != warnings_before) {
-      result.issues.push_back({sample, "MuJoCo warning: " + DescribeWarnings(data)});
-      return true;
-    }
-    return false;
-  };
-
-  const Eigen::Index records = static_cast<Eigen::Index>(schedule.record_step.size());
-  result.executed.resize(records, 6);
-  result.tracking_error_m = Eigen::VectorXd::Zero(records);
-  result.path_time_s.resize(records);
-  for (Eigen::Index k = 0; k < records; ++k) result.path_time_s(k) = schedule.record_s[k];
-  Eigen::Index recorded = 0;
-  auto commanded_pose = [&](Eigen::Index k) -> XyzRpy {
-    if (!schedule.timing) return trajectory.poses.row(k).transpose();
-    Eigen::VectorXd pose(6), unused_velocity(6), unused_acceleration(6);
-    pose_spline.Evaluate(schedule.record_s[k], pose, unused_velocity, unused_acceleration);
-    return pose;
-  };
-  auto record = [&](Eigen::Index k) {
-    // mj_step2 leaves the kinematics of the state the step started from; the pose of the state
-    // it reached is one step further along (at 1 m/s, 2 mm). mj_step1 recomputes all of it, so
-    // this changes nothing in the simulation.
-    mj_kinematics(&model, &data);
-    const XyzRpy planned = commanded_pose(k);
-    const XyzRpy done = XyzRpyNear(ik.ToolPoseInTorso(data), planned);
-    result.executed.row(k) = done.transpose();
-    result.tracking_error_m(k) = (done.head<3>() - planned.head<3>()).norm();
-    recorded = k + 1;
-    if (observer) observer(static_cast<int>(k), model, data);
-  };
-
-  bool ok = true;
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
-  const Eigen::VectorXd first = result.joint_targets.row(0).transpose();
-  controller.SetHoldTarget(data, first);
-  const long settle_steps = std::lround(options.settle_s / dt);
-  for (long s = 0; s < settle_steps && ok; ++s) {
-    ok = step([&] { return controller.Apply(first, zero, zero, data); });
-  }
-  if (trouble(-1)) ok = false;
-  if (ok) record(0);
-  long step_index = 0;  // steps since the first sample
-  for (Eigen::Index k = 1; k < records && ok; ++k) {
-    const long substeps = schedule.record_step[k] - schedule.record_step[k - 1];
-    if (servo && !schedule.timing) {
-      // As planned, the servo moves linearly from one IK solution to the next in each segment.
-      const Eigen::VectorXd from = result.joint_targets.row(k - 1).transpose();
-      const Eigen::VectorXd to = result.joint_targets.row(k).transpose();
-      velocity = (to - from) / (static_cast<double>(substeps) * dt);
-      torque = damping.cwiseProduct(velocity);  // the servo's damping feed-forward
-      for (long s = 1; s <= substeps && ok; ++s, ++step_index) {
-        // As a MuJoCo position actuator: the target at the end of the step.
-        const double alpha = static_cast<double>(s) / static_cast<double>(substeps);
-        q = (1.0 - alpha) * from + alpha * to;
-        ok = step([&] { return controller.Apply(q, velocity, torque, data); });
-      }
-    } else {
-      for (long s = 1; s <= substeps && ok; ++s, ++step_index) {
-        const double t = static_cast<double>(step_index) * dt;
-        if (servo) {
-          // Retimed servo: the linear target at the end of the step, at s(t + dt).
-          const PathTimeSample at = setpoints.PathAt(t + dt);
-          q = LinearTarget(knot_times, result.joint_targets, at.s, &velocity);
-          velocity *= at.s_dot;
-          torque = damping.cwiseProduct(velocity);
-          ok = step([&] { return controller.Apply(q, velocity, torque, data); });
-        } else {
-          // The setpoint of the state the step starts from (time t); Euler then lands on the
-          // plan at the step's end up to O(dt^2) per step.
-          setpoints.At(t, q, qd, qdd);
-          feedforward.MotorTorques(q, qd, qdd, torque);
-          ok = step([&] { return controller.Apply(q, qd, torque, data); });
-        }
-      }
-    }
-    if (trouble(static_cast<int>(k))) ok = false;
-    if (ok) record(k);
-  }
-  // From now on the arm holds the last sample's joints.
-  controller.SetHoldTarget(data, result.joint_targets.row(samples - 1).transpose());
-  // Rows never reached repeat the last recorded pose (or the plan if nothing was recorded).
-  for (Eigen::Index k = recorded; k < records; ++k) {
-    if (recorded > 0) {
-      result.executed.row(k) = result.executed.row(recorded - 1);
-    } else {
-      result.executed.row(k) = commanded_pose(k).transpose();
-    }
-    result.tracking_error_m(k) = recorded > 0 ? result.tracking_error_m(recorded - 1) : 0.0;
-  }
-  result.max_tracking_error_m = result.tracking_error_m.maxCoeff();
-  result.completed = ok;
-  result.sim_seconds = data.time - start_time;
+  // 3. Control.
+  ControlLoop(model, data, trajectory, options, ik, schedule, knot_times, spline, scratch, observer,
+              result)
+      .Run();
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
