@@ -170,44 +170,90 @@ class Formula {
   }
 
   Evaluated Evaluate(const py::kwargs& kwargs) {
+    const Call call = ReadCall(kwargs);
+    RequireEveryArray(call.arguments);
+    const Batch batch = CheckBatch(call.arguments, call.at);
+    std::vector<ltl::Trace> traces = MakeTraces(call.arguments, batch.count);
+
+    std::vector<double> losses(static_cast<size_t>(batch.count));
+    std::vector<ltl::Trace> gradients(call.want_grad ? static_cast<size_t>(batch.count) : 0);
+    {
+      py::gil_scoped_release release;
+      ltl::Evaluator& evaluator = Evaluator();
+      for (py::ssize_t b = 0; b < batch.count; ++b) {
+        const size_t i = static_cast<size_t>(b);
+        losses[i] = call.want_grad
+                        ? evaluator.LossAndGradient(traces[i], call.options, call.at, &gradients[i])
+                        : evaluator.Loss(traces[i], call.options, call.at);
+      }
+    }
+
+    Evaluated out(compiled_, std::move(traces), call.options, call.at, batch.batched);
+    py::array_t<double> loss(batch.count);
+    std::copy(losses.begin(), losses.end(), loss.mutable_data());
+    out.loss = batch.batched ? py::object(loss) : loss.attr("reshape")(py::tuple());
+    out.grad = call.want_grad ? py::object(GradientDict(call.arguments, gradients, batch))
+                              : py::object(py::none());
+    return out;
+  }
+
+ private:
+  // The keyword arguments of evaluate(): the options, and the arrays in the given order.
+  struct Call {
     ltl::LossOptions options;
     bool want_grad = false;
     int at = 0;
     std::vector<Argument> arguments;
+  };
+
+  // The batch of an evaluate() call: `count` traces of `length` samples; `batched` if some
+  // array has a batch dimension (else count is 1).
+  struct Batch {
+    bool batched = false;
+    py::ssize_t count = 1;
+    py::ssize_t length = -1;
+  };
+
+  Call ReadCall(const py::kwargs& kwargs) const {
+    Call call;
     for (const auto& [key, value] : kwargs) {
       const std::string name = key.cast<std::string>();
       if (name == "gamma") {
-        options.gamma = Number(value, name);
+        call.options.gamma = Number(value, name);
       } else if (name == "soft") {
-        options.normalization = Normalization(value);
+        call.options.normalization = Normalization(value);
       } else if (name == "zeta") {
-        options.zeta = Number(value, name);
+        call.options.zeta = Number(value, name);
       } else if (name == "false_loss") {
-        options.false_loss = Number(value, name);
+        call.options.false_loss = Number(value, name);
       } else if (name == "margin") {
-        options.margin = Number(value, name);
+        call.options.margin = Number(value, name);
       } else if (name == "grad") {
         if (!py::isinstance<py::bool_>(value)) {
           throw py::value_error("grad: expected True or False, got " +
                                 py::repr(value).cast<std::string>());
         }
-        want_grad = value.cast<bool>();
+        call.want_grad = value.cast<bool>();
       } else if (name == "at") {
         if (!py::isinstance<py::int_>(value)) {
           throw py::value_error("at: expected a sample index (int), got " +
                                 py::repr(value).cast<std::string>());
         }
-        at = value.cast<int>();
+        call.at = value.cast<int>();
       } else {
-        arguments.push_back(ReadArgument(name, value));
+        call.arguments.push_back(ReadArgument(name, value));
       }
     }
     try {
-      options.Validate();
+      call.options.Validate();
     } catch (const std::invalid_argument& e) {
       throw py::value_error(e.what());
     }
-    // Every signal and constant must be given.
+    return call;
+  }
+
+  // Every signal and constant must be given.
+  void RequireEveryArray(const std::vector<Argument>& arguments) const {
     const ltl::Signature& signature = compiled_->signature();
     for (const auto* entries : {&signature.signals(), &signature.constants()}) {
       for (const auto& entry : *entries) {
@@ -220,7 +266,11 @@ class Formula {
         }
       }
     }
-    // The batch: every batched argument has the same B; unbatched ones are shared by all.
+  }
+
+  // Every batched argument has the same B, unbatched ones are shared by all; every signal has
+  // the same length, with `at` one of its samples.
+  static Batch CheckBatch(const std::vector<Argument>& arguments, int at) {
     py::ssize_t batch = -1;
     std::string batch_source;
     py::ssize_t length = -1;
@@ -250,9 +300,17 @@ class Formula {
       throw py::value_error("at: expected a sample index from 0 to " + std::to_string(length - 1) +
                             ", got " + std::to_string(at));
     }
-    const bool batched = batch >= 0;
-    const py::ssize_t count = batched ? batch : 1;
+    Batch out;
+    out.batched = batch >= 0;
+    out.count = out.batched ? batch : 1;
+    out.length = length;
+    return out;
+  }
 
+  // One trace per batch entry, the unbatched arrays copied into each.
+  std::vector<ltl::Trace> MakeTraces(const std::vector<Argument>& arguments,
+                                     py::ssize_t count) const {
+    const ltl::Signature& signature = compiled_->signature();
     std::vector<ltl::Trace> traces(static_cast<size_t>(count));
     for (py::ssize_t b = 0; b < count; ++b) {
       ltl::Trace& trace = traces[static_cast<size_t>(b)];
@@ -267,35 +325,20 @@ class Formula {
         }
       }
     }
+    return traces;
+  }
 
-    std::vector<double> losses(static_cast<size_t>(count));
-    std::vector<ltl::Trace> gradients(want_grad ? static_cast<size_t>(count) : 0);
-    {
-      py::gil_scoped_release release;
-      ltl::Evaluator& evaluator = Evaluator();
-      for (py::ssize_t b = 0; b < count; ++b) {
-        const size_t i = static_cast<size_t>(b);
-        losses[i] = want_grad ? evaluator.LossAndGradient(traces[i], options, at, &gradients[i])
-                              : evaluator.Loss(traces[i], options, at);
-      }
-    }
-
-    Evaluated out(compiled_, std::move(traces), options, at, batched);
-    py::array_t<double> loss(count);
-    std::copy(losses.begin(), losses.end(), loss.mutable_data());
-    out.loss = batched ? py::object(loss) : loss.attr("reshape")(py::tuple());
-    if (!want_grad) {
-      out.grad = py::none();
-      return out;
-    }
+  // d loss / d array for every array argument, shaped like the batch.
+  static py::dict GradientDict(const std::vector<Argument>& arguments,
+                               const std::vector<ltl::Trace>& gradients, const Batch& batch) {
     py::dict grad;
     for (const Argument& a : arguments) {
       std::vector<py::ssize_t> shape;
-      if (batched) shape.push_back(count);
-      if (a.signal) shape.push_back(length);
+      if (batch.batched) shape.push_back(batch.count);
+      if (a.signal) shape.push_back(batch.length);
       shape.push_back(a.dim);
       py::array_t<double> g = NewArray(shape);
-      for (py::ssize_t b = 0; b < count; ++b) {
+      for (py::ssize_t b = 0; b < batch.count; ++b) {
         const ltl::Trace& gradient = gradients[static_cast<size_t>(b)];
         if (a.signal) {
           StoreMatrix(gradient.signals[a.slot], b, &g);
@@ -305,11 +348,9 @@ class Formula {
       }
       grad[py::str(a.name)] = g;
     }
-    out.grad = grad;
-    return out;
+    return grad;
   }
 
- private:
   static double Number(const py::handle& value, const std::string& name) {
     if (!(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)) ||
         py::isinstance<py::bool_>(value)) {
