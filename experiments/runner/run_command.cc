@@ -72,6 +72,12 @@ void ListRuns(const ExperimentConfig& config, const Shard& shard, const std::str
 
 }  // namespace
 
+std::string CheckPositiveInteger(const std::string& text) {
+  int value = 0;
+  if (ParsePositive(text, &value)) return {};
+  return "expected an integer >= 1, got '" + text + "'";
+}
+
 Shard ParseShard(const std::string& text) {
   const size_t slash = text.find('/');
   Shard shard;
@@ -193,14 +199,10 @@ std::string DescribeKinds(const std::vector<ExperimentKind>& kinds) {
   return text;
 }
 
-void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<ExperimentKind>* kinds) {
-  auto args = std::make_shared<RunArgs>();
-  args->jobs = DefaultJobs([](const char* name) { return std::getenv(name); }, UsableCores());
-  CLI::App* run = app.add_subcommand(
-      "run",
-      "Run an experiment file, a sweep over settings and seeds, into a results folder: one CSV "
-      "row per run, results.csv and a Markdown table. Parallel, resumable, shardable.");
+namespace {
 
+// The command line of `run` into `args`; args->jobs is the default of --jobs.
+void AddRunOptions(CLI::App* run, RunArgs* args) {
   run->add_option("experiment", args->experiment_file,
                   "The experiment file (YAML): kind, settings, grid, table; format below.")
       ->required()
@@ -215,13 +217,7 @@ void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<Exper
                   "SLURM_JOB_CPUS_PER_NODE).")
       ->type_name("N")
       ->default_str(std::to_string(args->jobs))
-      ->check(
-          [](const std::string& text) -> std::string {
-            int value = 0;
-            if (ParsePositive(text, &value)) return {};
-            return "expected an integer >= 1, got '" + text + "'";
-          },
-          "");
+      ->check(CheckPositiveInteger, "");
   CLI::Option* shard =
       run->add_option("--shard", args->shard,
                       "Run only the runs with grid index % N == K-1 (K from 1), so N cluster jobs "
@@ -253,44 +249,61 @@ void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<Exper
                 "Run nothing: print each run's index, state (done, failed, pending) and id.")
       ->excludes(merge)
       ->excludes(retry);
+}
 
-  run->footer(
-      "The experiment file:\n"
-      "  name: avoid_sweep          # names the default results folder results/<name>\n"
-      "  description: Table 1, avoid rows\n"
-      "  kind: train                # one of the kinds below\n"
-      "  settings: {epochs: 200}    # fixed values; settings not given take their defaults\n"
-      "  grid:                      # runs = cartesian product, first key varies slowest\n"
-      "    mode: [train, adversarial]\n"
-      "    seed: {from: 1, count: 5}   # ints only: 1, 2, 3, 4, 5\n"
-      "  table:                     # how table.md aggregates (optional)\n"
-      "    group_by: [mode]         # default: the grid settings\n"
-      "    columns: [test_loss]     # metrics, mean ± std over a group; default: all\n"
-      "    reference:               # published numbers, printed beside ours\n"
-      "      - {mode: train, test_loss: 0.0272}\n"
-      "Unknown keys and settings, wrong types and empty grids are errors (file:line:col).\n"
-      "\n"
-      "The results folder: DIR/runs/<run>.csv (one row per finished run: run id, every "
-      "setting, the metrics, seconds, status ok|failed, failure reason, and the commit, build "
-      "flags and CPU model that made it), DIR/logs/<run>.csv "
-      "(per-epoch log), DIR/files/<run>/ (extra files), DIR/results.csv (all rows in grid "
-      "order), DIR/table.md (also printed), DIR/experiment.yaml (a copy of the file). A run is "
-      "done when its DIR/runs file exists; files are written atomically, so after an "
-      "interruption (even kill -9) the same command finishes the rest and loses or duplicates "
-      "nothing.\n"
-      "\n"
-      "A Slurm job array of 8 shards into one shared folder, then the merge:\n"
-      "  sbatch --array=1-8 --cpus-per-task=16 --wrap \\\n"
-      "    'ltldmp run sweep.yaml --out results/sweep --jobs 16 --shard auto'\n"
-      "  sbatch --dependency=afterok:<array job id> --kill-on-invalid-dep=yes --wrap \\\n"
-      "    'ltldmp run sweep.yaml --out results/sweep --merge-only'\n"
-      "\n"
-      "Exit status: 0 done, every run of the shard ok (--merge-only: every run of the grid); "
-      "1 bad experiment file or results folder; 2 bad command line; 3 everything was recorded "
-      "but some runs failed (their reasons are in results.csv; --retry-failed reruns them) or, "
-      "for --merge-only, some runs failed or have no result yet.\n"
-      "\n" +
-      DescribeKinds(*kinds));
+// The help's footer: the experiment file, the results folder, Slurm and the exit status, then
+// the kinds this build can run.
+std::string RunFooter(const std::vector<ExperimentKind>& kinds) {
+  return "The experiment file:\n"
+         "  name: avoid_sweep          # names the default results folder results/<name>\n"
+         "  description: Table 1, avoid rows\n"
+         "  kind: train                # one of the kinds below\n"
+         "  settings: {epochs: 200}    # fixed values; settings not given take their defaults\n"
+         "  grid:                      # runs = cartesian product, first key varies slowest\n"
+         "    mode: [train, adversarial]\n"
+         "    seed: {from: 1, count: 5}   # ints only: 1, 2, 3, 4, 5\n"
+         "  table:                     # how table.md aggregates (optional)\n"
+         "    group_by: [mode]         # default: the grid settings\n"
+         "    columns: [test_loss]     # metrics, mean ± std over a group; default: all\n"
+         "    reference:               # published numbers, printed beside ours\n"
+         "      - {mode: train, test_loss: 0.0272}\n"
+         "Unknown keys and settings, wrong types and empty grids are errors (file:line:col).\n"
+         "\n"
+         "The results folder: DIR/runs/<run>.csv (one row per finished run: run id, every "
+         "setting, the metrics, seconds, status ok|failed, failure reason, and the commit, build "
+         "flags and CPU model that made it), DIR/logs/<run>.csv "
+         "(per-epoch log), DIR/files/<run>/ (extra files), DIR/results.csv (all rows in grid "
+         "order), DIR/table.md (also printed), DIR/experiment.yaml (a copy of the file). A run is "
+         "done when its DIR/runs file exists; files are written atomically, so after an "
+         "interruption (even kill -9) the same command finishes the rest and loses or duplicates "
+         "nothing.\n"
+         "\n"
+         "A Slurm job array of 8 shards into one shared folder, then the merge:\n"
+         "  sbatch --array=1-8 --cpus-per-task=16 --wrap \\\n"
+         "    'ltldmp run sweep.yaml --out results/sweep --jobs 16 --shard auto'\n"
+         "  sbatch --dependency=afterok:<array job id> --kill-on-invalid-dep=yes --wrap \\\n"
+         "    'ltldmp run sweep.yaml --out results/sweep --merge-only'\n"
+         "\n"
+         "Exit status: 0 done, every run of the shard ok (--merge-only: every run of the grid); "
+         "1 bad experiment file or results folder; 2 bad command line; 3 everything was recorded "
+         "but some runs failed (their reasons are in results.csv; --retry-failed reruns them) or, "
+         "for --merge-only, some runs failed or have no result yet.\n"
+         "\n" +
+         DescribeKinds(kinds);
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, CommandRunner* runner, const std::vector<ExperimentKind>* kinds) {
+  auto args = std::make_shared<RunArgs>();
+  args->jobs = DefaultJobs([](const char* name) { return std::getenv(name); }, UsableCores());
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run an experiment file, a sweep over settings and seeds, into a results folder: one CSV "
+      "row per run, results.csv and a Markdown table. Parallel, resumable, shardable.");
+
+  AddRunOptions(run, args.get());
+  run->footer(RunFooter(*kinds));
 
   run->callback([args, runner, kinds] {
     *runner = [args, kinds](std::ostream& out, std::ostream& err) {

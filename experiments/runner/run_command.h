@@ -36,6 +36,10 @@ struct Shard {
   int count = 1;  // N
 };
 
+// A CLI11 check of a count option: empty when `text` is an integer >= 1 of at most 9 digits,
+// else the message "expected an integer >= 1, got '<text>'".
+std::string CheckPositiveInteger(const std::string& text);
+
 // Parses "K/N" with 1 <= K <= N (e.g. "3/10"). Throws std::invalid_argument with a message
 // "--shard: expected K/N with 1 <= K <= N, got '...'".
 Shard ParseShard(const std::string& text);

@@ -15,6 +15,7 @@
 #include "experiments/runner/config.h"
 #include "experiments/runner/grid.h"
 #include "experiments/runner/result_store.h"
+#include "experiments/runner/run_command.h"
 #include "experiments/runner/slurm_script.h"
 
 namespace ltldmp::experiments::runner {
@@ -87,6 +88,130 @@ Submission Submit(const std::string& sbatch, const std::vector<std::string>& arg
   return submission;
 }
 
+// The job options from the command line; throws std::invalid_argument for bad ones.
+SlurmJobOptions JobOptions(const SlurmArgs& args, const ExperimentConfig& config, size_t runs) {
+  SlurmJobOptions options;
+  if (args.shards < 1 || args.shards > static_cast<int>(runs)) {
+    throw std::invalid_argument(
+        "--shards: expected 1 to " + std::to_string(runs) + ", the runs of " + config.name +
+        " (a shard without runs would do nothing), got " + std::to_string(args.shards));
+  }
+  if (args.binary.empty() || !fs::path(args.binary).is_absolute()) {
+    throw std::invalid_argument("the ltldmp program's own path: expected an absolute path, got '" +
+                                args.binary + "'");
+  }
+  options.binary = args.binary;
+  options.experiment_file = fs::absolute(args.experiment_file).lexically_normal().string();
+  fs::path out_dir = fs::absolute(args.out_dir.empty() ? "results/" + config.name : args.out_dir)
+                         .lexically_normal();
+  if (!out_dir.has_filename()) out_dir = out_dir.parent_path();  // no trailing '/'
+  options.out_dir = out_dir.string();
+  options.name = config.name;
+  options.shards = args.shards;
+  options.parallel = args.parallel;
+  options.partition = args.partition;
+  options.time = args.time;
+  options.cpus_per_task = args.cpus_per_task;
+  options.sbatch_args = args.sbatch_args;
+  options.retry_failed = args.retry_failed;
+  CheckSlurmJobOptions(options);
+  return options;
+}
+
+// The runs of the sweep that already have a record in the results folder.
+struct Recorded {
+  int done = 0;
+  int failed = 0;
+};
+
+// Counts the records and writes the two scripts and the log folder. Reading the records also
+// refuses a folder that holds another experiment's runs now, before any job is queued, instead
+// of in every task. Throws on a bad folder.
+Recorded PrepareFolder(const SlurmJobOptions& options, const std::vector<RunSpec>& runs,
+                       const std::string& array_script, const std::string& merge_script) {
+  Recorded recorded;
+  const ResultStore store(options.out_dir);
+  for (const RunSpec& run : runs) {
+    const std::optional<RunRecord> record = store.Read(run);
+    if (record) ++(record->status == RunStatus::kOk ? recorded.done : recorded.failed);
+  }
+  fs::create_directories(SlurmLogFolder(options));  // sbatch does not create log folders
+  base::WriteFileAtomically(array_script, ArrayScript(options));
+  base::WriteFileAtomically(merge_script, MergeScript(options));
+  return recorded;
+}
+
+// What was written and, when some runs have a record, what the tasks will still run.
+void PrintWritten(const SlurmJobOptions& options, const std::string& array_script,
+                  const std::string& merge_script, int total, const Recorded& recorded,
+                  std::ostream& out) {
+  const int done = recorded.done, failed = recorded.failed;
+  out << "wrote " << array_script << " (" << options.shards << " shards of the " << total
+      << " runs of " << options.name;
+  if (options.parallel > 0) out << ", at most " << options.parallel << " at a time";
+  out << ") and " << merge_script << "\n";
+  const int to_run = total - done - (options.retry_failed ? 0 : failed);
+  if (done + failed > 0) {
+    out << "resuming: " << done + failed << " of " << total << " runs have a record in "
+        << options.out_dir;
+    if (failed > 0) {
+      out << " (" << failed << " failed"
+          << (options.retry_failed ? ", rerun because of --retry-failed"
+                                   : "; --retry-failed reruns them")
+          << ")";
+    }
+    if (to_run > 0) {
+      out << "; the tasks run only the other " << to_run << "\n";
+    } else {
+      out << "; the tasks find nothing to run, the merge rebuilds results.csv and table.md\n";
+    }
+  }
+}
+
+// The job ids and how to watch, inspect and resume the sweep.
+void PrintSubmitted(const SlurmArgs& args, const SlurmJobOptions& options,
+                    const std::string& array_id, const std::string& merge_id, std::ostream& out) {
+  const std::string logs = SlurmLogFolder(options);
+  out << "array job " << array_id << ": shards 1-" << options.shards << ", logs " << logs
+      << "/array-" << array_id << "_<shard>.out\n"
+      << "merge job " << merge_id << ": runs when every shard succeeded (cancelled when one "
+      << "fails or is cancelled), log " << logs << "/merge-" << merge_id << ".out\n"
+      << "watch:    squeue -j " << array_id << "," << merge_id << "\n"
+      << "          sacct -X -j " << array_id << "," << merge_id
+      << " -o JobID,JobName,State,ExitCode,Elapsed   (where accounting is enabled)\n"
+      << "          " << ShellQuote(options.binary) << " run "
+      << ShellQuote(options.experiment_file) << " --out " << ShellQuote(options.out_dir)
+      << " --list   (each run: done, failed, pending)\n"
+      << "results:  " << options.out_dir << "/results.csv and table.md, written by the merge\n"
+      << "resume:   " << SlurmCommandLine(args, options) << "\n"
+      << "          (after the jobs ended, when a shard failed or was cancelled: reruns only the "
+         "runs without a record)\n";
+}
+
+// Submits the array, then the merge that depends on it.
+int SubmitJobs(const std::string& sbatch, const SlurmArgs& args, const SlurmJobOptions& options,
+               const std::string& array_script, const std::string& merge_script, std::ostream& out,
+               std::ostream& err) {
+  const Submission array = Submit(sbatch, {"--parsable", array_script});
+  if (!array.job_id) {
+    err << "error: submitting the array: " << array.error << "\n";
+    return kExitInputError;
+  }
+  const std::string& array_id = *array.job_id;
+  const Submission merge = Submit(sbatch, {"--parsable", "--dependency=afterok:" + array_id,
+                                           "--kill-on-invalid-dep=yes", merge_script});
+  if (!merge.job_id) {
+    err << "error: the array is submitted as job " << array_id
+        << " but submitting the merge failed: " << merge.error
+        << "\nSubmit the merge when the cause is fixed (`sbatch --dependency=afterok:" << array_id
+        << " --kill-on-invalid-dep=yes " << ShellQuote(merge_script)
+        << "`), or cancel the array (`scancel " << array_id << "`)\n";
+    return kExitInputError;
+  }
+  PrintSubmitted(args, options, array_id, *merge.job_id, out);
+  return kExitSuccess;
+}
+
 }  // namespace
 
 int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& kinds,
@@ -102,31 +227,7 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
 
   SlurmJobOptions options;
   try {
-    if (args.shards < 1 || args.shards > static_cast<int>(runs.size())) {
-      throw std::invalid_argument("--shards: expected 1 to " + std::to_string(runs.size()) +
-                                  ", the runs of " + config.name +
-                                  " (a shard without runs would do nothing), got " +
-                                  std::to_string(args.shards));
-    }
-    if (args.binary.empty() || !fs::path(args.binary).is_absolute()) {
-      throw std::invalid_argument(
-          "the ltldmp program's own path: expected an absolute path, got '" + args.binary + "'");
-    }
-    options.binary = args.binary;
-    options.experiment_file = fs::absolute(args.experiment_file).lexically_normal().string();
-    fs::path out_dir = fs::absolute(args.out_dir.empty() ? "results/" + config.name : args.out_dir)
-                           .lexically_normal();
-    if (!out_dir.has_filename()) out_dir = out_dir.parent_path();  // no trailing '/'
-    options.out_dir = out_dir.string();
-    options.name = config.name;
-    options.shards = args.shards;
-    options.parallel = args.parallel;
-    options.partition = args.partition;
-    options.time = args.time;
-    options.cpus_per_task = args.cpus_per_task;
-    options.sbatch_args = args.sbatch_args;
-    options.retry_failed = args.retry_failed;
-    CheckSlurmJobOptions(options);
+    options = JobOptions(args, config, runs.size());
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitUsageError;
@@ -144,47 +245,16 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
     sbatch = *found;
   }
 
-  int done = 0, failed = 0;
   const std::string array_script = SlurmFolder(options) + "/array.sbatch";
   const std::string merge_script = SlurmFolder(options) + "/merge.sbatch";
+  Recorded recorded;
   try {
-    // Reading the records also refuses a folder that holds another experiment's runs now,
-    // before any job is queued, instead of in every task.
-    const ResultStore store(options.out_dir);
-    for (const RunSpec& run : runs) {
-      const std::optional<RunRecord> record = store.Read(run);
-      if (record) ++(record->status == RunStatus::kOk ? done : failed);
-    }
-    fs::create_directories(SlurmLogFolder(options));  // sbatch does not create log folders
-    base::WriteFileAtomically(array_script, ArrayScript(options));
-    base::WriteFileAtomically(merge_script, MergeScript(options));
+    recorded = PrepareFolder(options, runs, array_script, merge_script);
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitInputError;
   }
-
-  const int total = static_cast<int>(runs.size());
-  out << "wrote " << array_script << " (" << options.shards << " shards of the " << total
-      << " runs of " << config.name;
-  if (options.parallel > 0) out << ", at most " << options.parallel << " at a time";
-  out << ") and " << merge_script << "\n";
-  const int to_run = total - done - (args.retry_failed ? 0 : failed);
-  if (done + failed > 0) {
-    out << "resuming: " << done + failed << " of " << total << " runs have a record in "
-        << options.out_dir;
-    if (failed > 0) {
-      out << " (" << failed << " failed"
-          << (args.retry_failed ? ", rerun because of --retry-failed"
-                                : "; --retry-failed reruns them")
-          << ")";
-    }
-    if (to_run > 0) {
-      out << "; the tasks run only the other " << to_run << "\n";
-    } else {
-      out << "; the tasks find nothing to run, the merge rebuilds results.csv and table.md\n";
-    }
-  }
-  const std::vector<std::string> array_args = {"--parsable", array_script};
+  PrintWritten(options, array_script, merge_script, static_cast<int>(runs.size()), recorded, out);
   if (args.dry_run) {
     out << "dry run, nothing submitted; to submit:\n"
         << "  sbatch --parsable " << ShellQuote(array_script) << "\n"
@@ -192,59 +262,13 @@ int SubmitSlurmSweep(const SlurmArgs& args, const std::vector<ExperimentKind>& k
         << ShellQuote(merge_script) << "\n";
     return kExitSuccess;
   }
-
-  const Submission array = Submit(sbatch, array_args);
-  if (!array.job_id) {
-    err << "error: submitting the array: " << array.error << "\n";
-    return kExitInputError;
-  }
-  const std::string& array_id = *array.job_id;
-  const Submission merge = Submit(sbatch, {"--parsable", "--dependency=afterok:" + array_id,
-                                           "--kill-on-invalid-dep=yes", merge_script});
-  if (!merge.job_id) {
-    err << "error: the array is submitted as job " << array_id
-        << " but submitting the merge failed: " << merge.error
-        << "\nSubmit the merge when the cause is fixed (`sbatch --dependency=afterok:" << array_id
-        << " --kill-on-invalid-dep=yes " << ShellQuote(merge_script)
-        << "`), or cancel the array (`scancel " << array_id << "`)\n";
-    return kExitInputError;
-  }
-  const std::string& merge_id = *merge.job_id;
-  const std::string logs = SlurmLogFolder(options);
-  out << "array job " << array_id << ": shards 1-" << options.shards << ", logs " << logs
-      << "/array-" << array_id << "_<shard>.out\n"
-      << "merge job " << merge_id << ": runs when every shard succeeded (cancelled when one "
-      << "fails or is cancelled), log " << logs << "/merge-" << merge_id << ".out\n"
-      << "watch:    squeue -j " << array_id << "," << merge_id << "\n"
-      << "          sacct -X -j " << array_id << "," << merge_id
-      << " -o JobID,JobName,State,ExitCode,Elapsed   (where accounting is enabled)\n"
-      << "          " << ShellQuote(options.binary) << " run "
-      << ShellQuote(options.experiment_file) << " --out " << ShellQuote(options.out_dir)
-      << " --list   (each run: done, failed, pending)\n"
-      << "results:  " << options.out_dir << "/results.csv and table.md, written by the merge\n"
-      << "resume:   " << SlurmCommandLine(args, options) << "\n"
-      << "          (after the jobs ended, when a shard failed or was cancelled: reruns only the "
-         "runs without a record)\n";
-  return kExitSuccess;
+  return SubmitJobs(sbatch, args, options, array_script, merge_script, out, err);
 }
 
-void AddSlurmCommand(CLI::App& app, CommandRunner* runner,
-                     const std::vector<ExperimentKind>* kinds) {
-  auto args = std::make_shared<SlurmArgs>();
-  CLI::App* slurm = app.add_subcommand(
-      "slurm",
-      "Run an experiment file on a Slurm cluster: a job array of N shards (`ltldmp run "
-      "--shard auto`) into one shared results folder, then a merge job. Resubmitting resumes.");
-  const auto positive = [](const std::string& text) -> std::string {
-    int value = 0;
-    bool ok = !text.empty() && text.size() <= 9;
-    for (const char c : text) {
-      ok = ok && c >= '0' && c <= '9';
-      if (ok) value = value * 10 + (c - '0');
-    }
-    if (ok && value >= 1) return {};
-    return "expected an integer >= 1, got '" + text + "'";
-  };
+namespace {
+
+// The command line of `slurm` into `args`.
+void AddSlurmOptions(CLI::App* slurm, SlurmArgs* args) {
   slurm->add_option("experiment", args->experiment_file, "The experiment file (YAML), as for run.")
       ->required()
       ->type_name("FILE.yaml");
@@ -260,10 +284,10 @@ void AddSlurmCommand(CLI::App& app, CommandRunner* runner,
           "Array tasks, each running every N-th run of the grid (at most the grid's runs).")
       ->required()
       ->type_name("N")
-      ->check(positive, "");
+      ->check(CheckPositiveInteger, "");
   slurm->add_option("--parallel", args->parallel, "At most M tasks at a time (--array=1-N%M).")
       ->type_name("M")
-      ->check(positive, "");
+      ->check(CheckPositiveInteger, "");
   slurm->add_option("--partition", args->partition, "Partition of both jobs.")->type_name("P");
   slurm
       ->add_option("--time", args->time,
@@ -274,7 +298,7 @@ void AddSlurmCommand(CLI::App& app, CommandRunner* runner,
                    "Cores of each array task; `ltldmp run` in the task then runs that many runs "
                    "at a time.")
       ->type_name("C")
-      ->check(positive, "");
+      ->check(CheckPositiveInteger, "");
   slurm
       ->add_option("--sbatch-arg", args->sbatch_args,
                    "One more sbatch option for both jobs (repeatable), written with '=': "
@@ -286,25 +310,39 @@ void AddSlurmCommand(CLI::App& app, CommandRunner* runner,
                   "The tasks also rerun runs recorded as failed.");
   slurm->add_flag("--dry-run", args->dry_run,
                   "Only write the scripts and print the sbatch commands; submit nothing.");
-  slurm->footer(
-      "What it does: writes DIR/slurm/array.sbatch (task K runs `ltldmp run FILE --out DIR "
-      "--shard auto`, i.e. shard K of N, with this program's and the file's absolute paths) and "
-      "DIR/slurm/merge.sbatch (`ltldmp run FILE --out DIR --merge-only`), then submits\n"
-      "  sbatch --parsable DIR/slurm/array.sbatch\n"
-      "  sbatch --parsable --dependency=afterok:<array> --kill-on-invalid-dep=yes "
-      "DIR/slurm/merge.sbatch\n"
-      "and prints both job ids and the commands to watch them. A task exits 3 when a run of its "
-      "shard failed, so the merge is then cancelled instead of building an incomplete table.\n"
-      "\n"
-      "Needs: the same path to this program, the file and DIR on every node (a shared file "
-      "system with atomic rename in one folder, e.g. NFS, Lustre, GPFS).\n"
-      "\n"
-      "Resume: after a shard failed, was cancelled or timed out, run the same command again; "
-      "runs that have a record are skipped, so only the missing ones run and no row is "
-      "duplicated.\n"
-      "\n"
-      "Exit status: 0 submitted (or written, with --dry-run); 1 bad experiment file or results "
-      "folder, sbatch not found, or sbatch failed (its message is shown); 2 bad command line.");
+}
+
+const char kSlurmFooter[] =
+    "What it does: writes DIR/slurm/array.sbatch (task K runs `ltldmp run FILE --out DIR "
+    "--shard auto`, i.e. shard K of N, with this program's and the file's absolute paths) and "
+    "DIR/slurm/merge.sbatch (`ltldmp run FILE --out DIR --merge-only`), then submits\n"
+    "  sbatch --parsable DIR/slurm/array.sbatch\n"
+    "  sbatch --parsable --dependency=afterok:<array> --kill-on-invalid-dep=yes "
+    "DIR/slurm/merge.sbatch\n"
+    "and prints both job ids and the commands to watch them. A task exits 3 when a run of its "
+    "shard failed, so the merge is then cancelled instead of building an incomplete table.\n"
+    "\n"
+    "Needs: the same path to this program, the file and DIR on every node (a shared file "
+    "system with atomic rename in one folder, e.g. NFS, Lustre, GPFS).\n"
+    "\n"
+    "Resume: after a shard failed, was cancelled or timed out, run the same command again; "
+    "runs that have a record are skipped, so only the missing ones run and no row is "
+    "duplicated.\n"
+    "\n"
+    "Exit status: 0 submitted (or written, with --dry-run); 1 bad experiment file or results "
+    "folder, sbatch not found, or sbatch failed (its message is shown); 2 bad command line.";
+
+}  // namespace
+
+void AddSlurmCommand(CLI::App& app, CommandRunner* runner,
+                     const std::vector<ExperimentKind>* kinds) {
+  auto args = std::make_shared<SlurmArgs>();
+  CLI::App* slurm = app.add_subcommand(
+      "slurm",
+      "Run an experiment file on a Slurm cluster: a job array of N shards (`ltldmp run "
+      "--shard auto`) into one shared results folder, then a merge job. Resubmitting resumes.");
+  AddSlurmOptions(slurm, args.get());
+  slurm->footer(kSlurmFooter);
   slurm->callback([args, runner, kinds] {
     *runner = [args, kinds](std::ostream& out, std::ostream& err) {
       SlurmArgs resolved = *args;
