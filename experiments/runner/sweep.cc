@@ -56,93 +56,85 @@ void PrintTiming(const SweepSummary& summary, int jobs, std::ostream& err) {
   err << "\n";
 }
 
-}  // namespace
-
-void SweepOptions::Validate() const {
-  if (out_dir.empty())
-    throw std::invalid_argument("SweepOptions.out_dir: expected a folder, got ''");
-  if (jobs < 1) {
-    throw std::invalid_argument("SweepOptions.jobs: expected >= 1, got " + std::to_string(jobs));
+// The runs of this shard without a record (or, with retry_failed, with a failed one), after
+// the partial files of interrupted runs are removed; counts the shard into `summary`.
+std::vector<const RunSpec*> PendingRuns(const std::vector<RunSpec>& runs,
+                                        const SweepOptions& options, const ResultStore& store,
+                                        SweepSummary& summary) {
+  std::vector<const RunSpec*> shard;
+  for (const RunSpec& run : runs) {
+    if (run.index % options.shard_count == options.shard_index - 1) shard.push_back(&run);
   }
-  if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
-    throw std::invalid_argument("SweepOptions.shard_index/shard_count: expected 1 <= K <= N, got " +
-                                std::to_string(shard_index) + "/" + std::to_string(shard_count));
+  summary.shard_runs = static_cast<int>(shard.size());
+  summary.removed_temporaries = store.RemoveTemporaryFiles(shard);
+  std::vector<const RunSpec*> pending;
+  for (const RunSpec* run : shard) {
+    const std::optional<RunRecord> record = store.Read(*run);
+    if (!record || (options.retry_failed && record->status == RunStatus::kFailed)) {
+      pending.push_back(run);
+    } else if (record->status == RunStatus::kFailed) {
+      ++summary.failed_before;
+    }
   }
+  summary.skipped = summary.shard_runs - static_cast<int>(pending.size());
+  return pending;
 }
 
-SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& options,
-                      std::ostream& out, std::ostream& err) {
-  options.Validate();
-  const double start = Seconds();
-  const ExperimentKind& kind = *config.kind;
-  const std::vector<RunSpec> runs = ExpandGrid(config);
-  const ResultStore store(options.out_dir);
-  SweepSummary summary;
-  summary.grid_runs = static_cast<int>(runs.size());
-
-  if (!options.merge_only) {
-    std::vector<const RunSpec*> shard;
-    for (const RunSpec& run : runs) {
-      if (run.index % options.shard_count == options.shard_index - 1) shard.push_back(&run);
-    }
-    summary.shard_runs = static_cast<int>(shard.size());
-    summary.removed_temporaries = store.RemoveTemporaryFiles(shard);
-    std::vector<const RunSpec*> pending;
-    for (const RunSpec* run : shard) {
-      const std::optional<RunRecord> record = store.Read(*run);
-      if (!record || (options.retry_failed && record->status == RunStatus::kFailed)) {
-        pending.push_back(run);
-      } else if (record->status == RunStatus::kFailed) {
-        ++summary.failed_before;
-      }
-    }
-    summary.skipped = summary.shard_runs - static_cast<int>(pending.size());
-    // Only now: Read() has refused a folder holding another experiment's runs, whose
-    // experiment.yaml must then stay as it is.
-    base::WriteFileAtomically(store.ExperimentYaml(), config.text);
-    const int jobs = std::max(1, std::min(options.jobs, static_cast<int>(pending.size())));
-    err << "run " << config.name << ": " << summary.grid_runs << " runs";
-    if (options.shard_count > 1) {
-      err << ", shard " << options.shard_index << "/" << options.shard_count << " has "
-          << summary.shard_runs;
-    }
-    err << "; " << summary.skipped << " done before, " << pending.size() << " to run on " << jobs
-        << (jobs == 1 ? " thread" : " threads") << " into " << options.out_dir.string();
-    if (summary.removed_temporaries > 0) {
-      err << " (removed " << summary.removed_temporaries << " partial files of interrupted runs)";
-    }
-    err << "\n" << std::flush;
-
-    ProgressReporter progress(err, options.progress, summary.shard_runs, summary.skipped);
-    std::mutex mutex;  // guards the summary's counters
-    auto perform_one = [&](size_t i) {
-      const RunSpec& run = *pending[i];
-      store.ClearFiles(run);
-      progress.Started(run.index, run.id);
-      const RunContext context(run.id, run.index, store.FilesDir(run),
-                               [&progress, &run](double fraction, const std::string& text) {
-                                 progress.Progress(run.index, fraction, text);
-                               });
-      const double run_start = Seconds();
-      const RunOutput output = Perform(kind, run, context);
-      const double seconds = Seconds() - run_start;
-      const RunRecord record = MakeRunRecord(run, output, seconds);
-      store.Write(run, record, output);
-      progress.Finished(run.index, run.id, record.status, record.failure, seconds);
-      std::lock_guard<std::mutex> lock(mutex);
-      ++summary.ran;
-      summary.run_seconds += seconds;
-      if (record.status == RunStatus::kFailed) ++summary.failed;
-    };
-    try {
-      ParallelFor(pending.size(), jobs, perform_one);
-    } catch (...) {
-      progress.Close();  // the error message must not land on a half-drawn status line
-      throw;
-    }
-    progress.Close();
+// The line that says what is about to run.
+void PrintPlan(const ExperimentConfig& config, const SweepOptions& options,
+               const SweepSummary& summary, size_t pending, int jobs, std::ostream& err) {
+  err << "run " << config.name << ": " << summary.grid_runs << " runs";
+  if (options.shard_count > 1) {
+    err << ", shard " << options.shard_index << "/" << options.shard_count << " has "
+        << summary.shard_runs;
   }
+  err << "; " << summary.skipped << " done before, " << pending << " to run on " << jobs
+      << (jobs == 1 ? " thread" : " threads") << " into " << options.out_dir.string();
+  if (summary.removed_temporaries > 0) {
+    err << " (removed " << summary.removed_temporaries << " partial files of interrupted runs)";
+  }
+  err << "\n" << std::flush;
+}
 
+// Performs the pending runs on `jobs` threads, each recorded in the store as it finishes.
+void RunPending(const ExperimentKind& kind, const std::vector<const RunSpec*>& pending, int jobs,
+                const SweepOptions& options, const ResultStore& store, SweepSummary& summary,
+                std::ostream& err) {
+  ProgressReporter progress(err, options.progress, summary.shard_runs, summary.skipped);
+  std::mutex mutex;  // guards the summary's counters
+  auto perform_one = [&](size_t i) {
+    const RunSpec& run = *pending[i];
+    store.ClearFiles(run);
+    progress.Started(run.index, run.id);
+    const RunContext context(run.id, run.index, store.FilesDir(run),
+                             [&progress, &run](double fraction, const std::string& text) {
+                               progress.Progress(run.index, fraction, text);
+                             });
+    const double run_start = Seconds();
+    const RunOutput output = Perform(kind, run, context);
+    const double seconds = Seconds() - run_start;
+    const RunRecord record = MakeRunRecord(run, output, seconds);
+    store.Write(run, record, output);
+    progress.Finished(run.index, run.id, record.status, record.failure, seconds);
+    std::lock_guard<std::mutex> lock(mutex);
+    ++summary.ran;
+    summary.run_seconds += seconds;
+    if (record.status == RunStatus::kFailed) ++summary.failed;
+  };
+  try {
+    ParallelFor(pending.size(), jobs, perform_one);
+  } catch (...) {
+    progress.Close();  // the error message must not land on a half-drawn status line
+    throw;
+  }
+  progress.Close();
+}
+
+// Merges every run's record into results.csv and table.md (the table also to `out`), with a
+// note on runs without a result and a warning on files that belong to no run.
+void MergeResults(const ExperimentConfig& config, const std::vector<RunSpec>& runs,
+                  const SweepOptions& options, const ResultStore& store, SweepSummary& summary,
+                  std::ostream& out, std::ostream& err) {
   const MergedResults merged = store.Merge(runs);
   if (options.merge_only) base::WriteFileAtomically(store.ExperimentYaml(), config.text);
   summary.merged = static_cast<int>(merged.rows.size());
@@ -163,7 +155,11 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
   const std::string table = FormatTable(config, merged);
   base::WriteFileAtomically(store.TableMd(), table);
   out << table << std::flush;
-  summary.wall_seconds = Seconds() - start;
+}
+
+// The closing lines: timing (or what was merged) and notes on failed runs.
+void PrintSummary(const SweepOptions& options, const ResultStore& store,
+                  const SweepSummary& summary, std::ostream& err) {
   if (!options.merge_only) {
     PrintTiming(summary, std::max(1, std::min(options.jobs, summary.ran)), err);
   } else {
@@ -178,6 +174,43 @@ SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& option
     err << "note: " << summary.merged_failed << " of the " << summary.merged
         << " merged runs failed (status and reason in results.csv)\n";
   }
+}
+
+}  // namespace
+
+void SweepOptions::Validate() const {
+  if (out_dir.empty())
+    throw std::invalid_argument("SweepOptions.out_dir: expected a folder, got ''");
+  if (jobs < 1) {
+    throw std::invalid_argument("SweepOptions.jobs: expected >= 1, got " + std::to_string(jobs));
+  }
+  if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
+    throw std::invalid_argument("SweepOptions.shard_index/shard_count: expected 1 <= K <= N, got " +
+                                std::to_string(shard_index) + "/" + std::to_string(shard_count));
+  }
+}
+
+SweepSummary RunSweep(const ExperimentConfig& config, const SweepOptions& options,
+                      std::ostream& out, std::ostream& err) {
+  options.Validate();
+  const double start = Seconds();
+  const std::vector<RunSpec> runs = ExpandGrid(config);
+  const ResultStore store(options.out_dir);
+  SweepSummary summary;
+  summary.grid_runs = static_cast<int>(runs.size());
+
+  if (!options.merge_only) {
+    const std::vector<const RunSpec*> pending = PendingRuns(runs, options, store, summary);
+    // Only now: Read() has refused a folder holding another experiment's runs, whose
+    // experiment.yaml must then stay as it is.
+    base::WriteFileAtomically(store.ExperimentYaml(), config.text);
+    const int jobs = std::max(1, std::min(options.jobs, static_cast<int>(pending.size())));
+    PrintPlan(config, options, summary, pending.size(), jobs, err);
+    RunPending(*config.kind, pending, jobs, options, store, summary, err);
+  }
+  MergeResults(config, runs, options, store, summary, out, err);
+  summary.wall_seconds = Seconds() - start;
+  PrintSummary(options, store, summary, err);
   return summary;
 }
 

@@ -118,22 +118,24 @@ std::string ProvenanceNote(const MergedResults& results) {
   return note;
 }
 
-}  // namespace
-
-std::string FormatTable(const ExperimentConfig& config, const MergedResults& results) {
-  const TableSpec& table = config.table;
-  const ExperimentKind& kind = *config.kind;
-
-  // The metric columns in results.csv: neither run, setting nor the runner's trailing columns.
+// The metric columns in results.csv: neither run, setting nor the runner's trailing columns.
+std::vector<std::string> MetricColumns(const ExperimentKind& kind, const MergedResults& results) {
   std::set<std::string> settings;
   for (const SettingSpec& spec : kind.settings) settings.insert(spec.name);
   std::vector<std::string> metrics;
   for (const std::string& column : results.columns) {
     if (settings.count(column) == 0 && !IsReservedColumn(column)) metrics.push_back(column);
   }
+  return metrics;
+}
+
+// The columns the table shows: the file's, by default every metric that has numbers (a mean
+// of labels means nothing).
+std::vector<std::string> TableColumns(const TableSpec& table,
+                                      const std::vector<std::string>& metrics,
+                                      const MergedResults& results) {
   std::vector<std::string> columns = table.columns;
   if (columns.empty()) {
-    // By default every metric that has numbers: a mean of labels means nothing.
     for (const std::string& metric : metrics) {
       const int column = results.ColumnIndex(metric);
       bool numeric = false;
@@ -144,6 +146,13 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
       if (numeric) columns.push_back(metric);
     }
   }
+  return columns;
+}
+
+// Once some run is ok, results.csv has every metric: a column the file names that is not one
+// is a mistake in the file (at its line and column).
+void CheckTableColumns(const TableSpec& table, const std::vector<std::string>& metrics,
+                       const MergedResults& results) {
   bool any_ok = false;
   for (const RunStatus status : results.statuses) any_ok = any_ok || status == RunStatus::kOk;
   for (size_t c = 0; c < table.columns.size(); ++c) {
@@ -157,7 +166,11 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
                            "and rerun with --merge-only");
     }
   }
+}
 
+// The rows grouped by the values of group_by, in the order of first appearance, and the
+// reference rows attached to their groups (a reference of a group without runs makes one).
+std::vector<Group> GroupRows(const TableSpec& table, const MergedResults& results) {
   std::vector<int> group_columns;
   for (const std::string& name : table.group_by) group_columns.push_back(results.ColumnIndex(name));
   std::vector<Group> groups;
@@ -179,6 +192,11 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
   for (const ReferenceRow& reference : table.reference) {
     group_for(reference.group_values).reference = &reference;
   }
+  return groups;
+}
+
+// Whether some reference row gives a number for each column.
+std::vector<bool> HasReference(const TableSpec& table, const std::vector<std::string>& columns) {
   std::vector<bool> has_reference(columns.size(), false);
   for (size_t c = 0; c < columns.size(); ++c) {
     for (const ReferenceRow& reference : table.reference) {
@@ -187,7 +205,12 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
       }
     }
   }
+  return has_reference;
+}
 
+// The header row and the alignment rule below it.
+std::string HeaderRows(const TableSpec& table, const std::vector<std::string>& columns,
+                       const std::vector<bool>& has_reference) {
   std::vector<std::string> header = table.group_by;
   std::vector<std::string> rule(table.group_by.size(), "---");
   header.insert(header.end(), {"n", "failed"});
@@ -200,40 +223,64 @@ std::string FormatTable(const ExperimentConfig& config, const MergedResults& res
       rule.push_back("---:");
     }
   }
-  std::string text = "# " + config.name + "\n\n";
-  if (!config.description.empty()) text += config.description + "\n\n";
-  text += Row(header);
+  std::string rows = Row(header);
   std::string rule_row = "|";
   for (const std::string& cell : rule) rule_row += cell + "|";
-  text += rule_row + "\n";
-  for (const Group& group : groups) {
-    std::vector<std::string> cells = group.key;
-    cells.push_back(std::to_string(group.ok));
-    cells.push_back(std::to_string(group.failed));
-    for (size_t c = 0; c < columns.size(); ++c) {
-      cells.push_back(Statistic(results, group, results.ColumnIndex(columns[c])));
-      if (!has_reference[c]) continue;
-      std::string value = "";
-      if (group.reference != nullptr) {
-        for (const auto& [name, text_value] : group.reference->values) {
-          if (name == columns[c]) value = text_value;
-        }
+  return rows + rule_row + "\n";
+}
+
+// One group's row: its key, n, failed, and each column's statistic (and reference).
+std::string GroupRow(const MergedResults& results, const Group& group,
+                     const std::vector<std::string>& columns,
+                     const std::vector<bool>& has_reference) {
+  std::vector<std::string> cells = group.key;
+  cells.push_back(std::to_string(group.ok));
+  cells.push_back(std::to_string(group.failed));
+  for (size_t c = 0; c < columns.size(); ++c) {
+    cells.push_back(Statistic(results, group, results.ColumnIndex(columns[c])));
+    if (!has_reference[c]) continue;
+    std::string value = "";
+    if (group.reference != nullptr) {
+      for (const auto& [name, text_value] : group.reference->values) {
+        if (name == columns[c]) value = text_value;
       }
-      cells.push_back(value);
     }
-    text += Row(cells);
+    cells.push_back(value);
   }
+  return Row(cells);
+}
+
+// How many runs finished and what a cell means.
+std::string FinishedNote(const ExperimentKind& kind, const MergedResults& results) {
   int ok = 0;
   for (const RunStatus status : results.statuses) ok += status == RunStatus::kOk ? 1 : 0;
   const size_t total = results.runs.size() + results.missing.size();
-  text +=
-      "\nKind `" + kind.name + "`; " + std::to_string(results.runs.size()) + " of " +
-      std::to_string(total) + " runs finished (" + std::to_string(ok) + " ok, " +
-      std::to_string(results.runs.size() - ok) + " failed" +
-      (results.missing.empty() ? ""
-                               : ", " + std::to_string(results.missing.size()) + " not run yet") +
-      "). Cells: mean ± sample standard deviation over the group's n successful runs "
-      "(with (n=k) when only k of them have the value).\n";
+  return "\nKind `" + kind.name + "`; " + std::to_string(results.runs.size()) + " of " +
+         std::to_string(total) + " runs finished (" + std::to_string(ok) + " ok, " +
+         std::to_string(results.runs.size() - ok) + " failed" +
+         (results.missing.empty()
+              ? ""
+              : ", " + std::to_string(results.missing.size()) + " not run yet") +
+         "). Cells: mean ± sample standard deviation over the group's n successful runs "
+         "(with (n=k) when only k of them have the value).\n";
+}
+
+}  // namespace
+
+std::string FormatTable(const ExperimentConfig& config, const MergedResults& results) {
+  const TableSpec& table = config.table;
+  const ExperimentKind& kind = *config.kind;
+  const std::vector<std::string> metrics = MetricColumns(kind, results);
+  const std::vector<std::string> columns = TableColumns(table, metrics, results);
+  CheckTableColumns(table, metrics, results);
+  const std::vector<Group> groups = GroupRows(table, results);
+  const std::vector<bool> has_reference = HasReference(table, columns);
+
+  std::string text = "# " + config.name + "\n\n";
+  if (!config.description.empty()) text += config.description + "\n\n";
+  text += HeaderRows(table, columns, has_reference);
+  for (const Group& group : groups) text += GroupRow(results, group, columns, has_reference);
+  text += FinishedNote(kind, results);
   text += ProvenanceNote(results);
   return text;
 }
