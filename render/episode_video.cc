@@ -135,13 +135,12 @@ std::string ResultCounts(const sim::Scene& scene, const sim::EpisodeResult& resu
   return text;
 }
 
-sim::EpisodeResult RecordEpisode(const sim::Scene& scene, const sim::PoseTrajectory& planned,
-                                 const sim::EpisodeOptions& episode,
-                                 const EpisodeVideoOptions& video,
-                                 const std::vector<Region>& regions, EpisodeVideoStats* stats) {
-  const Clock::time_point start = Clock::now();
+namespace {
+
+// Checks every option and input before the renderer and the video file are made.
+void ValidateRecording(const mjModel& model, const sim::PoseTrajectory& planned,
+                       const sim::EpisodeOptions& episode, const EpisodeVideoOptions& video) {
   video.Validate();
-  const mjModel& model = scene.model();
   if (video.camera != "free") {
     try {
       FindCamera(model, video.camera);
@@ -151,24 +150,35 @@ sim::EpisodeResult RecordEpisode(const sim::Scene& scene, const sim::PoseTraject
   }
   sim::ValidateTrajectory(planned);
   episode.Validate();
+}
 
+RenderOptions VideoRenderOptions(const EpisodeVideoOptions& video) {
   RenderOptions render_options;
   render_options.width = video.width;
   render_options.height = video.height;
   render_options.depth = false;
-  Renderer renderer(model, render_options);
+  return render_options;
+}
+
+VideoOptions WriterOptions(const EpisodeVideoOptions& video) {
   VideoOptions video_options;
   video_options.width = video.width;
   video_options.height = video.height;
   video_options.fps = video.fps;
   video_options.crf = video.crf;
   video_options.speed = video.speed;
-  VideoWriter writer(video.path, video_options);
+  return video_options;
+}
 
+// The regions, the planned tool path and the (yet empty) executed one, as `video` asks;
+// *executed_index: where the executed path is (or would be) in the paths.
+Decorations EpisodeDecorations(const sim::Scene& scene, const sim::PoseTrajectory& planned,
+                               const EpisodeVideoOptions& video, const std::vector<Region>& regions,
+                               size_t* executed_index) {
   Decorations decorations;
   if (video.draw_regions) decorations.regions = regions;
   if (video.draw_planned) decorations.paths.push_back(PlannedToolPath(scene, planned));
-  const size_t executed_index = decorations.paths.size();
+  *executed_index = decorations.paths.size();
   if (video.draw_executed) {
     Path executed;
     executed.style = Path::Style::kLine;
@@ -176,82 +186,140 @@ sim::EpisodeResult RecordEpisode(const sim::Scene& scene, const sim::PoseTraject
     executed.rgba = {1.0f, 0.55f, 0.0f, 1.0f};
     decorations.paths.push_back(std::move(executed));
   }
+  return decorations;
+}
+
+// Grabs the frames of an episode from its step observer at the video's frame rate. The last
+// grabbed frame is written only when the next one is due, so the final one can be re-rendered
+// with the result's counts in the caption. mj_copyData of a whole scene costs about 10 ms (the
+// arena), so only the positions are kept and mj_forward rebuilds the rest once at the end (with
+// the PR-2 that shows the state after the frame's step, not before it: one physics step later,
+// invisible).
+class FrameGrabber {
+ public:
+  FrameGrabber(const sim::Scene& scene, const EpisodeVideoOptions& video, Renderer& renderer,
+               VideoWriter& writer, Decorations& decorations, size_t executed_index,
+               EpisodeVideoStats& stats)
+      : scene_(scene),
+        video_(video),
+        renderer_(renderer),
+        writer_(writer),
+        decorations_(decorations),
+        executed_index_(executed_index),
+        stats_(stats),
+        last_(sim::MakeData(scene.model())),
+        last_qpos_(static_cast<size_t>(scene.model().nq)),
+        last_mocap_pos_(static_cast<size_t>(3 * scene.model().nmocap)),
+        last_mocap_quat_(static_cast<size_t>(4 * scene.model().nmocap)),
+        clock_(video.fps),
+        tool_site_(scene.tool_site()) {}
+
+  // After each physics step: renders a frame when one is due (and writes the one before).
+  void Observe(const mjModel& m, const mjData& data) {
+    const Clock::time_point grab_start = Clock::now();
+    if (first_) {
+      t0_ = data.time;
+      first_ = false;
+    }
+    const double t = data.time - t0_;
+    const int due = clock_.FramesDue(t);
+    if (due > 0) {
+      if (video_.draw_executed) {
+        decorations_.paths[executed_index_].points.emplace_back(data.site_xpos[3 * tool_site_],
+                                                                data.site_xpos[3 * tool_site_ + 1],
+                                                                data.site_xpos[3 * tool_site_ + 2]);
+      }
+      Clock::time_point phase = Clock::now();
+      for (int k = 0; k < pending_count_; ++k) writer_.AddFrame(pending_);
+      stats_.encode_s += Seconds(phase);
+      decorations_.caption = JoinLines(video_.caption, LiveCounts(scene_, data, t));
+      phase = Clock::now();
+      pending_ = renderer_.Render(data, video_.camera, decorations_);
+      stats_.render_s += Seconds(phase);
+      pending_count_ = due;
+      phase = Clock::now();
+      std::copy(data.qpos, data.qpos + m.nq, last_qpos_.begin());
+      std::copy(data.mocap_pos, data.mocap_pos + 3 * m.nmocap, last_mocap_pos_.begin());
+      std::copy(data.mocap_quat, data.mocap_quat + 4 * m.nmocap, last_mocap_quat_.begin());
+      last_time_ = data.time;
+      stats_.copy_s += Seconds(phase);
+    }
+    grabber_s_ += Seconds(grab_start);
+  }
+
+  // The last frame again, with the result's counts (and verdict) in the caption, held for
+  // the video's end_hold_s.
+  void Finish(const sim::EpisodeResult& result) {
+    if (pending_count_ == 0) return;
+    std::string final_line = ResultCounts(scene_, result);
+    if (video_.verdict) final_line += " | " + video_.verdict(result);
+    decorations_.caption = JoinLines(video_.caption, final_line);
+    Clock::time_point phase = Clock::now();
+    std::copy(last_qpos_.begin(), last_qpos_.end(), last_->qpos);
+    std::copy(last_mocap_pos_.begin(), last_mocap_pos_.end(), last_->mocap_pos);
+    std::copy(last_mocap_quat_.begin(), last_mocap_quat_.end(), last_->mocap_quat);
+    last_->time = last_time_;
+    mj_forward(&scene_.model(), last_.get());
+    stats_.copy_s += Seconds(phase);
+    phase = Clock::now();
+    pending_ = renderer_.Render(*last_, video_.camera, decorations_);
+    stats_.render_s += Seconds(phase);
+    phase = Clock::now();
+    const long repeats = pending_count_ + std::lround(video_.end_hold_s * video_.fps);
+    for (long k = 0; k < repeats; ++k) writer_.AddFrame(pending_);
+    stats_.encode_s += Seconds(phase);
+  }
+
+  // Wall time spent in Observe.
+  double seconds() const { return grabber_s_; }
+
+ private:
+  const sim::Scene& scene_;
+  const EpisodeVideoOptions& video_;
+  Renderer& renderer_;
+  VideoWriter& writer_;
+  Decorations& decorations_;
+  const size_t executed_index_;
+  EpisodeVideoStats& stats_;
+  sim::MjDataPtr last_;
+  std::vector<mjtNum> last_qpos_;
+  std::vector<mjtNum> last_mocap_pos_;
+  std::vector<mjtNum> last_mocap_quat_;
+  double last_time_ = 0;
+  Frame pending_;
+  int pending_count_ = 0;
+  double grabber_s_ = 0;
+  double t0_ = 0;
+  bool first_ = true;
+  FrameClock clock_;
+  const int tool_site_;
+};
+
+}  // namespace
+
+sim::EpisodeResult RecordEpisode(const sim::Scene& scene, const sim::PoseTrajectory& planned,
+                                 const sim::EpisodeOptions& episode,
+                                 const EpisodeVideoOptions& video,
+                                 const std::vector<Region>& regions, EpisodeVideoStats* stats) {
+  const Clock::time_point start = Clock::now();
+  const mjModel& model = scene.model();
+  ValidateRecording(model, planned, episode, video);
+  Renderer renderer(model, VideoRenderOptions(video));
+  VideoWriter writer(video.path, WriterOptions(video));
+  size_t executed_index = 0;
+  Decorations decorations = EpisodeDecorations(scene, planned, video, regions, &executed_index);
 
   EpisodeVideoStats local;
   local.setup_s = Seconds(start);
-  // The last grabbed frame is written only when the next one is due, so the final one can be
-  // re-rendered with the result's counts in the caption. mj_copyData of a whole scene costs
-  // about 10 ms (the arena), so only the positions are kept and mj_forward rebuilds the rest
-  // once at the end (with the PR-2 that shows the state after the frame's step, not before it:
-  // one physics step later, invisible).
-  sim::MjDataPtr last = sim::MakeData(model);
-  std::vector<mjtNum> last_qpos(static_cast<size_t>(model.nq));
-  std::vector<mjtNum> last_mocap_pos(static_cast<size_t>(3 * model.nmocap));
-  std::vector<mjtNum> last_mocap_quat(static_cast<size_t>(4 * model.nmocap));
-  double last_time = 0;
-  Frame pending;
-  int pending_count = 0;
-  double grabber_s = 0;
-  double t0 = 0;
-  bool first = true;
-  FrameClock clock(video.fps);
-  const int tool_site = scene.tool_site();
-
+  FrameGrabber grabber(scene, video, renderer, writer, decorations, executed_index, local);
   sim::EpisodeOptions options = episode;
   options.step_observer = [&](const mjModel& m, const mjData& data) {
     if (episode.step_observer) episode.step_observer(m, data);
-    const Clock::time_point grab_start = Clock::now();
-    if (first) {
-      t0 = data.time;
-      first = false;
-    }
-    const double t = data.time - t0;
-    const int due = clock.FramesDue(t);
-    if (due > 0) {
-      if (video.draw_executed) {
-        decorations.paths[executed_index].points.emplace_back(data.site_xpos[3 * tool_site],
-                                                              data.site_xpos[3 * tool_site + 1],
-                                                              data.site_xpos[3 * tool_site + 2]);
-      }
-      Clock::time_point phase = Clock::now();
-      for (int k = 0; k < pending_count; ++k) writer.AddFrame(pending);
-      local.encode_s += Seconds(phase);
-      decorations.caption = JoinLines(video.caption, LiveCounts(scene, data, t));
-      phase = Clock::now();
-      pending = renderer.Render(data, video.camera, decorations);
-      local.render_s += Seconds(phase);
-      pending_count = due;
-      phase = Clock::now();
-      std::copy(data.qpos, data.qpos + m.nq, last_qpos.begin());
-      std::copy(data.mocap_pos, data.mocap_pos + 3 * m.nmocap, last_mocap_pos.begin());
-      std::copy(data.mocap_quat, data.mocap_quat + 4 * m.nmocap, last_mocap_quat.begin());
-      last_time = data.time;
-      local.copy_s += Seconds(phase);
-    }
-    grabber_s += Seconds(grab_start);
+    grabber.Observe(m, data);
   };
   sim::EpisodeResult result = sim::RunEpisode(scene, planned, options);
-  local.physics_s = result.wall_seconds - grabber_s;
-
-  if (pending_count > 0) {
-    std::string final_line = ResultCounts(scene, result);
-    if (video.verdict) final_line += " | " + video.verdict(result);
-    decorations.caption = JoinLines(video.caption, final_line);
-    Clock::time_point phase = Clock::now();
-    std::copy(last_qpos.begin(), last_qpos.end(), last->qpos);
-    std::copy(last_mocap_pos.begin(), last_mocap_pos.end(), last->mocap_pos);
-    std::copy(last_mocap_quat.begin(), last_mocap_quat.end(), last->mocap_quat);
-    last->time = last_time;
-    mj_forward(&model, last.get());
-    local.copy_s += Seconds(phase);
-    phase = Clock::now();
-    pending = renderer.Render(*last, video.camera, decorations);
-    local.render_s += Seconds(phase);
-    phase = Clock::now();
-    const long repeats = pending_count + std::lround(video.end_hold_s * video.fps);
-    for (long k = 0; k < repeats; ++k) writer.AddFrame(pending);
-    local.encode_s += Seconds(phase);
-  }
+  local.physics_s = result.wall_seconds - grabber.seconds();
+  grabber.Finish(result);
   const Clock::time_point close_start = Clock::now();
   writer.Close();
   local.encode_s += Seconds(close_start);

@@ -151,69 +151,68 @@ double Renderer::zfar_m() const { return model_.vis.map.zfar * model_.stat.exten
 
 void Renderer::MakeCurrent() { impl_->gl.MakeCurrent(); }
 
-Frame Renderer::Render(const mjData& data, const std::string& camera,
-                       const Decorations& decorations) {
+namespace {
+
+mjvCamera MakeCamera(const mjModel& model, const std::string& camera) {
   mjvCamera cam;
   mjv_defaultCamera(&cam);
   if (camera == "free") {
-    mjv_defaultFreeCamera(&model_, &cam);
+    mjv_defaultFreeCamera(&model, &cam);
   } else {
     cam.type = mjCAMERA_FIXED;
-    cam.fixedcamid = FindCamera(model_, camera);
+    cam.fixedcamid = FindCamera(model, camera);
   }
+  return cam;
+}
 
-  // Check decorations before drawing anything.
+void CheckPath(const Path& path, const std::string& where) {
+  CheckRgba(path.rgba, where);
+  if (!(path.line_width_px > 0.0) || !std::isfinite(path.line_width_px)) {
+    throw std::invalid_argument(where + ".line_width_px: expected a positive width, got " +
+                                std::to_string(path.line_width_px));
+  }
+  if (!(path.radius_m > 0.0) || !std::isfinite(path.radius_m)) {
+    throw std::invalid_argument(where + ".radius_m: expected a positive radius, got " +
+                                std::to_string(path.radius_m));
+  }
+  for (const Eigen::Vector3d& p : path.points) CheckFinite(p, where + ".points");
+}
+
+void CheckRegion(const Region& region, const std::string& where) {
+  CheckRgba(region.rgba, where);
+  CheckFinite(region.center, where + ".center");
+  const int used = region.shape == Region::Shape::kSphere ? 1 : 3;
+  if (!(region.half_size.head(used).minCoeff() > 0.0) || !region.half_size.allFinite()) {
+    throw std::invalid_argument(where + ".half_size: expected positive sizes, got (" +
+                                std::to_string(region.half_size.x()) + ", " +
+                                std::to_string(region.half_size.y()) + ", " +
+                                std::to_string(region.half_size.z()) + ")");
+  }
+}
+
+// Checks the decorations before anything is drawn; returns the geoms they need (one per
+// segment of a path, one per region), at most `max_geoms`.
+int CheckDecorations(const Decorations& decorations, int max_geoms) {
   int extra = 0;
   for (size_t i = 0; i < decorations.paths.size(); ++i) {
     const Path& path = decorations.paths[i];
-    const std::string where = "Decorations.paths[" + std::to_string(i) + "]";
-    CheckRgba(path.rgba, where);
-    if (!(path.line_width_px > 0.0) || !std::isfinite(path.line_width_px)) {
-      throw std::invalid_argument(where + ".line_width_px: expected a positive width, got " +
-                                  std::to_string(path.line_width_px));
-    }
-    if (!(path.radius_m > 0.0) || !std::isfinite(path.radius_m)) {
-      throw std::invalid_argument(where + ".radius_m: expected a positive radius, got " +
-                                  std::to_string(path.radius_m));
-    }
-    for (const Eigen::Vector3d& p : path.points) CheckFinite(p, where + ".points");
+    CheckPath(path, "Decorations.paths[" + std::to_string(i) + "]");
     if (path.points.size() > 1) extra += static_cast<int>(path.points.size()) - 1;
   }
   for (size_t i = 0; i < decorations.regions.size(); ++i) {
-    const Region& region = decorations.regions[i];
-    const std::string where = "Decorations.regions[" + std::to_string(i) + "]";
-    CheckRgba(region.rgba, where);
-    CheckFinite(region.center, where + ".center");
-    const int used = region.shape == Region::Shape::kSphere ? 1 : 3;
-    if (!(region.half_size.head(used).minCoeff() > 0.0) || !region.half_size.allFinite()) {
-      throw std::invalid_argument(where + ".half_size: expected positive sizes, got (" +
-                                  std::to_string(region.half_size.x()) + ", " +
-                                  std::to_string(region.half_size.y()) + ", " +
-                                  std::to_string(region.half_size.z()) + ")");
-    }
+    CheckRegion(decorations.regions[i], "Decorations.regions[" + std::to_string(i) + "]");
     ++extra;
   }
-  if (extra > options_.max_decoration_geoms) {
+  if (extra > max_geoms) {
     throw std::invalid_argument("Renderer::Render: decorations need " + std::to_string(extra) +
                                 " geoms; expected at most RenderOptions.max_decoration_geoms = " +
-                                std::to_string(options_.max_decoration_geoms));
+                                std::to_string(max_geoms));
   }
+  return extra;
+}
 
-  using Clock = std::chrono::steady_clock;
-  auto seconds = [](Clock::time_point a, Clock::time_point b) {
-    return std::chrono::duration<double>(b - a).count();
-  };
-  const Clock::time_point t0 = Clock::now();
-  impl_->gl.MakeCurrent();
-  mjvScene& scene = impl_->scene;
-  // mjv_updateScene only reads the state, but its signature takes mjData* (MuJoCo 2.2.2).
-  mjv_updateScene(&model_, const_cast<mjData*>(&data), &impl_->option, nullptr, &cam, mjCAT_ALL,
-                  &scene);
-  if (scene.maxgeom - scene.ngeom < extra) {
-    throw std::invalid_argument("Renderer::Render: the scene has room for " +
-                                std::to_string(scene.maxgeom - scene.ngeom) +
-                                " more geoms, the decorations need " + std::to_string(extra));
-  }
+// Appends the decorations' geoms to the scene (which has room for them).
+void AddDecorationGeoms(const Decorations& decorations, mjvScene& scene) {
   const mjtNum unit[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   const mjtNum unused_size[3] = {0.01, 0.01, 0.01};
   for (const Path& path : decorations.paths) {
@@ -245,6 +244,57 @@ Frame Renderer::Render(const mjData& data, const std::string& camera,
                  region.rgba.data());
     geom->category = mjCAT_DECOR;
   }
+}
+
+// The frame from GL's buffers, whose rows run bottom to top (Frame rows top to bottom); depth
+// (when `depth` is not null) from buffer values to metres between znear_m and zfar_m.
+Frame TopDownFrame(int width, int height, const std::vector<uint8_t>& rgb_bottom_up,
+                   const std::vector<float>* depth_bottom_up, double znear_m, double zfar_m) {
+  Frame frame;
+  frame.width = width;
+  frame.height = height;
+  const size_t w = static_cast<size_t>(width);
+  const size_t h = static_cast<size_t>(height);
+  frame.rgb.resize(3 * w * h);
+  for (size_t row = 0; row < h; ++row) {
+    std::memcpy(&frame.rgb[3 * w * row], &rgb_bottom_up[3 * w * (h - 1 - row)], 3 * w);
+  }
+  if (depth_bottom_up != nullptr) {
+    frame.depth_m.resize(w * h);
+    for (size_t row = 0; row < h; ++row) {
+      const float* src = &(*depth_bottom_up)[w * (h - 1 - row)];
+      float* dst = &frame.depth_m[w * row];
+      for (size_t col = 0; col < w; ++col) {
+        dst[col] = static_cast<float>(DepthBufferToMetres(src[col], znear_m, zfar_m));
+      }
+    }
+  }
+  return frame;
+}
+
+}  // namespace
+
+Frame Renderer::Render(const mjData& data, const std::string& camera,
+                       const Decorations& decorations) {
+  mjvCamera cam = MakeCamera(model_, camera);
+  const int extra = CheckDecorations(decorations, options_.max_decoration_geoms);
+
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  const Clock::time_point t0 = Clock::now();
+  impl_->gl.MakeCurrent();
+  mjvScene& scene = impl_->scene;
+  // mjv_updateScene only reads the state, but its signature takes mjData* (MuJoCo 2.2.2).
+  mjv_updateScene(&model_, const_cast<mjData*>(&data), &impl_->option, nullptr, &cam, mjCAT_ALL,
+                  &scene);
+  if (scene.maxgeom - scene.ngeom < extra) {
+    throw std::invalid_argument("Renderer::Render: the scene has room for " +
+                                std::to_string(scene.maxgeom - scene.ngeom) +
+                                " more geoms, the decorations need " + std::to_string(extra));
+  }
+  AddDecorationGeoms(decorations, scene);
 
   const Clock::time_point t1 = Clock::now();
   const mjrRect viewport = {0, 0, options_.width, options_.height};
@@ -260,28 +310,9 @@ Frame Renderer::Render(const mjData& data, const std::string& camera,
                  &impl_->context);
 
   const Clock::time_point t3 = Clock::now();
-  Frame frame;
-  frame.width = options_.width;
-  frame.height = options_.height;
-  const size_t w = static_cast<size_t>(options_.width);
-  const size_t h = static_cast<size_t>(options_.height);
-  frame.rgb.resize(3 * w * h);
-  // GL rows run bottom to top; Frame rows top to bottom.
-  for (size_t row = 0; row < h; ++row) {
-    std::memcpy(&frame.rgb[3 * w * row], &impl_->rgb_bottom_up[3 * w * (h - 1 - row)], 3 * w);
-  }
-  if (options_.depth) {
-    frame.depth_m.resize(w * h);
-    const double n = znear_m();
-    const double f = zfar_m();
-    for (size_t row = 0; row < h; ++row) {
-      const float* src = &impl_->depth_bottom_up[w * (h - 1 - row)];
-      float* dst = &frame.depth_m[w * row];
-      for (size_t col = 0; col < w; ++col) {
-        dst[col] = static_cast<float>(DepthBufferToMetres(src[col], n, f));
-      }
-    }
-  }
+  Frame frame =
+      TopDownFrame(options_.width, options_.height, impl_->rgb_bottom_up,
+                   options_.depth ? &impl_->depth_bottom_up : nullptr, znear_m(), zfar_m());
   const Clock::time_point t4 = Clock::now();
   timings_.update_scene_s = seconds(t0, t1);
   timings_.render_s = seconds(t1, t2);

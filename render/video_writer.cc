@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -82,6 +83,55 @@ int WriteAll(int fd, const uint8_t* data, size_t size) {
   return error;
 }
 
+// ffmpeg's command line: raw RGB frames on stdin to an H.264 MP4 at `temp_path`.
+std::vector<std::string> FfmpegArguments(const std::string& ffmpeg, const VideoOptions& options,
+                                         const std::string& temp_path) {
+  const std::string size = std::to_string(options.width) + "x" + std::to_string(options.height);
+  return {ffmpeg,
+          "-hide_banner",
+          "-nostats",
+          "-loglevel",
+          "error",
+          "-y",
+          "-f",
+          "rawvideo",
+          "-pix_fmt",
+          "rgb24",
+          "-s",
+          size,
+          "-r",
+          FormatNumber(options.fps),
+          "-i",
+          "-",
+          "-an",
+          "-c:v",
+          "libx264",
+          "-preset",
+          PresetName(options.speed),
+          "-crf",
+          std::to_string(options.crf),
+          "-pix_fmt",
+          "yuv420p",
+          "-movflags",
+          "+faststart",
+          "-f",
+          "mp4",
+          temp_path};
+}
+
+// The errno a failed exec reported on the status pipe; empty when the exec succeeded (the pipe
+// closed on exec without data). Closes `fd`.
+std::optional<int> ReadExecError(int fd) {
+  int exec_error = 0;
+  ssize_t n;
+  do {
+    n = ::read(fd, &exec_error, sizeof(exec_error));
+  } while (n < 0 && errno == EINTR);
+  ::close(fd);
+  if (n == static_cast<ssize_t>(sizeof(exec_error))) return exec_error;
+  return std::nullopt;
+}
+
 }  // namespace
 
 void VideoOptions::Validate() const {
@@ -129,37 +179,7 @@ VideoWriter::VideoWriter(const std::string& path, VideoOptions options)
   }
   ::unlink(stderr_template);
 
-  const std::string size = std::to_string(options_.width) + "x" + std::to_string(options_.height);
-  const std::vector<std::string> args = {ffmpeg,
-                                         "-hide_banner",
-                                         "-nostats",
-                                         "-loglevel",
-                                         "error",
-                                         "-y",
-                                         "-f",
-                                         "rawvideo",
-                                         "-pix_fmt",
-                                         "rgb24",
-                                         "-s",
-                                         size,
-                                         "-r",
-                                         FormatNumber(options_.fps),
-                                         "-i",
-                                         "-",
-                                         "-an",
-                                         "-c:v",
-                                         "libx264",
-                                         "-preset",
-                                         PresetName(options_.speed),
-                                         "-crf",
-                                         std::to_string(options_.crf),
-                                         "-pix_fmt",
-                                         "yuv420p",
-                                         "-movflags",
-                                         "+faststart",
-                                         "-f",
-                                         "mp4",
-                                         temp_path};
+  const std::vector<std::string> args = FfmpegArguments(ffmpeg, options_, temp_path);
   std::vector<char*> argv;
   for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
@@ -202,16 +222,10 @@ VideoWriter::VideoWriter(const std::string& path, VideoOptions options)
     Abort();
     throw std::runtime_error("VideoWriter(" + path_ + "): fork failed: " + Errno(fork_error));
   }
-  int exec_error = 0;
-  ssize_t n;
-  do {
-    n = ::read(exec_status[0], &exec_error, sizeof(exec_error));
-  } while (n < 0 && errno == EINTR);
-  ::close(exec_status[0]);
-  if (n == static_cast<ssize_t>(sizeof(exec_error))) {
+  if (const std::optional<int> exec_error = ReadExecError(exec_status[0])) {
     Abort();
     throw std::runtime_error("VideoWriter(" + path_ + "): cannot run ffmpeg '" + ffmpeg +
-                             "': " + Errno(exec_error));
+                             "': " + Errno(*exec_error));
   }
 }
 

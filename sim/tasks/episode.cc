@@ -139,6 +139,138 @@ EpisodeResult RunPr2(const Scene& scene, const PoseTrajectory& trajectory,
   return result;
 }
 
+// The mocap hand's motion (every carrier but the PR-2): at each physics step the hand is
+// commanded to the plan's pose at the end of the step, and the tool pose is recorded at the
+// plan's sample period of executed time. The hand follows the same kind of path as the PR-2's
+// joints: a C2 cubic spline through the samples (here of the 6-D pose), starting and ending at
+// rest. Piecewise-linear motion would jerk the cup at every 20 Hz sample and throw balls the arm
+// never throws.
+class HandMotion {
+ public:
+  HandMotion(const Scene& scene, mjData* d, const PoseTrajectory& trajectory,
+             const std::optional<RetimedPath>& timing, double duration,
+             const StepObserver& observer, EpisodeResult& result)
+      : scene_(scene),
+        m_(scene.model()),
+        d_(d),
+        poses_(trajectory.poses),
+        samples_(poses_.rows()),
+        dt_sample_(trajectory.duration_s / static_cast<double>(samples_ - 1)),
+        timestep_(m_.opt.timestep),
+        timing_(timing),
+        duration_(duration),
+        mocap_(scene.hand_mocap()),
+        torso_(scene.layout().world_from_torso),
+        hand_path_(SampleTimes(samples_, dt_sample_), poses_),
+        observer_(observer),
+        result_(result),
+        commanded_(poses_.row(0).head<3>().transpose()),
+        commanded_pose_(poses_.row(0).transpose()) {}
+
+  // Moves the hand along the plan for `move_steps` steps, recording `records` samples; the
+  // tool positions of every step into `path`. False (with a reason) on a MuJoCo warning.
+  bool Move(long move_steps, Eigen::Index records, std::vector<Eigen::Vector3d>& path) {
+    result_.executed.resize(records, 6);
+    RecordSample(0);
+    path.push_back(ToolPose(scene_, *d_).head<3>());
+    if (observer_) observer_(m_, *d_);
+
+    for (long s = 1; s <= move_steps; ++s) {
+      const double u = CommandStep(s);
+      const Clock::time_point step_start = Clock::now();
+      mj_step(&m_, d_);
+      result_.step_seconds += Seconds(step_start);
+      result_.sim_seconds += timestep_;
+      mj_kinematics(&m_, d_);  // site positions of the state after the step, for recording
+      path.push_back(ToolPose(scene_, *d_).head<3>());
+      if (observer_) observer_(m_, *d_);
+
+      const std::string warnings = DescribeWarnings(*d_);
+      if (!warnings.empty()) {
+        const int sample =
+            static_cast<int>(std::min<double>(std::round(u), static_cast<double>(samples_ - 1)));
+        result_.issues.push_back({sample, "MuJoCo warning: " + warnings});
+        result_.stop_reason =
+            "MuJoCo warning at t = " + base::FormatFixed(d_->time, 6) + " s: " + warnings;
+        return false;
+      }
+      // Record at the sample times.
+      if (recorded_ < records &&
+          static_cast<double>(s) * timestep_ >=
+              static_cast<double>(recorded_) * dt_sample_ - 0.5 * timestep_) {
+        RecordSample(recorded_);
+      }
+    }
+    return true;
+  }
+
+  Eigen::Index recorded() const { return recorded_; }
+
+ private:
+  static Eigen::VectorXd SampleTimes(Eigen::Index samples, double dt_sample) {
+    Eigen::VectorXd sample_times(samples);
+    for (Eigen::Index i = 0; i < samples; ++i) sample_times(i) = static_cast<double>(i) * dt_sample;
+    return sample_times;
+  }
+
+  // Commands the hand for the end of step s: the trajectory at time s * timestep, clamped
+  // (retimed: at the path parameter s(t) of that time). Returns that time in samples.
+  double CommandStep(long s) {
+    const double t_exec = std::min(static_cast<double>(s) * timestep_, duration_);
+    const double t = timing_ ? SamplePathTime(*timing_, t_exec).s : t_exec;
+    const double u = t / dt_sample_;
+    hand_path_.Evaluate(t, hand_, hand_velocity_, hand_acceleration_);
+    commanded_pose_ = hand_;
+    commanded_s_ = t;
+    const Eigen::Vector3d p = hand_.head<3>();
+    const Eigen::Quaterniond q = QuatFromRpy(hand_(3), hand_(4), hand_(5));
+    const Eigen::Vector3d pw = torso_ + p;
+    commanded_ = p;
+    for (int c = 0; c < 3; ++c) d_->mocap_pos[3 * mocap_ + c] = pw[c];
+    d_->mocap_quat[4 * mocap_ + 0] = q.w();
+    d_->mocap_quat[4 * mocap_ + 1] = q.x();
+    d_->mocap_quat[4 * mocap_ + 2] = q.y();
+    d_->mocap_quat[4 * mocap_ + 3] = q.z();
+    return u;
+  }
+
+  void RecordSample(Eigen::Index i) {
+    // Angles near the plan's (as the PR-2 executor records them), not wrapped to (-pi, pi].
+    const XyzRpy raw = ToolPose(scene_, *d_);
+    const XyzRpy near = timing_ ? commanded_pose_ : XyzRpy(poses_.row(i).transpose());
+    const XyzRpy pose = XyzRpyNear(PoseFromXyzRpy(raw), near);
+    result_.executed.row(i) = pose.transpose();
+    const double error = (pose.head<3>() - commanded_).norm();
+    result_.tracking_error_m.push_back(error);
+    result_.max_tracking_error_m = std::max(result_.max_tracking_error_m, error);
+    result_.path_time_s.push_back(timing_ ? commanded_s_ : static_cast<double>(i) * dt_sample_);
+    recorded_ = i + 1;
+  }
+
+  const Scene& scene_;
+  const mjModel& m_;
+  mjData* d_;
+  const Eigen::MatrixXd& poses_;
+  const Eigen::Index samples_;
+  const double dt_sample_;
+  const double timestep_;
+  const std::optional<RetimedPath>& timing_;
+  const double duration_;
+  const int mocap_;
+  const Eigen::Vector3d torso_;
+  const JointSpline hand_path_;
+  const StepObserver& observer_;
+  EpisodeResult& result_;
+  Eigen::VectorXd hand_ = Eigen::VectorXd(6), hand_velocity_ = Eigen::VectorXd(6),
+                  hand_acceleration_ = Eigen::VectorXd(6);
+  Eigen::Index recorded_ = 0;
+  // The command of the current step: the sample time falls between physics steps, so the
+  // executed pose is compared with what was commanded at the step it is recorded after.
+  Eigen::Vector3d commanded_;
+  XyzRpy commanded_pose_;
+  double commanded_s_ = 0.0;
+};
+
 }  // namespace
 
 EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
@@ -150,13 +282,11 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
   EpisodeResult result;
   MjDataPtr data_ptr = scene.MakeInitialState();
   result.settle_seconds = Seconds(start);
-  const mjModel& m = scene.model();
   mjData* d = data_ptr.get();
 
-  const Eigen::MatrixXd& poses = trajectory.poses;
-  const Eigen::Index samples = poses.rows();
+  const Eigen::Index samples = trajectory.poses.rows();
   const double dt_sample = trajectory.duration_s / static_cast<double>(samples - 1);
-  const double timestep = m.opt.timestep;
+  const double timestep = scene.model().opt.timestep;
   result.planned_duration_s = trajectory.duration_s;
   std::optional<RetimedPath> timing;
   if (options.execution.timing == Timing::kRetimed) {
@@ -181,87 +311,13 @@ EpisodeResult RunEpisode(const Scene& scene, const PoseTrajectory& trajectory,
   const long move_steps = std::lround(
       std::max(duration, static_cast<double>(records - 1) * dt_sample) / timestep);
   const long hold_steps = std::lround(options.hold_after_s / timestep);
-  const int mocap = scene.hand_mocap();
-  const Eigen::Vector3d torso = scene.layout().world_from_torso;
 
-  // The hand follows the same kind of path as the PR-2's joints: a C2 cubic spline through the
-  // samples (here of the 6-D pose), starting and ending at rest. Piecewise-linear motion would
-  // jerk the cup at every 20 Hz sample and throw balls the arm never throws.
-  Eigen::VectorXd sample_times(samples);
-  for (Eigen::Index i = 0; i < samples; ++i) sample_times(i) = static_cast<double>(i) * dt_sample;
-  const JointSpline hand_path(sample_times, poses);
-  Eigen::VectorXd hand(6), hand_velocity(6), hand_acceleration(6);
+  HandMotion motion(scene, d, trajectory, timing, duration, options.step_observer, result);
   std::vector<Eigen::Vector3d> path;  // tool position (torso frame) at every step
   path.reserve(static_cast<size_t>(move_steps + hold_steps + 1));
-  result.executed.resize(records, 6);
-  Eigen::Index recorded = 0;
-  // The command of the current step: the sample time falls between physics steps, so the
-  // executed pose is compared with what was commanded at the step it is recorded after.
-  Eigen::Vector3d commanded = poses.row(0).head<3>().transpose();
-  XyzRpy commanded_pose = poses.row(0).transpose();
-  double commanded_s = 0.0;
-  auto record_sample = [&](Eigen::Index i) {
-    // Angles near the plan's (as the PR-2 executor records them), not wrapped to (-pi, pi].
-    const XyzRpy raw = ToolPose(scene, *d);
-    const XyzRpy near = timing ? commanded_pose : XyzRpy(poses.row(i).transpose());
-    const XyzRpy pose = XyzRpyNear(PoseFromXyzRpy(raw), near);
-    result.executed.row(i) = pose.transpose();
-    const double error = (pose.head<3>() - commanded).norm();
-    result.tracking_error_m.push_back(error);
-    result.max_tracking_error_m = std::max(result.max_tracking_error_m, error);
-    result.path_time_s.push_back(timing ? commanded_s : static_cast<double>(i) * dt_sample);
-    recorded = i + 1;
-  };
-  record_sample(0);
-  path.push_back(ToolPose(scene, *d).head<3>());
-  if (options.step_observer) options.step_observer(m, *d);
-
-  result.completed = true;
-  for (long s = 1; s <= move_steps; ++s) {
-    // Command for the end of this step: the trajectory at time s * timestep, clamped (retimed:
-    // at the path parameter s(t) of that time).
-    const double t_exec = std::min(static_cast<double>(s) * timestep, duration);
-    const double t = timing ? SamplePathTime(*timing, t_exec).s : t_exec;
-    const double u = t / dt_sample;
-    hand_path.Evaluate(t, hand, hand_velocity, hand_acceleration);
-    commanded_pose = hand;
-    commanded_s = t;
-    const Eigen::Vector3d p = hand.head<3>();
-    const Eigen::Quaterniond q = QuatFromRpy(hand(3), hand(4), hand(5));
-    const Eigen::Vector3d pw = torso + p;
-    commanded = p;
-    for (int c = 0; c < 3; ++c) d->mocap_pos[3 * mocap + c] = pw[c];
-    d->mocap_quat[4 * mocap + 0] = q.w();
-    d->mocap_quat[4 * mocap + 1] = q.x();
-    d->mocap_quat[4 * mocap + 2] = q.y();
-    d->mocap_quat[4 * mocap + 3] = q.z();
-
-    const Clock::time_point step_start = Clock::now();
-    mj_step(&m, d);
-    result.step_seconds += Seconds(step_start);
-    result.sim_seconds += timestep;
-    mj_kinematics(&m, d);  // site positions of the state after the step, for recording
-    path.push_back(ToolPose(scene, *d).head<3>());
-    if (options.step_observer) options.step_observer(m, *d);
-
-    const std::string warnings = DescribeWarnings(*d);
-    if (!warnings.empty()) {
-      const int sample =
-          static_cast<int>(std::min<double>(std::round(u), static_cast<double>(samples - 1)));
-      result.issues.push_back({sample, "MuJoCo warning: " + warnings});
-      result.completed = false;
-      result.stop_reason =
-          "MuJoCo warning at t = " + base::FormatFixed(d->time, 6) + " s: " + warnings;
-      break;
-    }
-    // Record at the sample times.
-    if (recorded < records && static_cast<double>(s) * timestep >=
-                                  static_cast<double>(recorded) * dt_sample - 0.5 * timestep) {
-      record_sample(recorded);
-    }
-  }
-  result.executed.conservativeResize(recorded, 6);
-  result.motion_completed = result.completed && recorded == records;
+  result.completed = motion.Move(move_steps, records, path);
+  result.executed.conservativeResize(motion.recorded(), 6);
+  result.motion_completed = result.completed && motion.recorded() == records;
   if (result.completed) {
     result.completed = Hold(scene, d, hold_steps, static_cast<int>(samples - 1), &path,
                             options.step_observer, result);
