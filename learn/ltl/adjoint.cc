@@ -299,7 +299,7 @@ class NodeBackward {
     }
   }
 
-  // And (sign 1, soft min) and Or (sign -1, soft max) of the children at each sample.
+  // And (sign 1: soft max of the children's losses) and Or (sign -1: soft min) at each sample.
   void Junction(int sign) {
     const int n = static_cast<int>(node_.children.size());
     double* x = state_->buffer_a.data();
@@ -351,8 +351,8 @@ class NodeBackward {
     }
   }
 
-  // Until (outer -1: soft max over k of the soft min of g[k] and f[t, k)) and Release
-  // (outer 1, the dual).
+  // Until (outer -1): soft min over k of the soft max of g[k] and f[t, k); Release (outer 1):
+  // the mirror image.
   void Until(int outer) {
     const int inner = -outer;
     const std::vector<double>& f = child_value(0);
