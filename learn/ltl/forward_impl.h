@@ -240,169 +240,11 @@ S AtomLoss(NodeKind kind, const Values<S>& a, const Values<S>& b, int t,
   }
 }
 
-// One node's share of the forward pass: its loss over the samples its parent needs (`range`),
-// from its children's (or for an atom its terms') values. One method per kind of node; the
-// adjoint pass (adjoint.cc, NodeBackward) mirrors them.
-template <typename S>
-class NodeForward {
- public:
-  NodeForward(const LossOptions& options, double gamma, double margin, ForwardState<S>* state,
-              int id, const FormulaNode& node)
-      : options_(options),
-        gamma_(gamma),
-        margin_(margin),
-        normalization_(options.normalization),
-        state_(state),
-        id_(id),
-        node_(node),
-        range_(state->ranges[id]),
-        length_(state->length),
-        out_(state->values[id]),
-        scratch_(state->scratch) {}
-
-  void Run() {
-    out_.resize(length_);
-    if (range_.empty()) return;
-    switch (node_.kind) {
-      case NodeKind::kTrue:
-        for (int t = range_.lo; t <= range_.hi; ++t) out_[t] = S(0.0);
-        break;
-      case NodeKind::kFalse:
-        for (int t = range_.lo; t <= range_.hi; ++t) out_[t] = S(options_.false_loss);
-        break;
-      case NodeKind::kLess:
-      case NodeKind::kLessEqual:
-      case NodeKind::kEqual:
-      case NodeKind::kNotEqual:
-      case NodeKind::kGreaterEqual:
-      case NodeKind::kGreater:
-        Atom();
-        break;
-      case NodeKind::kAnd:
-      case NodeKind::kOr:
-        Junction(node_.kind == NodeKind::kAnd ? 1 : -1);
-        break;
-      case NodeKind::kNext:
-      case NodeKind::kWeakNext:
-        Next();
-        break;
-      case NodeKind::kAlways:
-      case NodeKind::kEventually: {
-        const int sign = node_.kind == NodeKind::kAlways ? 1 : -1;
-        if (!node_.window.bounded() && range_.size() > 1) {
-          UnboundedTemporal(sign);
-        } else {
-          WindowedTemporal(sign);
-        }
-        break;
-      }
-      case NodeKind::kUntil:
-      case NodeKind::kRelease:
-        Until(node_.kind == NodeKind::kUntil ? -1 : 1);
-        break;
-      default:
-        // Not, Implies and WeakUntil never occur in the negation normal form.
-        break;
-    }
-  }
-
- private:
-  const std::vector<S>& child(int i) const { return state_->values[node_.children[i]]; }
-
-  void Atom() {
-    const Values<S>& a = state_->terms[node_.lhs];
-    const Values<S>& b = state_->terms[node_.rhs];
-    for (int t = range_.lo; t <= range_.hi; ++t) {
-      out_[t] = AtomLoss(node_.kind, a, b, t, options_, margin_);
-    }
-  }
-
-  // And (sign 1, soft max of the losses) and Or (sign -1, soft min) of the children.
-  void Junction(int sign) {
-    const double empty = sign > 0 ? 0.0 : options_.false_loss;
-    const int n = static_cast<int>(node_.children.size());
-    for (int t = range_.lo; t <= range_.hi; ++t) {
-      for (int i = 0; i < n; ++i) scratch_[i] = child(i)[t];
-      out_[t] = SoftExtremum(scratch_.data(), n, gamma_, normalization_, sign, empty);
-    }
-  }
-
-  void Next() {
-    const S at_end(node_.kind == NodeKind::kNext ? options_.false_loss : 0.0);
-    for (int t = range_.lo; t <= range_.hi; ++t) {
-      out_[t] = t + 1 < length_ ? child(0)[t + 1] : at_end;
-    }
-  }
-
-  // Always (sign 1) or Eventually (-1) to the end of the trace, needed at several indices:
-  // one suffix recurrence serves them all.
-  void UnboundedTemporal(int sign) {
-    const std::vector<S>& x = child(0);
-    std::vector<S>& suffix = state_->suffix[id_];
-    suffix.resize(length_);
-    suffix[length_ - 1] = x[length_ - 1];
-    for (int t = length_ - 2; t >= range_.lo; --t) {
-      suffix[t] = SoftPair(x[t], suffix[t + 1], gamma_, sign);
-    }
-    for (int t = range_.lo; t <= range_.hi; ++t) {
-      out_[t] = suffix[t] + MeanShift(gamma_, length_ - t, normalization_, sign);
-    }
-  }
-
-  // Always (sign 1) or Eventually (-1) over a window: one soft extremum per sample.
-  void WindowedTemporal(int sign) {
-    const double empty = sign > 0 ? 0.0 : options_.false_loss;
-    const std::vector<S>& x = child(0);
-    for (int t = range_.lo; t <= range_.hi; ++t) {
-      const long long from = static_cast<long long>(t) + node_.window.lo;
-      const int to = WindowEnd(t, node_.window, length_);
-      const int n = from > to ? 0 : to - static_cast<int>(from) + 1;
-      out_[t] = SoftExtremum(n > 0 ? &x[from] : nullptr, n, gamma_, normalization_, sign, empty);
-    }
-  }
-
-  // U (outer -1): soft min over k of soft max({g_k} + {f_j : t <= j < k}); R (outer 1): the
-  // mirror image.
-  void Until(int outer) {
-    const int inner = -outer;
-    const double empty = outer < 0 ? options_.false_loss : 0.0;
-    const std::vector<S>& f = child(0);
-    const std::vector<S>& g = child(1);
-    for (int t = range_.lo; t <= range_.hi; ++t) {
-      const long long from = static_cast<long long>(t) + node_.window.lo;
-      const int to = WindowEnd(t, node_.window, length_);
-      if (from > to) {
-        out_[t] = S(empty);
-        continue;
-      }
-      S prefix(0.0);  // soft extremum of f over [t, k)
-      for (int k = t; k <= to; ++k) {
-        if (k >= from) {
-          const S value = k == t ? g[k] : SoftPair(g[k], prefix, gamma_, inner);
-          scratch_[k - from] = value + MeanShift(gamma_, k - t + 1, normalization_, inner);
-        }
-        if (k < to) prefix = k == t ? f[k] : SoftPair(prefix, f[k], gamma_, inner);
-      }
-      out_[t] = SoftExtremum(scratch_.data(), to - static_cast<int>(from) + 1, gamma_,
-                             normalization_, outer, empty);
-    }
-  }
-
-  const LossOptions& options_;
-  const double gamma_;
-  const double margin_;
-  const SoftNormalization normalization_;
-  ForwardState<S>* state_;
-  const int id_;
-  const FormulaNode& node_;
-  const Range range_;
-  const int length_;
-  std::vector<S>& out_;
-  std::vector<S>& scratch_;
-};
-
 // Forward pass over the negation normal form; returns the loss at `at`. `gamma` and `margin`
-// override the options' (the exact loss is the same pass with both 0).
+// override the options' (the exact loss is the same pass with both 0). Kept whole on purpose:
+// split into one function per kind of node (as adjoint.cc's NodeBackward), the same operations
+// compile to different code for ceres::Jet (inlining, and FMA contraction under
+// -march=x86-64-v3) and refined weights change in their last bits.
 template <typename S>
 S ForwardLoss(const Program& program, const TraceT<S>& trace, const LossOptions& options,
               double gamma, double margin, int at, ForwardState<S>* state) {
@@ -414,6 +256,7 @@ S ForwardLoss(const Program& program, const TraceT<S>& trace, const LossOptions&
   ComputeRanges(list, length, at, &state->ranges);
   state->values.resize(count);
   state->suffix.resize(count);
+  const SoftNormalization normalization = options.normalization;
   size_t scratch_size = static_cast<size_t>(length);
   for (const FormulaNode& node : list.nodes)
     scratch_size = std::max(scratch_size, node.children.size());
@@ -421,7 +264,107 @@ S ForwardLoss(const Program& program, const TraceT<S>& trace, const LossOptions&
   if (scratch.size() < scratch_size) scratch.resize(scratch_size);
 
   for (int id = 0; id < count; ++id) {
-    NodeForward<S>(options, gamma, margin, state, id, list.nodes[id]).Run();
+    const FormulaNode& node = list.nodes[id];
+    const Range range = state->ranges[id];
+    std::vector<S>& out = state->values[id];
+    out.resize(length);
+    if (range.empty()) continue;
+    auto child = [&](int i) -> const std::vector<S>& { return state->values[node.children[i]]; };
+    switch (node.kind) {
+      case NodeKind::kTrue:
+        for (int t = range.lo; t <= range.hi; ++t) out[t] = S(0.0);
+        break;
+      case NodeKind::kFalse:
+        for (int t = range.lo; t <= range.hi; ++t) out[t] = S(options.false_loss);
+        break;
+      case NodeKind::kLess:
+      case NodeKind::kLessEqual:
+      case NodeKind::kEqual:
+      case NodeKind::kNotEqual:
+      case NodeKind::kGreaterEqual:
+      case NodeKind::kGreater: {
+        const Values<S>& a = state->terms[node.lhs];
+        const Values<S>& b = state->terms[node.rhs];
+        for (int t = range.lo; t <= range.hi; ++t)
+          out[t] = AtomLoss(node.kind, a, b, t, options, margin);
+        break;
+      }
+      case NodeKind::kAnd:
+      case NodeKind::kOr: {
+        const int sign = node.kind == NodeKind::kAnd ? 1 : -1;
+        const double empty = sign > 0 ? 0.0 : options.false_loss;
+        const int n = static_cast<int>(node.children.size());
+        for (int t = range.lo; t <= range.hi; ++t) {
+          for (int i = 0; i < n; ++i) scratch[i] = child(i)[t];
+          out[t] = SoftExtremum(scratch.data(), n, gamma, normalization, sign, empty);
+        }
+        break;
+      }
+      case NodeKind::kNext:
+      case NodeKind::kWeakNext: {
+        const S at_end(node.kind == NodeKind::kNext ? options.false_loss : 0.0);
+        for (int t = range.lo; t <= range.hi; ++t)
+          out[t] = t + 1 < length ? child(0)[t + 1] : at_end;
+        break;
+      }
+      case NodeKind::kAlways:
+      case NodeKind::kEventually: {
+        const int sign = node.kind == NodeKind::kAlways ? 1 : -1;
+        const double empty = sign > 0 ? 0.0 : options.false_loss;
+        const std::vector<S>& x = child(0);
+        if (!node.window.bounded() && range.size() > 1) {
+          // Needed at several indices: one suffix recurrence serves them all.
+          std::vector<S>& suffix = state->suffix[id];
+          suffix.resize(length);
+          suffix[length - 1] = x[length - 1];
+          for (int t = length - 2; t >= range.lo; --t) {
+            suffix[t] = SoftPair(x[t], suffix[t + 1], gamma, sign);
+          }
+          for (int t = range.lo; t <= range.hi; ++t) {
+            out[t] = suffix[t] + MeanShift(gamma, length - t, normalization, sign);
+          }
+        } else {
+          for (int t = range.lo; t <= range.hi; ++t) {
+            const long long from = static_cast<long long>(t) + node.window.lo;
+            const int to = WindowEnd(t, node.window, length);
+            const int n = from > to ? 0 : to - static_cast<int>(from) + 1;
+            out[t] = SoftExtremum(n > 0 ? &x[from] : nullptr, n, gamma, normalization, sign, empty);
+          }
+        }
+        break;
+      }
+      case NodeKind::kUntil:
+      case NodeKind::kRelease: {
+        // U: soft min over k of soft max({g_k} + {f_j : t <= j < k}); R: the mirror image.
+        const int outer = node.kind == NodeKind::kUntil ? -1 : 1;
+        const int inner = -outer;
+        const double empty = outer < 0 ? options.false_loss : 0.0;
+        const std::vector<S>& f = child(0);
+        const std::vector<S>& g = child(1);
+        for (int t = range.lo; t <= range.hi; ++t) {
+          const long long from = static_cast<long long>(t) + node.window.lo;
+          const int to = WindowEnd(t, node.window, length);
+          if (from > to) {
+            out[t] = S(empty);
+            continue;
+          }
+          S prefix(0.0);  // soft extremum of f over [t, k)
+          for (int k = t; k <= to; ++k) {
+            if (k >= from) {
+              const S value = k == t ? g[k] : SoftPair(g[k], prefix, gamma, inner);
+              scratch[k - from] = value + MeanShift(gamma, k - t + 1, normalization, inner);
+            }
+            if (k < to) prefix = k == t ? f[k] : SoftPair(prefix, f[k], gamma, inner);
+          }
+          out[t] = SoftExtremum(scratch.data(), to - static_cast<int>(from) + 1, gamma,
+                                normalization, outer, empty);
+        }
+        break;
+      }
+      default:
+        // Not, Implies and WeakUntil never occur in the negation normal form.
+        break;
+    }
   }
   return state->values[list.root][at];
 }
