@@ -127,10 +127,11 @@ void RefineOptions::Validate() const {
   ltl.Validate();
 }
 
-RefineReport Refine(const dmp::Dmp& dmp, const InputLayout& layout, const std::string& spec,
-                    const Eigen::VectorXd& inputs, const Eigen::MatrixXd& demonstration,
-                    const RefineOptions& options, Eigen::MatrixXd* weights) {
-  options.Validate();
+namespace {
+
+void ValidateRefineInputs(const dmp::Dmp& dmp, const InputLayout& layout,
+                          const Eigen::VectorXd& inputs, const Eigen::MatrixXd& demonstration,
+                          const Eigen::MatrixXd* weights) {
   if (weights == nullptr) throw std::invalid_argument("Refine: null weights");
   if (weights->rows() != dmp.basis() || weights->cols() != layout.dims()) {
     throw std::invalid_argument("Refine: expected weights " + std::to_string(dmp.basis()) + " x " +
@@ -147,22 +148,90 @@ RefineReport Refine(const dmp::Dmp& dmp, const InputLayout& layout, const std::s
                                 std::to_string(dmp.samples()) + " x " +
                                 std::to_string(layout.dims()));
   }
+}
+
+// What the report measures of a set of weights: the imitation loss of their rollout and the
+// spec's evaluation without the margin (one evaluator and trace buffer for every call).
+class RefineMeasure {
+ public:
+  RefineMeasure(const dmp::Dmp& dmp, const InputLayout& layout,
+                std::shared_ptr<const ltl::CompiledFormula> formula, const Eigen::VectorXd& inputs,
+                const Eigen::MatrixXd& demonstration, const RefineOptions& options,
+                const ltl::LossOptions& report_options)
+      : dmp_(dmp),
+        layout_(layout),
+        inputs_(inputs),
+        demonstration_(demonstration),
+        options_(options),
+        report_options_(report_options),
+        evaluator_(std::move(formula)) {}
+
+  void operator()(const Eigen::MatrixXd& w, double* imitation, ltl::Evaluation* evaluation) {
+    const Eigen::MatrixXd rollout =
+        dmp_.Rollout<double>(inputs_.segment(layout_.start().offset, layout_.dims()),
+                             inputs_.segment(layout_.goal().offset, layout_.dims()), w);
+    *imitation = Imitation<double>(rollout, demonstration_, options_.imitation);
+    layout_.Bind(rollout, inputs_, &trace_);
+    *evaluation = evaluator_.Evaluate(trace_, report_options_, 0);
+  }
+
+ private:
+  const dmp::Dmp& dmp_;
+  const InputLayout& layout_;
+  const Eigen::VectorXd& inputs_;
+  const Eigen::MatrixXd& demonstration_;
+  const RefineOptions& options_;
+  const ltl::LossOptions& report_options_;
+  ltl::Evaluator evaluator_;
+  ltl::Trace trace_;
+};
+
+// One round of L-BFGS at weight `eta` on the constraint loss, from and into `parameters`.
+ceres::GradientProblemSolver::Summary SolveRound(
+    const dmp::Dmp& dmp, const InputLayout& layout,
+    const std::shared_ptr<const ltl::CompiledFormula>& formula, const Eigen::VectorXd& inputs,
+    const Eigen::MatrixXd& demonstration, const RefineOptions& options,
+    const RefineOptions& solve_options, double eta, Eigen::VectorXd& parameters) {
+  ceres::FirstOrderFunction* objective =
+      options.gradient == RefineGradient::kAutodiff
+          ? static_cast<ceres::FirstOrderFunction*>(new RefineObjective(
+                dmp, layout, *formula, inputs, demonstration, solve_options, eta))
+          : new AdjointObjective(dmp, layout, formula, inputs, demonstration, solve_options, eta);
+  ceres::GradientProblem problem(objective);  // takes ownership
+  ceres::GradientProblemSolver::Options solver_options;
+  solver_options.line_search_direction_type = ceres::LBFGS;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.gradient_tolerance = 1e-12;
+  solver_options.parameter_tolerance = 1e-12;
+  ceres::GradientProblemSolver::Summary summary;
+  ceres::Solve(solver_options, problem, parameters.data(), &summary);
+  return summary;
+}
+
+// The better of two rounds: lower exact loss, then lower imitation loss.
+bool Better(const ltl::Evaluation& a, double a_imitation, const ltl::Evaluation& b,
+            double b_imitation) {
+  if (a.exact_loss != b.exact_loss) return a.exact_loss < b.exact_loss;
+  return a_imitation < b_imitation;
+}
+
+}  // namespace
+
+RefineReport Refine(const dmp::Dmp& dmp, const InputLayout& layout, const std::string& spec,
+                    const Eigen::VectorXd& inputs, const Eigen::MatrixXd& demonstration,
+                    const RefineOptions& options, Eigen::MatrixXd* weights) {
+  options.Validate();
+  ValidateRefineInputs(dmp, layout, inputs, demonstration, weights);
   const auto start_time = std::chrono::steady_clock::now();
   RefineOptions solve_options = options;  // what the solver minimises: with the margin
   solve_options.ltl.margin = options.margin;
   ltl::LossOptions report_options = options.ltl;  // what the report measures: without
   report_options.margin = 0;
   auto formula = ltl::CompiledFormula::Compile(spec, layout.MakeSignature());
-  ltl::Evaluator evaluator(formula);
-  ltl::Trace trace;
-  auto measure = [&](const Eigen::MatrixXd& w, double* imitation, ltl::Evaluation* evaluation) {
-    const Eigen::MatrixXd rollout =
-        dmp.Rollout<double>(inputs.segment(layout.start().offset, layout.dims()),
-                            inputs.segment(layout.goal().offset, layout.dims()), w);
-    *imitation = Imitation<double>(rollout, demonstration, options.imitation);
-    layout.Bind(rollout, inputs, &trace);
-    *evaluation = evaluator.Evaluate(trace, report_options, 0);
-  };
+  RefineMeasure measure(dmp, layout, formula, inputs, demonstration, options, report_options);
 
   RefineReport report;
   ltl::Evaluation evaluation;
@@ -179,30 +248,10 @@ RefineReport Refine(const dmp::Dmp& dmp, const InputLayout& layout, const std::s
   ltl::Evaluation best_evaluation = evaluation;
   double best_imitation = report.imitation_before;
   bool have_best = false;
-  auto better = [](const ltl::Evaluation& a, double a_imitation, const ltl::Evaluation& b,
-                   double b_imitation) {
-    if (a.exact_loss != b.exact_loss) return a.exact_loss < b.exact_loss;
-    return a_imitation < b_imitation;
-  };
   double eta = options.eta;
   for (int round = 0; round < options.rounds; ++round, eta *= options.eta_growth) {
-    ceres::FirstOrderFunction* objective =
-        options.gradient == RefineGradient::kAutodiff
-            ? static_cast<ceres::FirstOrderFunction*>(new RefineObjective(
-                  dmp, layout, *formula, inputs, demonstration, solve_options, eta))
-            : new AdjointObjective(dmp, layout, formula, inputs, demonstration, solve_options,
-                                   eta);
-    ceres::GradientProblem problem(objective);  // takes ownership
-    ceres::GradientProblemSolver::Options solver_options;
-    solver_options.line_search_direction_type = ceres::LBFGS;
-    solver_options.max_num_iterations = options.max_iterations;
-    solver_options.logging_type = ceres::SILENT;
-    solver_options.minimizer_progress_to_stdout = false;
-    solver_options.function_tolerance = options.function_tolerance;
-    solver_options.gradient_tolerance = 1e-12;
-    solver_options.parameter_tolerance = 1e-12;
-    ceres::GradientProblemSolver::Summary summary;
-    ceres::Solve(solver_options, problem, parameters.data(), &summary);
+    const ceres::GradientProblemSolver::Summary summary = SolveRound(
+        dmp, layout, formula, inputs, demonstration, options, solve_options, eta, parameters);
     report.rounds = round + 1;
     report.eta_used = eta;
     report.iterations += static_cast<int>(summary.iterations.size());
@@ -211,7 +260,7 @@ RefineReport Refine(const dmp::Dmp& dmp, const InputLayout& layout, const std::s
     const Eigen::Map<const Eigen::MatrixXd> refined(parameters.data(), weights->rows(), weights->cols());
     double imitation = 0;
     measure(refined, &imitation, &evaluation);
-    if (!have_best || better(evaluation, imitation, best_evaluation, best_imitation)) {
+    if (!have_best || Better(evaluation, imitation, best_evaluation, best_imitation)) {
       have_best = true;
       best_parameters = parameters;
       best_evaluation = evaluation;

@@ -371,39 +371,38 @@ LpSolution SolveLp2(const std::vector<HalfPlane>& planes, double cost_u, double 
 
 }  // namespace internal
 
-RetimedPath RetimePath(const RetimingProblem& problem, const RetimingOptions& options) {
-  options.Validate();
-  ValidateProblem(problem);
-  const RetimingProblem& p = problem;
-  const Eigen::Index n = p.s.size() - 1;  // index of the last grid point
-  const Eigen::Index rows = p.a.cols();
-  const double tol = options.tolerance, par = options.parallel_tolerance;
+namespace {
 
-  RetimedPath result;
-  result.s = p.s;
+// The half-planes of every row of the problem at grid point i, into `planes` (cleared first).
+void PointPlanes(const RetimingProblem& p, Eigen::Index i,
+                 std::vector<internal::HalfPlane>& planes) {
+  planes.clear();
+  for (Eigen::Index j = 0; j < p.a.cols(); ++j) AppendRowPlanes(p, i, j, planes);
+}
+
+// Whether every row without u and x (a static limit) holds at grid point i.
+bool StaticRowsHold(const RetimingProblem& p, Eigen::Index i, double tol) {
+  for (Eigen::Index j = 0; j < p.a.cols(); ++j) {
+    if (StaticRowFails(p, i, j, tol)) return false;
+  }
+  return true;
+}
+
+// Backward pass: the controllable sets K_N from the end range, then each K_i from K_{i+1},
+// into result.controllable_min/max. Throws RetimingInfeasible where one is empty.
+void ControllableSets(const RetimingProblem& p, const RetimingOptions& options,
+                      RetimedPath& result) {
+  const Eigen::Index n = p.s.size() - 1;
+  const double tol = options.tolerance, par = options.parallel_tolerance;
   result.controllable_min.resize(n + 1);
   result.controllable_max.resize(n + 1);
-  std::vector<internal::HalfPlane> point_planes, planes;
-
-  auto fill_point_planes = [&](Eigen::Index i) {
-    point_planes.clear();
-    for (Eigen::Index j = 0; j < rows; ++j) AppendRowPlanes(p, i, j, point_planes);
-  };
-  auto static_rows_hold = [&](Eigen::Index i) {
-    for (Eigen::Index j = 0; j < rows; ++j) {
-      if (StaticRowFails(p, i, j, tol)) return false;
-    }
-    return true;
-  };
-
-  // Backward pass: K_N from the end range, then each K_i from K_{i+1}.
+  std::vector<internal::HalfPlane> planes;
   {
     const double lo = std::max(p.x_end_min, 0.0), hi = std::min(p.x_end_max, p.x_max(n));
-    fill_point_planes(n);
-    planes = point_planes;
+    PointPlanes(p, n, planes);
     AppendXBounds(lo, hi, planes);
     const internal::Interval k = internal::ProjectOntoX(planes, tol, par);
-    if (k.empty || !static_rows_hold(n)) {
+    if (k.empty || !StaticRowsHold(p, n, tol)) {
       throw Diagnose(p, n, lo, hi, false, 0.0, 0.0,
                      "no admissible end speed (x_N in " + IntervalText(p.x_end_min, p.x_end_max) +
                          ", x_max " + Num(p.x_max(n)) + ")",
@@ -413,21 +412,25 @@ RetimedPath RetimePath(const RetimingProblem& problem, const RetimingOptions& op
     result.controllable_max(n) = k.hi;
   }
   for (Eigen::Index i = n - 1; i >= 0; --i) {
-    fill_point_planes(i);
-    planes = point_planes;
+    PointPlanes(p, i, planes);
     AppendXBounds(0.0, p.x_max(i), planes);
     AppendReach(p.s(i + 1) - p.s(i), result.controllable_min(i + 1), result.controllable_max(i + 1),
                 planes);
     const internal::Interval k = internal::ProjectOntoX(planes, tol, par);
-    if (k.empty || !static_rows_hold(i)) {
+    if (k.empty || !StaticRowsHold(p, i, tol)) {
       throw Diagnose(p, i, 0.0, p.x_max(i), true, result.controllable_min(i + 1),
                      result.controllable_max(i + 1), "the controllable set is empty", options);
     }
     result.controllable_min(i) = k.lo;
     result.controllable_max(i) = k.hi;
   }
+}
 
-  // The start condition must lie in K_0 (with an upper bound only: reach down to it).
+// The start condition, which must lie in K_0 (with an upper bound only: reach down to it).
+double StartSpeed(const RetimingProblem& p, const RetimingOptions& options,
+                  const RetimedPath& result) {
+  const Eigen::Index n = p.s.size() - 1;
+  const double tol = options.tolerance;
   const double x_start =
       p.x_start_is_upper_bound ? std::min(p.x_start, result.controllable_max(0)) : p.x_start;
   if (x_start < result.controllable_min(0) - tol || x_start > result.controllable_max(0) + tol) {
@@ -437,14 +440,19 @@ RetimedPath RetimePath(const RetimingProblem& problem, const RetimingOptions& op
             IntervalText(result.controllable_min(0), result.controllable_max(0)),
         options);
   }
+  return x_start;
+}
 
-  // Forward pass: the largest u_i keeping x_{i+1} in K_{i+1}.
+// Forward pass: the largest u_i keeping x_{i+1} in K_{i+1}, into result.x and result.u.
+void GreedyForward(const RetimingProblem& p, double x_start, RetimedPath& result) {
+  const Eigen::Index n = p.s.size() - 1;
+  std::vector<internal::HalfPlane> point_planes;
   result.x.resize(n + 1);
   result.u.resize(n + 1);
   result.x(0) = std::clamp(x_start, result.controllable_min(0), result.controllable_max(0));
   for (Eigen::Index i = 0; i < n; ++i) {
     const double delta = p.s(i + 1) - p.s(i), x = result.x(i);
-    fill_point_planes(i);
+    PointPlanes(p, i, point_planes);
     AppendReach(delta, result.controllable_min(i + 1), result.controllable_max(i + 1),
                 point_planes);
     const internal::Interval u = UAtX(point_planes, x);
@@ -457,13 +465,14 @@ RetimedPath RetimePath(const RetimingProblem& problem, const RetimingOptions& op
   for (Eigen::Index i = 0; i < n; ++i) {
     result.u(i) = (result.x(i + 1) - result.x(i)) / (2.0 * (p.s(i + 1) - p.s(i)));
   }
-  {
-    fill_point_planes(n);
-    const internal::Interval u = UAtX(point_planes, result.x(n));
-    result.u(n) = u.empty ? 0.5 * (u.lo + u.hi) : std::clamp(result.u(n - 1), u.lo, u.hi);
-  }
+  PointPlanes(p, n, point_planes);
+  const internal::Interval u = UAtX(point_planes, result.x(n));
+  result.u(n) = u.empty ? 0.5 * (u.lo + u.hi) : std::clamp(result.u(n - 1), u.lo, u.hi);
+}
 
-  // Every row must hold within the tolerance: a violation here is never saturated away.
+// Every row must hold within the tolerance: a violation here is never saturated away.
+void CheckRows(const RetimingProblem& p, double tol, const RetimedPath& result) {
+  const Eigen::Index n = p.s.size() - 1;
   for (Eigen::Index i = 0; i <= n; ++i) {
     const auto [violation, row] = WorstViolation(p, i, result.u(i), result.x(i));
     if (violation > tol) {
@@ -475,9 +484,12 @@ RetimedPath RetimePath(const RetimingProblem& problem, const RetimingOptions& op
           static_cast<int>(i), static_cast<int>(row));
     }
   }
+}
 
-  // Time stamps: with constant u on an interval, s-dot is linear in t and the interval takes
-  // 2 delta / (s-dot_i + s-dot_{i+1}), finite unless s-dot is 0 at both ends.
+// Time stamps: with constant u on an interval, s-dot is linear in t and the interval takes
+// 2 delta / (s-dot_i + s-dot_{i+1}), finite unless s-dot is 0 at both ends.
+void TimeStamps(const RetimingProblem& p, RetimedPath& result) {
+  const Eigen::Index n = p.s.size() - 1;
   result.t.resize(n + 1);
   result.t(0) = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -493,6 +505,19 @@ RetimedPath RetimePath(const RetimingProblem& problem, const RetimingOptions& op
     }
     result.t(i + 1) = result.t(i) + 2.0 * (p.s(i + 1) - p.s(i)) / speeds;
   }
+}
+
+}  // namespace
+
+RetimedPath RetimePath(const RetimingProblem& problem, const RetimingOptions& options) {
+  options.Validate();
+  ValidateProblem(problem);
+  RetimedPath result;
+  result.s = problem.s;
+  ControllableSets(problem, options, result);
+  GreedyForward(problem, StartSpeed(problem, options, result), result);
+  CheckRows(problem, options.tolerance, result);
+  TimeStamps(problem, result);
   return result;
 }
 
