@@ -56,13 +56,91 @@ bool IsIdentStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) |
 bool IsIdentChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 bool IsDigit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
 
+// The end of the number that starts at text[i]: digits, an optional fraction and exponent.
+// Throws ParseError for an exponent without digits or a letter right after the number.
+size_t NumberEnd(std::string_view text, size_t i) {
+  const size_t n = text.size();
+  size_t j = i;
+  while (j < n && IsDigit(text[j])) ++j;
+  if (j < n && text[j] == '.') {
+    ++j;
+    while (j < n && IsDigit(text[j])) ++j;
+  }
+  if (j < n && (text[j] == 'e' || text[j] == 'E')) {
+    size_t k = j + 1;
+    if (k < n && (text[k] == '+' || text[k] == '-')) ++k;
+    if (k < n && IsDigit(text[k])) {
+      while (k < n && IsDigit(text[k])) ++k;
+      j = k;
+    } else {
+      throw ParseError(text, static_cast<int>(j), "expected digits in the exponent of the number");
+    }
+  }
+  if (j < n && IsIdentStart(text[j])) {
+    throw ParseError(
+        text, static_cast<int>(j),
+        "expected an operator after the number, got '" + std::string(1, text[j]) + "'");
+  }
+  return j;
+}
+
+// The operator or bracket at text[*i] (one or two characters) into `token`; advances *i.
+// Throws ParseError for a character that starts no token.
+void OperatorToken(std::string_view text, size_t* i, Token* token) {
+  const size_t n = text.size();
+  const char c = text[*i];
+  const char next = *i + 1 < n ? text[*i + 1] : '\0';
+  auto two = [&](Tok kind) {
+    token->kind = kind;
+    token->text = std::string(text.substr(*i, 2));
+    *i += 2;
+  };
+  auto one = [&](Tok kind) {
+    token->kind = kind;
+    token->text = std::string(1, c);
+    *i += 1;
+  };
+  // clang-format off
+  switch (c) {
+    case '(': one(Tok::kLParen); break;
+    case ')': one(Tok::kRParen); break;
+    case '[': one(Tok::kLBracket); break;
+    case ']': one(Tok::kRBracket); break;
+    case ',': one(Tok::kComma); break;
+    case ':': one(Tok::kColon); break;
+    case '+': one(Tok::kPlus); break;
+    case '*': one(Tok::kStar); break;
+    case '/': one(Tok::kSlash); break;
+    case '^': one(Tok::kCaret); break;
+    case '&': next == '&' ? two(Tok::kAmp) : one(Tok::kAmp); break;
+    case '|': next == '|' ? two(Tok::kBar) : one(Tok::kBar); break;
+    case '-': next == '>' ? two(Tok::kArrow) : one(Tok::kMinus); break;
+    case '!': next == '=' ? two(Tok::kNotEqual) : one(Tok::kBang); break;
+    case '<': next == '=' ? two(Tok::kLessEqual) : one(Tok::kLess); break;
+    case '>': next == '=' ? two(Tok::kGreaterEqual) : one(Tok::kGreater); break;
+    // clang-format on
+    case '=':
+      if (next == '=') {
+        two(Tok::kEqual);
+      } else {
+        throw ParseError(text, static_cast<int>(*i),
+                         "expected '==' for equality, got a single '='");
+      }
+      break;
+    default: {
+      const bool printable = std::isprint(static_cast<unsigned char>(c));
+      throw ParseError(text, static_cast<int>(*i),
+                       printable
+                           ? "unexpected character '" + std::string(1, c) + "'"
+                           : "unexpected byte " + std::to_string(static_cast<unsigned char>(c)));
+    }
+  }
+}
+
 std::vector<Token> Lex(std::string_view text) {
   std::vector<Token> tokens;
   size_t i = 0;
   const size_t n = text.size();
-  auto fail = [&](size_t column, const std::string& message) {
-    throw ParseError(text, static_cast<int>(column), message);
-  };
   while (i < n) {
     const char c = text[i];
     if (std::isspace(static_cast<unsigned char>(c))) {
@@ -72,25 +150,7 @@ std::vector<Token> Lex(std::string_view text) {
     Token token;
     token.column = static_cast<int>(i);
     if (IsDigit(c) || (c == '.' && i + 1 < n && IsDigit(text[i + 1]))) {
-      size_t j = i;
-      while (j < n && IsDigit(text[j])) ++j;
-      if (j < n && text[j] == '.') {
-        ++j;
-        while (j < n && IsDigit(text[j])) ++j;
-      }
-      if (j < n && (text[j] == 'e' || text[j] == 'E')) {
-        size_t k = j + 1;
-        if (k < n && (text[k] == '+' || text[k] == '-')) ++k;
-        if (k < n && IsDigit(text[k])) {
-          while (k < n && IsDigit(text[k])) ++k;
-          j = k;
-        } else {
-          fail(j, "expected digits in the exponent of the number");
-        }
-      }
-      if (j < n && IsIdentStart(text[j])) {
-        fail(j, "expected an operator after the number, got '" + std::string(1, text[j]) + "'");
-      }
+      const size_t j = NumberEnd(text, i);
       token.kind = Tok::kNumber;
       token.text = std::string(text.substr(i, j - i));
       i = j;
@@ -101,47 +161,7 @@ std::vector<Token> Lex(std::string_view text) {
       token.text = std::string(text.substr(i, j - i));
       i = j;
     } else {
-      const char next = i + 1 < n ? text[i + 1] : '\0';
-      auto two = [&](Tok kind) {
-        token.kind = kind;
-        token.text = std::string(text.substr(i, 2));
-        i += 2;
-      };
-      auto one = [&](Tok kind) {
-        token.kind = kind;
-        token.text = std::string(1, c);
-        i += 1;
-      };
-      switch (c) {
-        case '(': one(Tok::kLParen); break;
-        case ')': one(Tok::kRParen); break;
-        case '[': one(Tok::kLBracket); break;
-        case ']': one(Tok::kRBracket); break;
-        case ',': one(Tok::kComma); break;
-        case ':': one(Tok::kColon); break;
-        case '+': one(Tok::kPlus); break;
-        case '*': one(Tok::kStar); break;
-        case '/': one(Tok::kSlash); break;
-        case '^': one(Tok::kCaret); break;
-        case '&': next == '&' ? two(Tok::kAmp) : one(Tok::kAmp); break;
-        case '|': next == '|' ? two(Tok::kBar) : one(Tok::kBar); break;
-        case '-': next == '>' ? two(Tok::kArrow) : one(Tok::kMinus); break;
-        case '!': next == '=' ? two(Tok::kNotEqual) : one(Tok::kBang); break;
-        case '<': next == '=' ? two(Tok::kLessEqual) : one(Tok::kLess); break;
-        case '>': next == '=' ? two(Tok::kGreaterEqual) : one(Tok::kGreater); break;
-        case '=':
-          if (next == '=') {
-            two(Tok::kEqual);
-          } else {
-            fail(i, "expected '==' for equality, got a single '='");
-          }
-          break;
-        default: {
-          const bool printable = std::isprint(static_cast<unsigned char>(c));
-          fail(i, printable ? "unexpected character '" + std::string(1, c) + "'"
-                            : "unexpected byte " + std::to_string(static_cast<unsigned char>(c)));
-        }
-      }
+      OperatorToken(text, &i, &token);
     }
     tokens.push_back(std::move(token));
   }
