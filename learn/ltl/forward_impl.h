@@ -258,8 +258,7 @@ S ForwardLoss(const Program& program, const TraceT<S>& trace, const LossOptions&
   state->suffix.resize(count);
   const SoftNormalization normalization = options.normalization;
   size_t scratch_size = static_cast<size_t>(length);
-  for (const FormulaNode& node : list.nodes)
-    scratch_size = std::max(scratch_size, node.children.size());
+  for (const FormulaNode& node : list.nodes) scratch_size = std::max(scratch_size, node.children.size());
   std::vector<S>& scratch = state->scratch;
   if (scratch.size() < scratch_size) scratch.resize(scratch_size);
 
@@ -285,8 +284,7 @@ S ForwardLoss(const Program& program, const TraceT<S>& trace, const LossOptions&
       case NodeKind::kGreater: {
         const Values<S>& a = state->terms[node.lhs];
         const Values<S>& b = state->terms[node.rhs];
-        for (int t = range.lo; t <= range.hi; ++t)
-          out[t] = AtomLoss(node.kind, a, b, t, options, margin);
+        for (int t = range.lo; t <= range.hi; ++t) out[t] = AtomLoss(node.kind, a, b, t, options, margin);
         break;
       }
       case NodeKind::kAnd:
@@ -303,8 +301,7 @@ S ForwardLoss(const Program& program, const TraceT<S>& trace, const LossOptions&
       case NodeKind::kNext:
       case NodeKind::kWeakNext: {
         const S at_end(node.kind == NodeKind::kNext ? options.false_loss : 0.0);
-        for (int t = range.lo; t <= range.hi; ++t)
-          out[t] = t + 1 < length ? child(0)[t + 1] : at_end;
+        for (int t = range.lo; t <= range.hi; ++t) out[t] = t + 1 < length ? child(0)[t + 1] : at_end;
         break;
       }
       case NodeKind::kAlways:
