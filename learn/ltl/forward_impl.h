@@ -91,6 +91,8 @@ void Broadcast(const Values<S>& a, const Values<S>& b, Values<S>* out, Op op) {
   }
 }
 
+// The value of every term node over the trace, in program order (arguments first). Long only
+// because it is one switch with a short case per term kind; splitting it would scatter them.
 template <typename S>
 void EvaluateTerms(const Program& program, const TraceT<S>& trace, int length,
                    std::vector<Values<S>>* values) {
@@ -239,7 +241,10 @@ S AtomLoss(NodeKind kind, const Values<S>& a, const Values<S>& b, int t,
 }
 
 // Forward pass over the negation normal form; returns the loss at `at`. `gamma` and `margin`
-// override the options' (the exact loss is the same pass with both 0).
+// override the options' (the exact loss is the same pass with both 0). Kept whole on purpose:
+// split into one function per kind of node (as adjoint.cc's NodeBackward), the same operations
+// compile to different code for ceres::Jet (inlining, and FMA contraction under
+// -march=x86-64-v3) and refined weights change in their last bits.
 template <typename S>
 S ForwardLoss(const Program& program, const TraceT<S>& trace, const LossOptions& options,
               double gamma, double margin, int at, ForwardState<S>* state) {
