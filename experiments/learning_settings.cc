@@ -16,20 +16,12 @@ using runner::NamesOf;
 using runner::NumberRange;
 using runner::SettingType;
 
-// One name table per enum setting: its choices and how the name becomes the value.
-constexpr Named<learn::train::ImitationLoss> kImitationLosses[] = {
-    {"squared", learn::train::ImitationLoss::kSquared},
-    {"mean_distance", learn::train::ImitationLoss::kMeanDistance}};
+// The name tables of the enum settings, next to their enums in learn/.
+constexpr const auto& kImitationLosses = learn::train::kImitationLossNames;
 constexpr const auto& kSoftNormalizations = learn::ltl::kSoftNormalizationNames;
-constexpr Named<learn::train::Adversary> kAdversaries[] = {
-    {"pgd", learn::train::Adversary::kProjectedGradient},
-    {"ascent", learn::train::Adversary::kConstraintAscent},
-    {"random", learn::train::Adversary::kRandomSample}};
-constexpr Named<learn::dmp::DmpForm> kDmpForms[] = {{"modified", learn::dmp::DmpForm::kModified},
-                                                    {"ijspeert", learn::dmp::DmpForm::kIjspeert}};
-constexpr Named<learn::train::RefineGradient> kRefineGradients[] = {
-    {"autodiff", learn::train::RefineGradient::kAutodiff},
-    {"adjoint", learn::train::RefineGradient::kAdjoint}};
+constexpr const auto& kAdversaries = learn::train::kAdversaryNames;
+constexpr const auto& kDmpForms = learn::dmp::kDmpFormNames;
+constexpr const auto& kRefineGradients = learn::train::kRefineGradientNames;
 
 // The ranges of the number settings. The maxima are where a larger value can only be a typo
 // (epochs: 99999999999999 runs until killed): 10 to 100 times the largest value the committed

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "base/name_table.h"
 #include "learn/dmp/dmp.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
@@ -37,14 +38,7 @@ class PyDmp {
   PyDmp(int basis, const std::string& form, double dt, double tau, double alpha_x,
         double stiffness, double damping) {
     options_.basis = basis;
-    if (form == "modified") {
-      options_.form = dmp::DmpForm::kModified;
-    } else if (form == "ijspeert") {
-      options_.form = dmp::DmpForm::kIjspeert;
-    } else {
-      throw py::value_error("form: expected 'modified' (the authors' code) or 'ijspeert' (the "
-                            "paper's eq. 1-3), got '" + form + "'");
-    }
+    options_.form = base::ValueOf(dmp::kDmpFormNames, form, "form");
     options_.dt = dt;
     options_.tau = tau;
     options_.alpha_x = alpha_x;
@@ -54,9 +48,7 @@ class PyDmp {
   }
 
   int basis() const { return options_.basis; }
-  std::string form() const {
-    return options_.form == dmp::DmpForm::kModified ? "modified" : "ijspeert";
-  }
+  std::string form() const { return std::string(base::NameOf(dmp::kDmpFormNames, options_.form)); }
 
   std::string Repr() const {
     return "ltldmp.dmp.Dmp(basis=" + std::to_string(options_.basis) + ", form='" + form() +

@@ -12,7 +12,7 @@
 //                                # spill_chart
 //       experiment: figures/fig3_one_shot.yaml   # relative to this file's folder
 //       seed: 0                  # which run (one_shot, elaboration, pose_dimensions)
-//       learned_mode: train      # mode drawn as "learned" (one_shot, elaboration, pose_dims.)
+//       learned_mode: constrained  # mode drawn as "learned" (one_shot, elaboration, pose_dims.)
 //       task: avoid              # loss_curve, pose_dimensions
 //       metric: test_constraint_soft   # loss_curve: a column of the runs' epoch logs
 //       modes: [train, adversarial]    # loss_curve, spill_chart: one curve / bar group each
@@ -35,7 +35,7 @@ struct FigureEntry {
   FigureType type = FigureType::kOneShot;
   std::filesystem::path experiment;  // resolved against the figures file's folder
   int seed = 0;
-  std::string learned_mode = "train";
+  std::string learned_mode = "constrained";
   std::string task;
   std::string metric = "test_constraint_soft";
   std::vector<std::string> modes;

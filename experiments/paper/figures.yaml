@@ -8,12 +8,12 @@ figures:
     type: one_shot
     experiment: figures/fig3_one_shot.yaml
     seed: 0
-    learned_mode: train
+    learned_mode: constrained
   - name: fig5_elaboration
     type: elaboration
     experiment: figures/fig5_elaboration.yaml
     seed: 0
-    learned_mode: refine
+    learned_mode: refined
     title: "steady + avoid o1 + visit o2"
     draw: ["avoid:o1:0.1", "patrol:o2", "steady:0.25:0.75"]
   - name: fig6_avoid_loss
@@ -21,7 +21,7 @@ figures:
     experiment: figures/fig6_avoid_loss.yaml
     task: avoid
     metric: test_constraint_soft
-    modes: [train, adversarial]
+    modes: [constrained, adversarial]
     title: "Avoid: test constraint loss"
   - name: fig8_pour_pose
     type: pose_dimensions

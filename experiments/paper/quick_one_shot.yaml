@@ -14,7 +14,7 @@ settings:
   log_every: 10
 grid:
   task: [avoid, patrol, steady, slow]
-  mode: [unconstrained, train, refine]
+  mode: [unconstrained, constrained, refined]
   seed: {from: 0, count: 2}
 table:
   group_by: [task, mode]

@@ -19,17 +19,17 @@ settings:
   log_every: 10
 grid:
   task: [avoid, patrol, steady, slow]
-  mode: [unconstrained, train, refine]
+  mode: [unconstrained, constrained, refined]
   seed: {from: 0, count: 20}
 table:
   group_by: [task, mode]
   columns: [train_imitation, train_constraint_soft, train_constraint_exact, train_satisfied]
   reference:
     - {task: avoid, mode: unconstrained, train_imitation: 0.0046, train_constraint_soft: 0.0695}
-    - {task: avoid, mode: train, train_imitation: 0.0127, train_constraint_soft: 0.0003}
+    - {task: avoid, mode: constrained, train_imitation: 0.0127, train_constraint_soft: 0.0003}
     - {task: patrol, mode: unconstrained, train_imitation: 0.0035, train_constraint_soft: 0.1257}
-    - {task: patrol, mode: train, train_imitation: 0.0228, train_constraint_soft: 0.0228}
+    - {task: patrol, mode: constrained, train_imitation: 0.0228, train_constraint_soft: 0.0228}
     - {task: steady, mode: unconstrained, train_imitation: 0.0048, train_constraint_soft: 0.0272}
-    - {task: steady, mode: train, train_imitation: 0.0079, train_constraint_soft: 0.0002}
+    - {task: steady, mode: constrained, train_imitation: 0.0079, train_constraint_soft: 0.0002}
     - {task: slow, mode: unconstrained, train_imitation: 0.0040, train_constraint_soft: 0.0098}
-    - {task: slow, mode: train, train_imitation: 0.0045, train_constraint_soft: 0.0090}
+    - {task: slow, mode: constrained, train_imitation: 0.0045, train_constraint_soft: 0.0090}

@@ -1,8 +1,9 @@
 # Paper Table II: generalisation to unseen scenes (section IV-B).
 #   ltldmp run experiments/paper/table2_generalized.yaml
 # Per task and seed: 100 generated training demonstrations and 20 unseen test scenes, batch
-# 32, 200 epochs, Adam 1e-3, eta 1, gamma 0.005; modes unconstrained, train-only and
-# adversarial (epsilon 0.01, 10 real projected-gradient steps per batch; `adversary: random`
+# 32, 200 epochs, Adam 1e-3, eta 1, gamma 0.005; modes unconstrained, constrained (the paper's
+# train-only) and adversarial (epsilon 0.01, 10 real projected-gradient steps per batch;
+# `adversary: random`
 # is the authors' code's single uniform draw). The table reports the test set: Lc =
 # test_constraint_soft (the paper's number), plus the exact loss and the share of test scenes
 # whose motion satisfies the specification, which the paper does not report.
@@ -27,21 +28,21 @@ settings:
   log_every: 5
 grid:
   task: [avoid, patrol, steady, slow]
-  mode: [unconstrained, train, adversarial]
+  mode: [unconstrained, constrained, adversarial]
   seed: {from: 0, count: 5}
 table:
   group_by: [task, mode]
   columns: [test_constraint_soft, test_constraint_exact, test_satisfied, test_imitation]
   reference:
     - {task: avoid, mode: unconstrained, test_constraint_soft: 0.0605}
-    - {task: avoid, mode: train, test_constraint_soft: 0.0272}
+    - {task: avoid, mode: constrained, test_constraint_soft: 0.0272}
     - {task: avoid, mode: adversarial, test_constraint_soft: 0.0192}
     - {task: patrol, mode: unconstrained, test_constraint_soft: 0.1390}
-    - {task: patrol, mode: train, test_constraint_soft: 0.0413}
+    - {task: patrol, mode: constrained, test_constraint_soft: 0.0413}
     - {task: patrol, mode: adversarial, test_constraint_soft: 0.0369}
     - {task: steady, mode: unconstrained, test_constraint_soft: 0.0286}
-    - {task: steady, mode: train, test_constraint_soft: 0.0022}
+    - {task: steady, mode: constrained, test_constraint_soft: 0.0022}
     - {task: steady, mode: adversarial, test_constraint_soft: 0.0002}
     - {task: slow, mode: unconstrained, test_constraint_soft: 0.0089}
-    - {task: slow, mode: train, test_constraint_soft: 0.0070}
+    - {task: slow, mode: constrained, test_constraint_soft: 0.0070}
     - {task: slow, mode: adversarial, test_constraint_soft: 0.0069}

@@ -126,25 +126,35 @@ runner::ExperimentKind TwoDKind() {
   kind.name = "two_d";
   kind.help =
       "The paper's 2-D experiments (section IV-A): generate demonstrations of a task from the "
-      "seed, train the network (unconstrained, train = constrained on the training inputs, "
-      "adversarial, or refine = constrained then Ceres refinement of each scene), and report "
+      "seed, train the network (unconstrained, constrained on the training inputs, "
+      "adversarial, or refined = constrained then Ceres refinement of each scene), and report "
       "imitation and constraint losses (soft with the given gamma, exact, share satisfied) on "
       "the training and test scenes.";
   kind.settings = {
       {"task", SettingType::kString, "avoid", "2-D task", {"avoid", "patrol", "steady", "slow"}},
-      {"mode", SettingType::kString, "train", "training mode",
+      {"mode", SettingType::kString, "constrained",
+       "training mode (train and refine: the old names of constrained and refined, still "
+       "accepted)",
        runner::NamesOf(kTwoDModeNames)},
-      {"spec_variant", SettingType::kString, "paper",
+      {"spec_variant",
+       SettingType::kString,
+       "paper",
        "the paper's formulas or the authors' code's (avoid: distance > 0.1; slow: < 0.01)",
        {"paper", "authors"}},
-      {"spec", SettingType::kString, "",
-       "formula over p, start, goal, o1, o2, o3 replacing the task's (empty: the task's)", {}},
+      {"spec",
+       SettingType::kString,
+       "",
+       "formula over p, start, goal, o1, o2, o3 replacing the task's (empty: the task's)",
+       {}},
       {"seed", SettingType::kInt, "0", "seed of the data, the initialisation and training", {}},
       {"train_count", SettingType::kInt, "1", "training demonstrations (1: one-shot)", {}},
       {"test_count", SettingType::kInt, "0", "unseen test scenes", {}},
-      {"save_scenes", SettingType::kInt, "0",
+      {"save_scenes",
+       SettingType::kInt,
+       "0",
        "write the first this many train and test scenes (inputs, demonstration, learned motion) "
-       "to files/<run>/scenes.csv and trajectories.csv, for figures", {}},
+       "to files/<run>/scenes.csv and trajectories.csv, for figures",
+       {}},
   };
   const std::vector<runner::SettingSpec> shared = LearningSettings();
   kind.settings.insert(kind.settings.end() - 1, shared.begin(), shared.end());

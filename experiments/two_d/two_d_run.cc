@@ -15,14 +15,6 @@ namespace train = learn::train;
 
 std::string_view TwoDModeName(TwoDMode mode) { return base::NameOf(kTwoDModeNames, mode); }
 
-TwoDMode ParseTwoDMode(std::string_view name) {
-  if (const base::Named<TwoDMode>* entry = base::FindNamed(kTwoDModeNames, name)) {
-    return entry->value;
-  }
-  throw base::InputError("unknown mode '" + std::string(name) + "' (expected " +
-                         base::OneOfNames(kTwoDModeNames) + ")");
-}
-
 train::InputLayout TwoDLayout() {
   std::vector<train::InputSlice> slices;
   for (size_t i = 0; i < demos::kSceneConstantNames.size(); ++i) {
@@ -85,7 +77,7 @@ TwoDResult RunTwoD(const TwoDConfig& config, const TwoDProgress& progress) {
                             : config.mode == TwoDMode::kAdversarial ? Learning::kAdversarial
                                                                     : Learning::kWithSpec;
   const train::TrainOptions options = TrainingOptions(config.train, learning, config.seed);
-  const double refine_share = config.mode == TwoDMode::kRefine ? 0.2 : 0.0;
+  const double refine_share = config.mode == TwoDMode::kRefined ? 0.2 : 0.0;
   std::vector<Eigen::MatrixXd> train_weights, test_weights;  // refined, in the refine mode
   result.training = train::Train(&model, result.spec, train_set, test_set, options,
                                  [&](int epoch, int epochs) {
@@ -97,7 +89,7 @@ TwoDResult RunTwoD(const TwoDConfig& config, const TwoDProgress& progress) {
                                  });
   result.train = result.training.train;
   result.test = result.training.test;
-  if (config.mode == TwoDMode::kRefine && result.training.failure.empty()) {
+  if (config.mode == TwoDMode::kRefined && result.training.failure.empty()) {
     if (progress) progress(1 - refine_share, "refining");
     const auto refine_start = std::chrono::steady_clock::now();
     result.train = RefineSet(model, result.spec, train_set, options, config.refine,

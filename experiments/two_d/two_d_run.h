@@ -20,26 +20,26 @@ namespace ltldmp::experiments {
 
 enum class TwoDMode {
   kUnconstrained,  // imitation only
-  kTrain,          // imitation + eta * constraint on the training inputs ("constrained")
+  kConstrained,    // imitation + eta * constraint on the training inputs
   kAdversarial,    // + adversarial inputs (Algorithm 1)
-  kRefine,         // kTrain, then Ceres refinement of every scene's weights
+  kRefined,        // kConstrained, then Ceres refinement of every scene's weights
 };
 
-/// The mode names of the two_d kind (files, `ltldmp run --help`, results).
+/// The mode names of the two_d kind (files, `ltldmp run --help`, results): the words of the
+/// robot kind's modes for the same training. The last two are the names before they were one
+/// word per concept, `train` and `refine`: deprecated, still accepted (a file that uses them
+/// runs and resumes as before, its results keep the name it gave); NameOf gives the current one.
 inline constexpr base::Named<TwoDMode> kTwoDModeNames[] = {
-    {"unconstrained", TwoDMode::kUnconstrained},
-    {"train", TwoDMode::kTrain},
-    {"adversarial", TwoDMode::kAdversarial},
-    {"refine", TwoDMode::kRefine}};
+    {"unconstrained", TwoDMode::kUnconstrained}, {"constrained", TwoDMode::kConstrained},
+    {"adversarial", TwoDMode::kAdversarial},     {"refined", TwoDMode::kRefined},
+    {"train", TwoDMode::kConstrained},           {"refine", TwoDMode::kRefined}};
 
 std::string_view TwoDModeName(TwoDMode mode);
-// Throws base::InputError listing the valid names.
-TwoDMode ParseTwoDMode(std::string_view name);
 
 struct TwoDConfig {
   learn::demos::Task task = learn::demos::Task::kAvoid;
   learn::demos::SpecVariant variant = learn::demos::SpecVariant::kPaper;
-  TwoDMode mode = TwoDMode::kTrain;
+  TwoDMode mode = TwoDMode::kConstrained;
   int train_count = 1;  // demonstrations to train on (1: one-shot)
   int test_count = 0;   // unseen scenes to test on
   std::uint64_t seed = 0;

@@ -13,6 +13,7 @@
 #include <type_traits>
 
 #include "base/input_error.h"
+#include "base/name_table.h"
 
 namespace ltldmp::learn::dmp {
 
@@ -23,6 +24,10 @@ enum class DmpForm {
   // Ijspeert's original form (the paper's eq. 1-3): the forcing term is (g - y0) f(x).
   kIjspeert,
 };
+
+/// Their names in files, on the command line and in Python.
+inline constexpr base::Named<DmpForm> kDmpFormNames[] = {{"modified", DmpForm::kModified},
+                                                         {"ijspeert", DmpForm::kIjspeert}};
 
 struct DmpOptions {
   int basis = 30;        // N, number of radial basis functions

@@ -2,9 +2,10 @@
 // The imitation loss between a rollout and a demonstration (both T x D, rows are samples),
 // templated on the scalar for ceres::Jet.
 
+#include <Eigen/Core>
 #include <cmath>
 
-#include <Eigen/Core>
+#include "base/name_table.h"
 
 namespace ltldmp::learn::train {
 
@@ -12,6 +13,10 @@ enum class ImitationLoss {
   kSquared,       // paper eq. 4: mean over samples of the squared distance
   kMeanDistance,  // the authors' code: mean over samples of the distance
 };
+
+/// Their names in files and on the command line.
+inline constexpr base::Named<ImitationLoss> kImitationLossNames[] = {
+    {"squared", ImitationLoss::kSquared}, {"mean_distance", ImitationLoss::kMeanDistance}};
 
 template <typename T>
 T Imitation(const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& rollout,

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "base/input_error.h"
+#include "base/name_table.h"
 #include "learn/dmp/dmp.h"
 #include "learn/ltl/evaluate.h"
 #include "learn/train/imitation.h"
@@ -25,6 +26,10 @@ enum class RefineGradient {
   kAutodiff,  // ceres::Jet through the templated rollout and loss (the reference)
   kAdjoint,   // the analytic adjoints of the DMP and the LTL loss (same values, faster)
 };
+
+/// Their names in files and on the command line.
+inline constexpr base::Named<RefineGradient> kRefineGradientNames[] = {
+    {"autodiff", RefineGradient::kAutodiff}, {"adjoint", RefineGradient::kAdjoint}};
 
 struct RefineOptions {
   double eta = 1.0;

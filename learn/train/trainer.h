@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "base/input_error.h"
+#include "base/name_table.h"
 #include "learn/ltl/evaluate.h"
 #include "learn/train/imitation.h"
 #include "learn/train/model.h"
@@ -33,6 +34,12 @@ enum class Adversary {
   // negated-loss search never moves; ascending the positive loss does.
   kConstraintAscent,
 };
+
+/// Their names in files and on the command line.
+inline constexpr base::Named<Adversary> kAdversaryNames[] = {
+    {"pgd", Adversary::kProjectedGradient},
+    {"ascent", Adversary::kConstraintAscent},
+    {"random", Adversary::kRandomSample}};
 
 struct TrainOptions {
   TrainMode mode = TrainMode::kTrain;

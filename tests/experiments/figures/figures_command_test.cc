@@ -34,7 +34,7 @@ settings:
   save_scenes: 1
 grid:
   task: [avoid, patrol, steady, slow]
-  mode: [unconstrained, train]
+  mode: [unconstrained, constrained]
 )");
     scratch_.Write("loss.yaml", R"(name: tiny_loss
 kind: two_d
@@ -47,7 +47,7 @@ settings:
   hidden: "8,8"
   log_every: 2
 grid:
-  mode: [train, adversarial]
+  mode: [constrained, adversarial]
   seed: [0, 1]
 )");
     scratch_.Write("figures.yaml", R"(name: tiny
@@ -60,7 +60,7 @@ figures:
     type: loss_curve
     experiment: loss.yaml
     task: avoid
-    modes: [train, adversarial]
+    modes: [constrained, adversarial]
 )");
   }
 
@@ -93,13 +93,13 @@ TEST_F(FiguresCommandTest, AFigureWithoutMatchingRunsNamesWhatIsMissing) {
     type: loss_curve
     experiment: loss.yaml
     task: avoid
-    modes: [train, refine]
+    modes: [constrained, refined]
 )");
   const test::CliResult cli = test::RunCli({"figures", (scratch_.path() / "bad.yaml").string(),
                                             "--out", (scratch_.path() / "out").string()});
   EXPECT_EQ(cli.exit_code, 1);
   EXPECT_THAT(cli.err, HasSubstr("figure 'curves'"));
-  EXPECT_THAT(cli.err, HasSubstr("mode=refine"));
+  EXPECT_THAT(cli.err, HasSubstr("mode=refined"));
 }
 
 TEST_F(FiguresCommandTest, AMissingExperimentFileIsAnInputError) {

@@ -9,6 +9,8 @@
 #include <string>
 
 #include "base/input_error.h"
+#include "base/name_table.h"
+#include "experiments/robot/robot_run.h"
 #include "experiments/two_d/two_d_kind.h"
 #include "tests/experiments/run_cli.h"
 #include "tests/support/scratch_dir.h"
@@ -33,7 +35,7 @@ TwoDConfig SmallConfig(learn::demos::Task task, TwoDMode mode) {
 }
 
 TEST(RunTwoD, SameSeedGivesBitIdenticalMetrics) {
-  for (TwoDMode mode : {TwoDMode::kUnconstrained, TwoDMode::kTrain, TwoDMode::kAdversarial}) {
+  for (TwoDMode mode : {TwoDMode::kUnconstrained, TwoDMode::kConstrained, TwoDMode::kAdversarial}) {
     SCOPED_TRACE(std::string(TwoDModeName(mode)));
     const TwoDConfig config = SmallConfig(learn::demos::Task::kAvoid, mode);
     const TwoDResult a = RunTwoD(config);
@@ -49,12 +51,13 @@ TEST(RunTwoD, SameSeedGivesBitIdenticalMetrics) {
 TEST(RunTwoD, ConstrainedTrainingLowersTheConstraintLossOfTheTrainingSet) {
   const TwoDResult unconstrained =
       RunTwoD(SmallConfig(learn::demos::Task::kAvoid, TwoDMode::kUnconstrained));
-  const TwoDResult constrained = RunTwoD(SmallConfig(learn::demos::Task::kAvoid, TwoDMode::kTrain));
+  const TwoDResult constrained =
+      RunTwoD(SmallConfig(learn::demos::Task::kAvoid, TwoDMode::kConstrained));
   EXPECT_LT(constrained.train.constraint_soft, unconstrained.train.constraint_soft);
 }
 
 TEST(RunTwoD, RefineModeSatisfiesAvoidOnEveryScene) {
-  TwoDConfig config = SmallConfig(learn::demos::Task::kAvoid, TwoDMode::kRefine);
+  TwoDConfig config = SmallConfig(learn::demos::Task::kAvoid, TwoDMode::kRefined);
   config.train_count = 2;
   config.test_count = 1;
   const TwoDResult result = RunTwoD(config);
@@ -64,7 +67,7 @@ TEST(RunTwoD, RefineModeSatisfiesAvoidOnEveryScene) {
 }
 
 TEST(RunTwoD, SavesTheRequestedScenesWithTheirMotions) {
-  TwoDConfig config = SmallConfig(learn::demos::Task::kPatrol, TwoDMode::kTrain);
+  TwoDConfig config = SmallConfig(learn::demos::Task::kPatrol, TwoDMode::kConstrained);
   config.save_scenes = 2;
   const TwoDResult result = RunTwoD(config);
   ASSERT_EQ(result.saved.size(), 4u);  // 2 train + 2 test
@@ -81,7 +84,7 @@ TEST(RunTwoD, SavesTheRequestedScenesWithTheirMotions) {
 }
 
 TEST(RunTwoD, RejectsAnEmptyTrainingSet) {
-  TwoDConfig config = SmallConfig(learn::demos::Task::kAvoid, TwoDMode::kTrain);
+  TwoDConfig config = SmallConfig(learn::demos::Task::kAvoid, TwoDMode::kConstrained);
   config.train_count = 0;
   EXPECT_THAT([&] { RunTwoD(config); },
               ::testing::ThrowsMessage<base::InputError>(HasSubstr("train_count")));
@@ -150,7 +153,7 @@ grid:
 }
 
 TEST(RunTwoD, ACustomSpecReplacesTheTasks) {
-  TwoDConfig config = SmallConfig(learn::demos::Task::kAvoid, TwoDMode::kTrain);
+  TwoDConfig config = SmallConfig(learn::demos::Task::kAvoid, TwoDMode::kConstrained);
   config.spec = "G(norm(p - o2)^2 >= 0.1) & G(p[1] <= 1.1)";
   const TwoDResult result = RunTwoD(config);
   EXPECT_EQ(result.spec, config.spec);
@@ -170,6 +173,23 @@ grid:
   EXPECT_NE(cli.exit_code, 0);
   EXPECT_THAT(cli.err, HasSubstr("bad_spec.yaml:4"));
   EXPECT_THAT(cli.err, HasSubstr("o9"));
+}
+
+// One word per concept across both kinds: the robot kind's constrained and refined. The old
+// names still read, as the same modes, and are written as the new ones.
+TEST(TwoDModeNames, OldNamesReadAsTheModesOfTheRobotKindsWords) {
+  EXPECT_EQ(base::ValueOf(kTwoDModeNames, "constrained", "mode"), TwoDMode::kConstrained);
+  EXPECT_EQ(base::ValueOf(kTwoDModeNames, "train", "mode"), TwoDMode::kConstrained);
+  EXPECT_EQ(base::ValueOf(kTwoDModeNames, "refined", "mode"), TwoDMode::kRefined);
+  EXPECT_EQ(base::ValueOf(kTwoDModeNames, "refine", "mode"), TwoDMode::kRefined);
+  EXPECT_EQ(TwoDModeName(TwoDMode::kConstrained), "constrained");
+  EXPECT_EQ(TwoDModeName(TwoDMode::kRefined), "refined");
+  for (const robot::RobotMode mode :
+       {robot::RobotMode::kUnconstrained, robot::RobotMode::kConstrained,
+        robot::RobotMode::kAdversarial, robot::RobotMode::kRefined}) {
+    EXPECT_NE(base::FindNamed(kTwoDModeNames, base::NameOf(robot::kRobotModeNames, mode)), nullptr)
+        << base::NameOf(robot::kRobotModeNames, mode);
+  }
 }
 
 }  // namespace
