@@ -38,6 +38,7 @@ constexpr MetricTask kPour = MetricTask::kPour;
 constexpr MetricTask kReach = MetricTask::kReach;
 constexpr Aggregate kMean = Aggregate::kMean;
 
+// One row per metric: a table, not logic, as long as the list of what an episode reports.
 std::vector<EpisodeMetric> MakeTable() {
   return {
       {"task", "", kMean, "", kAny, "the scene's task: pour or reach",

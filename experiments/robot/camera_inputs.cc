@@ -125,6 +125,57 @@ void RequireColor(const render::ColorSegmentation& color, const std::string& fie
   }
 }
 
+// The task's objects as the camera looks for them, in SceneObjects order.
+std::vector<ObjectModel> TaskObjectModels(const sim::Scene& scene, RobotTask task,
+                                          const CameraInputsOptions& options) {
+  const sim::SceneSpec& spec = scene.spec();
+  std::vector<ObjectModel> models;
+  if (task == RobotTask::kPour) {
+    const Eigen::Vector3d& inner = spec.pour.container_inner_size;
+    if (inner.x() != inner.y()) {
+      throw base::InputError(
+          "EstimateSceneObjects: SceneSpec.pour.container_inner_size: expected a square "
+          "footprint (x == y) for the rim fit, got x " +
+          std::to_string(inner.x()) + ", y " + std::to_string(inner.y()));
+    }
+    models.push_back(
+        {"container", scene.container_body(), &options.container,
+         spec.pour.container_inner_size.z(),
+         0.5 * (spec.pour.container_inner_size.x() + spec.pour.container_wall_thickness_m)});
+  } else {
+    models.push_back({"bowl", scene.bowl_body(), &options.bowl, spec.reach.bowl_height_m / 2});
+    models.push_back(
+        {"green", scene.green_cube_body(), &options.green_cube, spec.reach.green_cube_size_m / 2});
+    models.push_back(
+        {"red", scene.red_cube_body(), &options.red_cube, spec.reach.red_cube_size_m / 2});
+  }
+  return models;
+}
+
+// Where an object found in `pixels` is (world frame): the middle of its points' box in x and
+// y (a rim fit for an open box), its top minus the object's height above its reported point.
+Eigen::Vector3d LocateInWorld(const render::Frame& frame, const render::CameraPose& camera,
+                              const std::vector<int>& pixels, const ObjectModel& object) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(pixels.size());
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf);
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-kInf);
+  for (int i : pixels) {
+    const int row = i / frame.width, column = i % frame.width;
+    const Eigen::Vector3d p = render::BackProject(camera, frame.width, frame.height, column + 0.5,
+                                                  row + 0.5, frame.depth_m[i]);
+    points.push_back(p);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  Eigen::Vector3d world(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()),
+                        hi.z() - object.top_above_point_m);
+  if (object.rim_half_size_m > 0.0) {
+    world.head<2>() = FitRim(points, hi.z(), object.rim_half_size_m, world.head<2>());
+  }
+  return world;
+}
+
 }  // namespace
 
 void CameraInputsOptions::Validate() const {
@@ -154,26 +205,7 @@ CameraInputs EstimateSceneObjects(const sim::Scene& scene, const mjData& data,
   const sim::SceneSpec& spec = scene.spec();
   const RobotTask task = spec.task == sim::Task::kPour ? RobotTask::kPour : RobotTask::kReach;
 
-  std::vector<ObjectModel> models;
-  if (task == RobotTask::kPour) {
-    const Eigen::Vector3d& inner = spec.pour.container_inner_size;
-    if (inner.x() != inner.y()) {
-      throw base::InputError(
-          "EstimateSceneObjects: SceneSpec.pour.container_inner_size: expected a square "
-          "footprint (x == y) for the rim fit, got x " +
-          std::to_string(inner.x()) + ", y " + std::to_string(inner.y()));
-    }
-    models.push_back(
-        {"container", scene.container_body(), &options.container,
-         spec.pour.container_inner_size.z(),
-         0.5 * (spec.pour.container_inner_size.x() + spec.pour.container_wall_thickness_m)});
-  } else {
-    models.push_back({"bowl", scene.bowl_body(), &options.bowl, spec.reach.bowl_height_m / 2});
-    models.push_back(
-        {"green", scene.green_cube_body(), &options.green_cube, spec.reach.green_cube_size_m / 2});
-    models.push_back(
-        {"red", scene.red_cube_body(), &options.red_cube, spec.reach.red_cube_size_m / 2});
-  }
+  const std::vector<ObjectModel> models = TaskObjectModels(scene, task, options);
   const auto truth = SceneObjects(task, scene.layout());
   LTLDMP_DEMAND_EQ(truth.size(), models.size());  // both list the task's objects
 
@@ -219,23 +251,7 @@ CameraInputs EstimateSceneObjects(const sim::Scene& scene, const mjData& data,
       if (!result.failure.empty()) result.failure += "; ";
       result.failure += estimate.reason;
     } else {
-      std::vector<Eigen::Vector3d> points;
-      points.reserve(pixels.size());
-      Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf);
-      Eigen::Vector3d hi = Eigen::Vector3d::Constant(-kInf);
-      for (int i : pixels) {
-        const int row = i / frame.width, column = i % frame.width;
-        const Eigen::Vector3d p = render::BackProject(camera, frame.width, frame.height,
-                                                      column + 0.5, row + 0.5, frame.depth_m[i]);
-        points.push_back(p);
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-      }
-      Eigen::Vector3d world(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()),
-                            hi.z() - object.top_above_point_m);
-      if (object.rim_half_size_m > 0.0) {
-        world.head<2>() = FitRim(points, hi.z(), object.rim_half_size_m, world.head<2>());
-      }
+      const Eigen::Vector3d world = LocateInWorld(frame, camera, pixels, object);
       estimate.found = true;
       estimate.estimate_torso = world - scene.layout().world_from_torso;
       estimate.error_m = (estimate.estimate_torso - estimate.truth_torso).norm();
