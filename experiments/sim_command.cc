@@ -7,6 +7,7 @@
 #include <memory>
 #include <utility>
 
+#include "base/demo_folder.h"
 #include "base/format_number.h"
 #include "base/input_error.h"
 #include "base/name_table.h"
@@ -125,17 +126,22 @@ int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
   try {
     const sim::SceneSpec spec = robot::LoadSceneConfig(args.scene_path);
     const sim::PoseTrajectory demo = DemonstrationOf(args.scene_path, args.seed, args.style);
+    // The authors' pair first: if it is refused (it exists, no --overwrite), nothing is written.
+    if (!args.authors_dir.empty()) {
+      sim::WriteAuthorsDemo(demo, args.authors_dir, args.index, args.overwrite);
+    }
     sim::WriteTrajectoryCsv(demo, args.out_path);
     out << "wrote " << args.out_path << ": " << sim::TaskName(spec.task) << " demonstration, seed "
         << args.seed;
-    if (spec.task == sim::Task::kPour) out << ", style " << base::NameOf(sim::kPourStyleNames, args.style);
+    if (spec.task == sim::Task::kPour) {
+      out << ", style " << base::NameOf(sim::kPourStyleNames, args.style);
+    }
     out << ", " << demo.poses.rows() << " samples over " << Readable(demo.duration_s) << " s\n";
     if (!args.authors_dir.empty()) {
-      sim::WriteAuthorsDemo(demo, args.authors_dir, args.index, args.overwrite);
       const std::filesystem::path dir(args.authors_dir);
-      const std::string suffix = std::to_string(args.index) + ".txt";
-      out << "wrote " << (dir / ("start-state-" + suffix)).string() << " and "
-          << (dir / ("rollout-" + suffix)).string() << " (authors' format)\n";
+      out << "wrote " << (dir / base::DemoStartStateName(static_cast<size_t>(args.index))).string()
+          << " and " << (dir / base::DemoRolloutName(static_cast<size_t>(args.index))).string()
+          << " (authors' format)\n";
     }
     return kExitSuccess;
   } catch (const std::exception& e) {

@@ -108,6 +108,7 @@ TEST(DemoCommand, AnExistingAuthorsPairNeedsOverwrite) {
   };
   ASSERT_EQ(demo("4", false).exit_code, kExitSuccess);
   const std::vector<std::string> seed4 = ReadLines(authors / "rollout-1.txt");
+  const std::vector<std::string> csv4 = ReadLines(csv);
 
   const CliResult refused = demo("5", false);
   EXPECT_EQ(refused.exit_code, kExitInputError);
@@ -115,6 +116,8 @@ TEST(DemoCommand, AnExistingAuthorsPairNeedsOverwrite) {
                              "': start-state-1.txt already exists; refusing to overwrite the "
                              "pair (pass --overwrite, or overwrite = true, to replace it)\n");
   EXPECT_EQ(ReadLines(authors / "rollout-1.txt"), seed4);
+  EXPECT_EQ(ReadLines(csv), csv4);  // a refused pair writes nothing, the CSV neither
+  EXPECT_EQ(refused.out, "");
 
   const CliResult replaced = demo("5", true);
   ASSERT_EQ(replaced.exit_code, kExitSuccess) << replaced.err;
