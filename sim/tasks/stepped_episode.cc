@@ -84,7 +84,21 @@ SteppedEpisode::SteppedEpisode(const Scene& scene, SteppedEpisodeOptions options
       options_.control_period_s > 0
           ? options_.control_period_s
           : spec.episode_duration_s / static_cast<double>(spec.episode_samples - 1);
-  physics_steps_ = std::max(1L, std::lround(period / scene.model().opt.timestep));
+  const double timestep = scene.model().opt.timestep;
+  physics_steps_ = std::max(1L, std::lround(period / timestep));
+  // A given period is kept exactly or refused: rounding it silently would change the dynamics
+  // the caller asked for (0.001 s would become one 2 ms step).
+  const double steps = options_.control_period_s / timestep;
+  if (options_.control_period_s > 0 &&
+      (steps < 1 - 1e-9 || std::abs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps))) {
+    const double below = std::max(1.0, std::floor(steps)) * timestep;
+    const double above = std::max(1.0, std::ceil(steps)) * timestep;
+    throw base::InputError(
+        "SteppedEpisodeOptions.control_period_s: expected a whole multiple of the scene's "
+        "physics step (timestep_s " +
+        Number(timestep) + " s), got " + Number(options_.control_period_s) + " s (nearest: " +
+        (below == above ? Number(below) : Number(below) + " or " + Number(above)) + " s)");
+  }
 }
 
 SteppedEpisode::~SteppedEpisode() = default;
@@ -105,6 +119,11 @@ XyzRpy SteppedEpisode::ToolPose() const { return scene_.ToolPoseInTorso(data());
 PourMetrics SteppedEpisode::Pour() const {
   LTLDMP_DEMAND(scene_.spec().task == Task::kPour);  // callers ask for their scene's task
   return MeasurePour(scene_, data());
+}
+
+LivePourMetrics SteppedEpisode::LivePour() const {
+  LTLDMP_DEMAND(scene_.spec().task == Task::kPour);
+  return MeasureLivePour(scene_, data());
 }
 
 ReachMetrics SteppedEpisode::Reach() const {
@@ -211,7 +230,10 @@ StepOutcome SteppedEpisode::StepPr2(const XyzRpy& target) {
   mjData& d = *data_;
   StepOutcome outcome;
   const IkResult solved = scratch_ik_->Solve(PoseFromXyzRpy(target), setpoint_, scratch_->data());
-  if (!solved.converged) outcome.issues.push_back({steps_, solved.reason});
+  if (!solved.converged) {
+    outcome.ik_converged = false;
+    outcome.issues.push_back({steps_, solved.reason});
+  }
   const double dt = m.opt.timestep;
   const HermiteSegment segment =
       SegmentTo(setpoint_, setpoint_velocity_, solved.q, static_cast<double>(physics_steps_) * dt);

@@ -35,8 +35,10 @@ namespace ltldmp::sim {
 
 struct SteppedEpisodeOptions {
   /// Simulated time of one Step (s); 0: the scene's sample period, episode_duration_s /
-  /// (episode_samples - 1) (0.05 s, the 20 Hz of the demonstrations). Rounded to whole physics
-  /// steps (at least one).
+  /// (episode_samples - 1) (0.05 s, the 20 Hz of the demonstrations), rounded to whole physics
+  /// steps. A period given here must be a whole multiple (>= 1) of the scene's physics step
+  /// (timestep_s, 2 ms), to 1e-9 relative: the SteppedEpisode constructor throws
+  /// base::InputError naming the nearest multiples otherwise.
   double control_period_s = 0;
   /// PR-2: time the start pose is held after Reset (as ExecutionOptions::settle_s), s >= 0.
   double settle_s = 0.2;
@@ -58,6 +60,9 @@ struct StepOutcome {
   double tracking_error_m = 0;
   /// PR-2: physics steps of this step in which a motor asked more than its effort limit.
   long saturated_steps = 0;
+  /// PR-2: false if the IK of the target did not converge (the arm went to the best
+  /// configuration found; the reason is in `issues`). Always true with floating hands.
+  bool ik_converged = true;
   /// IK that did not converge, torque saturation, MuJoCo warnings (sample = step index).
   std::vector<EpisodeIssue> issues;
 };
@@ -102,6 +107,9 @@ class SteppedEpisode {
   /// Pour scenes only (LTLDMP_DEMAND): where the balls are now (a ball in the air counts as spilled
   /// until it lands).
   PourMetrics Pour() const;
+  /// Pour scenes only (LTLDMP_DEMAND): where the balls are now and which of them are still in
+  /// flight (MeasureLivePour): a pour is over when no ball is in the cup and none in flight.
+  LivePourMetrics LivePour() const;
   /// Reach scenes only (LTLDMP_DEMAND): metrics of the tool path since Reset() (PR-2: the tool at
   /// every Step; floating hands: at every physics step, as RunEpisode).
   ReachMetrics Reach() const;

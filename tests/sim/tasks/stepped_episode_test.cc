@@ -3,9 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "base/input_error.h"
@@ -93,16 +95,74 @@ TEST(SteppedEpisode, SteppingTheDemonstrationFollowsRunEpisodeClosely) {
   EXPECT_EQ(reach.reached_target, planned.reach.reached_target);
 }
 
-TEST(SteppedEpisode, ControlPeriodIsRoundedToPhysicsSteps) {
+TEST(SteppedEpisode, ControlPeriodIsAWholeNumberOfPhysicsSteps) {
   SceneSpec spec;
   spec.task = Task::kReach;
   const Scene scene(spec, SampleLayout(spec, 0));
   EXPECT_EQ(SteppedEpisode(scene).physics_steps_per_step(), 25);  // 5 s / 99 samples, 2 ms
   SteppedEpisodeOptions options;
-  options.control_period_s = 0.011;
+  options.control_period_s = 0.012;
   const SteppedEpisode episode(scene, options);
   EXPECT_EQ(episode.physics_steps_per_step(), 6);
   EXPECT_NEAR(episode.control_period_s(), 0.012, 1e-15);
+  // Not a multiple of the 2 ms step: refused, with the nearest multiples.
+  for (const auto& [period, nearest] :
+       {std::pair{0.011, "nearest: 0.01 or 0.012 s"}, std::pair{0.001, "nearest: 0.002 s"}}) {
+    options.control_period_s = period;
+    try {
+      SteppedEpisode bad(scene, options);
+      FAIL() << "no exception for " << period;
+    } catch (const base::InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("control_period_s: expected a whole multiple of the "
+                                      "scene's physics step (timestep_s 0.002 s)"));
+      EXPECT_THAT(e.what(), HasSubstr(nearest));
+    }
+  }
+}
+
+TEST(SteppedEpisode, LivePourSaysWhenTheBallsHaveSettled) {
+  SceneSpec spec;
+  spec.pour.ball_count = 20;
+  const SceneLayout layout = SampleLayout(spec, 1);
+  const Scene scene(spec, layout, Carrier::kFloatingHands);
+  SteppedEpisode episode(scene);
+  episode.Reset();
+  LivePourMetrics live = episode.LivePour();
+  EXPECT_EQ(live.balls_in_cup, 20);
+  EXPECT_EQ(live.balls_in_flight, 0);
+  // Turn the cup upside down over the container and hold it: balls fly, then none is left in
+  // the cup or in the air.
+  bool saw_flight = false;
+  for (int k = 0; k < 80; ++k) {
+    XyzRpy target = layout.left_start;
+    target(3) = spec.pour.pour_roll_rad * std::min(1.0, (k + 1) / 10.0);
+    const StepOutcome outcome = episode.Step(target);
+    ASSERT_TRUE(outcome.ok) << outcome.stop_reason;
+    EXPECT_TRUE(outcome.ik_converged);  // floating hands
+    live = episode.LivePour();
+    saw_flight = saw_flight || live.balls_in_flight > 0;
+    const PourMetrics settled = episode.Pour();
+    EXPECT_EQ(live.balls_in_flight + live.balls_spilled, settled.balls_spilled);
+    EXPECT_EQ(live.balls_in_cup, settled.balls_in_cup);
+  }
+  EXPECT_TRUE(saw_flight);
+  EXPECT_EQ(live.balls_in_cup, 0);
+  EXPECT_EQ(live.balls_in_flight, 0);
+}
+
+TEST(SteppedEpisode, IkFailureIsFlaggedInTheOutcome) {
+  SceneSpec spec;
+  spec.task = Task::kReach;
+  const SceneLayout layout = SampleLayout(spec, 0);
+  const Scene scene(spec, layout, Carrier::kPr2);
+  SteppedEpisode episode(scene);
+  episode.Reset();
+  EXPECT_TRUE(episode.Step(layout.left_start).ik_converged);
+  XyzRpy far = layout.left_start;
+  far(0) += 3.0;  // 3 m out: beyond the arm's reach
+  const StepOutcome outcome = episode.Step(far);
+  EXPECT_FALSE(outcome.ik_converged);
+  ASSERT_FALSE(outcome.issues.empty());
 }
 
 TEST(SteppedEpisode, BadUseIsReportedWithItsReason) {
