@@ -6,11 +6,17 @@
 #include <pybind11/stl.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <future>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <streambuf>
 #include <string>
+#include <thread>
 
 #include "experiments/cli.h"
 #include "experiments/runner/config.h"
@@ -87,8 +93,44 @@ std::string ErrorLines(const std::string& text) {
   return errors.empty() ? text : errors;
 }
 
+// Runs `work` on a thread of its own while this (the calling, main) thread waits without the
+// GIL and checks for signals every 50 ms: Python runs its SIGINT handler only on the main
+// thread, between bytecodes, so a C++ call that holds the main thread to its end would ignore
+// Ctrl-C until then. On KeyboardInterrupt (or any exception of a signal handler) `stop` is set
+// and the wait goes on until `work` returns; then the exception is raised.
+template <typename Work>
+void RunInterruptibly(std::atomic<bool>& stop, Work&& work) {
+  std::promise<void> done_promise;
+  std::future<void> done = done_promise.get_future();
+  std::thread worker([&] {
+    try {
+      work();
+      done_promise.set_value();
+    } catch (...) {
+      done_promise.set_exception(std::current_exception());
+    }
+  });
+  std::optional<py::error_already_set> interrupted;
+  {
+    py::gil_scoped_release release;
+    while (done.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      if (interrupted) continue;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) {
+        interrupted.emplace();  // takes the exception out of the interpreter
+        stop = true;
+      }
+    }
+  }
+  worker.join();
+  done.get();
+  if (interrupted) throw *interrupted;
+}
+
 // Runs the experiment; returns (exit code, results folder, table text). Raises ValueError for a
-// bad experiment file or arguments (the command line's exit codes 1 and 2).
+// bad experiment file or arguments (the command line's exit codes 1 and 2). Ctrl-C: no further
+// run starts, the runs in progress finish and are recorded, results.csv is merged, and then the
+// KeyboardInterrupt is raised.
 py::tuple RunExperiment(const std::string& file, const std::string& out, int jobs,
                         const std::string& shard, bool retry_failed) {
   experiments::runner::RunArgs args;
@@ -97,14 +139,15 @@ py::tuple RunExperiment(const std::string& file, const std::string& out, int job
   args.jobs = jobs;
   args.shard = shard;
   args.retry_failed = retry_failed;
+  std::atomic<bool> stop{false};
+  args.stop = &stop;
   const std::vector<experiments::runner::ExperimentKind>& kinds = experiments::ExperimentKinds();
   std::ostringstream table;
   PythonStderrBuffer stderr_buffer;
   std::ostream err(&stderr_buffer);
   int code = 0;
   std::string folder = out;
-  {
-    py::gil_scoped_release release;
+  RunInterruptibly(stop, [&] {
     experiments::runner::ProgressReporter::Options progress;
     progress.terminal = false;  // one line per run: a notebook or log shows no '\r' redraws
     code = experiments::runner::RunExperiment(args, kinds, table, err, progress);
@@ -116,7 +159,7 @@ py::tuple RunExperiment(const std::string& file, const std::string& out, int job
         // The run already reported what is wrong with the file.
       }
     }
-  }
+  });
   if (code == experiments::kExitUsageError || code == experiments::kExitInputError) {
     throw py::value_error(ErrorLines(stderr_buffer.text()));
   }

@@ -162,6 +162,7 @@ int RunExperiment(const RunArgs& args, const std::vector<ExperimentKind>& kinds,
     options.retry_failed = args.retry_failed;
     options.merge_only = args.merge_only;
     options.progress = progress;
+    options.stop = args.stop;
     const SweepSummary summary = RunSweep(config, options, out, err);
     return summary.Complete(args.merge_only) ? kExitSuccess : kExitRunsFailed;
   } catch (const std::exception& e) {

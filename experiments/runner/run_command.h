@@ -6,6 +6,7 @@
 //   ltldmp run FILE.yaml --list [--out DIR] [--shard K/N]
 // The experiment kinds it can run are handed in, so this file knows none of them.
 
+#include <atomic>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -30,6 +31,8 @@ struct RunArgs {
   bool retry_failed = false;    // recompute runs recorded as failed
   bool merge_only = false;      // only merge the folder's results into results.csv, table.md
   bool list = false;            // print the runs and whether each is done; run nothing
+  // SweepOptions::stop: when it turns true, no further run starts (ltldmp.run's Ctrl-C).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct Shard {

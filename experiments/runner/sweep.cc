@@ -104,6 +104,11 @@ void RunPending(const ExperimentKind& kind, const std::vector<const RunSpec*>& p
   ProgressReporter progress(err, options.progress, summary.shard_runs, summary.skipped);
   std::mutex mutex;  // guards the summary's counters
   auto perform_one = [&](size_t i) {
+    if (options.stop != nullptr && options.stop->load()) {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++summary.not_started;
+      return;
+    }
     const RunSpec& run = *pending[i];
     store.ClearFiles(run);
     progress.Started(run.index, run.id);
@@ -166,6 +171,10 @@ void PrintSummary(const SweepOptions& options, const ResultStore& store,
   } else {
     err << "merged " << summary.merged << " of " << summary.grid_runs << " runs into "
         << store.ResultsCsv().string() << " and " << store.TableMd().string() << "\n";
+  }
+  if (summary.not_started > 0) {
+    err << "note: stopped: " << summary.not_started << " runs of this shard were not started; "
+        << "running the experiment again does them\n";
   }
   if (summary.failed_before > 0) {
     err << "note: " << summary.failed_before << " runs of this shard were recorded as failed "

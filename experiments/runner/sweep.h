@@ -5,6 +5,7 @@
 // results.csv and table.md. Interrupting it at any moment loses at most the runs in progress;
 // running it again finishes the rest without duplicating anything.
 
+#include <atomic>
 #include <filesystem>
 #include <ostream>
 
@@ -22,6 +23,10 @@ struct SweepOptions {
   bool retry_failed = false;      // recompute runs recorded as failed
   bool merge_only = false;        // run nothing; only merge what the folder holds
   ProgressReporter::Options progress;
+  // When set, read before each run starts: once it is true no further run starts (the runs in
+  // progress finish and are recorded, and the merge happens as usual). ltldmp.run sets it on
+  // Ctrl-C. Must outlive RunSweep.
+  const std::atomic<bool>* stop = nullptr;
 
   // Throws base::InputError naming the bad field.
   void Validate() const;
@@ -38,6 +43,7 @@ struct SweepSummary {
   int merged = 0;               // rows in results.csv
   int missing = 0;              // grid runs without a result in the folder
   int removed_temporaries = 0;  // leftovers of interrupted writes
+  int not_started = 0;          // runs left out because SweepOptions::stop was set
   double wall_seconds = 0;
   double run_seconds = 0;  // summed over the runs computed now
 

@@ -41,8 +41,15 @@ def run(experiment, out=None, jobs=1, shard=None, retry_failed=False):
     retry_failed  rerun runs recorded as failed
 
     Runs already in the folder are kept (resumable, as the CLI). Progress goes to sys.stderr,
-    one line per run (as `ltldmp run` prints it when stderr is not a terminal). A bad file or argument raises ValueError with the CLI's message; failed runs
-    give a RuntimeWarning and their rows (status "failed", failure says why).
+    one line per run (as `ltldmp run` prints it when stderr is not a terminal). A bad file or
+    argument raises ValueError with the CLI's message; failed runs give a RuntimeWarning and
+    their rows (status "failed", failure says why).
+
+    Ctrl-C (KeyboardInterrupt) stops the experiment cleanly: no further run starts, the runs
+    in progress finish and are recorded (a run cannot be cut short midway), results.csv and
+    table.md are merged from the finished runs, and then KeyboardInterrupt is raised. As after
+    the command line is interrupted, the finished runs are kept and running again does the
+    rest.
     """
     path = pathlib.Path(os.fspath(experiment))
     if isinstance(jobs, bool) or not isinstance(jobs, int):

@@ -76,3 +76,47 @@ def test_build_info_is_what_the_cli_and_the_run_records_say(ltldmp_binary, tmp_p
     (row,) = ltldmp.run(experiment, out=tmp_path / "py")
     assert (row["commit"], row["build"], row["cpu"]) == (info["commit"], info["build"],
                                                          info["cpu"])
+
+
+INTERRUPTED = """\
+import sys
+import ltldmp
+try:
+    ltldmp.run(sys.argv[1], out=sys.argv[2], jobs=1)
+except KeyboardInterrupt:
+    print("KeyboardInterrupt")
+"""
+
+
+def test_ctrl_c_stops_the_run_and_keeps_the_finished_runs(tmp_path):
+    import os
+    import signal
+    import sys
+
+    experiment = tmp_path / "many.yaml"
+    experiment.write_text(SMALL_ONE_SHOT.replace("seed: {from: 0, count: 1}",
+                                                 "seed: {from: 0, count: 10}")
+                          .replace("task: [avoid, slow]", "task: [avoid]")
+                          .replace("mode: [unconstrained, train]", "mode: [train]")
+                          .replace("epochs: 30", "epochs: 600"))  # runs of a few 0.1 s
+    script = tmp_path / "interrupted.py"
+    script.write_text(INTERRUPTED)
+    child = subprocess.Popen([sys.executable, str(script), str(experiment), str(tmp_path / "out")],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             env=dict(os.environ))
+    lines = []
+    for line in child.stderr:  # Ctrl-C once the first run has finished
+        lines.append(line)
+        if "] ok " in line:
+            child.send_signal(signal.SIGINT)
+            break
+    stdout, rest = child.communicate(timeout=120)
+    lines.append(rest)
+    assert child.returncode == 0, "".join(lines)
+    assert stdout.strip() == "KeyboardInterrupt"
+    rows = ltldmp.experiments.read_results(tmp_path / "out" / "results.csv")
+    assert 1 <= len(rows) < 10, "".join(lines)  # 10 runs in the grid: it stopped
+    assert all(row["status"] == "ok" for row in rows)
+    assert "runs of this shard were not started" in "".join(lines)
+    # Running again does the rest.
+    assert len(ltldmp.run(experiment, out=tmp_path / "out", jobs=2)) == 10

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstddef>
@@ -235,6 +236,33 @@ TEST_F(SweepTest, RunsEveryRunAndFillsTheResultsFolder) {
   EXPECT_THAT(err_, HasSubstr("timing: 12 runs in "));
   EXPECT_THAT(err_, HasSubstr(" s summed over runs ("));
   EXPECT_THAT(err_, HasSubstr(" runs/s"));
+}
+
+TEST_F(SweepTest, StopStartsNoFurtherRunAndKeepsTheFinishedOnes) {
+  const ExperimentConfig config = Config();
+  std::atomic<bool> stop{false};
+  std::atomic<int> started{0};
+  probe_->on_run = [&](const RunContext&) {
+    if (++started == 5) stop = true;  // as Ctrl-C during the fifth run
+  };
+  SweepOptions options;
+  options.out_dir = Dir("out");
+  options.jobs = 1;
+  options.stop = &stop;
+  std::ostringstream out, err;
+  const SweepSummary summary = RunSweep(config, options, out, err);
+  EXPECT_EQ(summary.ran, 5) << "the run in progress finishes and is recorded";
+  EXPECT_EQ(summary.not_started, 7);
+  EXPECT_EQ(summary.merged, 5);
+  EXPECT_EQ(summary.missing, 7);
+  EXPECT_EQ(CountFiles(Dir("out") / "runs"), 5u);
+  EXPECT_FALSE(summary.Complete(false) && summary.missing == 0);
+  // The rerun does only the rest.
+  probe_->on_run = nullptr;
+  probe_->calls.clear();
+  const SweepSummary rest = Sweep(config, Dir("out"));
+  EXPECT_EQ(rest.skipped, 5);
+  EXPECT_EQ(rest.ran, 7);
 }
 
 TEST_F(SweepTest, ResumeRecomputesOnlyTheMissingRuns) {
