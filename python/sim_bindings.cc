@@ -176,9 +176,10 @@ py::tuple ReadCsv(const std::string& path) {
 // exception is render(), which may drop its cached renderer (rebuilt by the next call).
 class PyEpisode {
  public:
-  PyEpisode(const std::string& scene_path, long long seed, const std::string& carrier,
+  // `seed`: a layout seed, checked by ltldmp.sim (non-negative integers below 2^64).
+  PyEpisode(const std::string& scene_path, std::uint64_t seed, const std::string& carrier,
             double control_period_s, double settle_s)
-      : carrier_(ParseCarrier(carrier)), seed_(ParseSeed(seed)) {
+      : carrier_(ParseCarrier(carrier)), seed_(seed) {
     options_.control_period_s = control_period_s;
     options_.settle_s = settle_s;
     WithoutGil([&] {
@@ -192,8 +193,8 @@ class PyEpisode {
   // A new seed: the scene of that seed and an episode of it are made and reset aside, and
   // replace the current ones only if all of that succeeded. The same seed: the episode resets
   // itself, which also leaves it unchanged if it throws (SteppedEpisode::Reset).
-  void Reset(const std::optional<long long>& seed) {
-    const std::uint64_t next = seed ? ParseSeed(*seed) : seed_;
+  void Reset(const std::optional<std::uint64_t>& seed) {
+    const std::uint64_t next = seed ? *seed : seed_;
     WithoutGil([&] {
       std::unique_ptr<sim::Scene> scene;
       std::unique_ptr<sim::SteppedEpisode> episode;
@@ -238,6 +239,7 @@ class PyEpisode {
     d["tool"] = ArrayOf(Eigen::VectorXd(outcome.tool));
     d["tracking_error_m"] = outcome.tracking_error_m;
     d["saturated_steps"] = outcome.saturated_steps;
+    d["ik_converged"] = outcome.ik_converged;
     d["issues"] = ToPython(experiments::IssuesJson(outcome.issues));
     return d;
   }
@@ -262,6 +264,20 @@ class PyEpisode {
       so_far.reach = Ready().Reach();
     }
     return ToPython(experiments::TaskMetrics(spec_.task, so_far)).cast<py::dict>();
+  }
+
+  // Pour: the balls still in flight (SteppedEpisode::LivePour), which Metrics() counts as
+  // spilled; a pour is over when no ball is in the cup and none in flight.
+  int BallsInFlight() const { return Ready().LivePour().balls_in_flight; }
+
+  // The scene's offscreen buffer (offwidth, offheight: the largest image render() can make)
+  // and its cameras, for the environments' constructor checks.
+  py::tuple OffscreenSize() const {
+    const mjModel& model = Episode().scene().model();
+    return py::make_tuple(model.vis.global.offwidth, model.vis.global.offheight);
+  }
+  std::vector<std::string> CameraNames() const {
+    return render::CameraNames(Episode().scene().model());
   }
 
   py::dict Layout() const {
@@ -366,7 +382,7 @@ void BindSim(py::module_& m) {
   py::class_<PyEpisode>(m, "_Episode",
                         "The step-wise episode (sim/tasks/stepped_episode.h) behind PourEnv and "
                         "ReachEnv.")
-      .def(py::init<const std::string&, long long, const std::string&, double, double>(),
+      .def(py::init<const std::string&, std::uint64_t, const std::string&, double, double>(),
            py::arg("scene"), py::arg("seed"), py::arg("carrier"), py::arg("control_period_s"),
            py::arg("settle_s"))
       .def("reset", &PyEpisode::Reset, py::arg("seed") = py::none())
@@ -374,6 +390,9 @@ void BindSim(py::module_& m) {
       .def("tool_pose", &PyEpisode::ToolPose)
       .def("metrics", &PyEpisode::Metrics)
       .def("layout", &PyEpisode::Layout)
+      .def("balls_in_flight", &PyEpisode::BallsInFlight)
+      .def("camera_names", &PyEpisode::CameraNames)
+      .def_property_readonly("offscreen_size", &PyEpisode::OffscreenSize)
       .def("render", &PyEpisode::Render, py::arg("camera"), py::arg("width"), py::arg("height"))
       .def_property_readonly("time_s", &PyEpisode::Time)
       .def_property_readonly("steps", &PyEpisode::Steps)

@@ -28,7 +28,8 @@ def main():
     parser.add_argument("--frame", help="write the final state as a PNG (needs matplotlib)")
     args = parser.parse_args()
 
-    env = ltldmp.sim.PourEnv(scene="scenes/pour.yaml", seed=args.seed, carrier=args.carrier)
+    env = ltldmp.sim.PourEnv(scene="scenes/pour.yaml", seed=args.seed, carrier=args.carrier,
+                             render_mode="rgb_array" if args.frame else None)
     plan = ltldmp.sim.demonstration("scenes/pour.yaml", seed=args.seed, style=args.style)
     start = time.perf_counter()
     obs, info = env.reset(seed=args.seed)
@@ -51,7 +52,7 @@ def main():
           f"cup); return {ret:+.0f}; {info['steps']} steps, {info['time_s']:.2f} s simulated in "
           f"{seconds:.1f} s")
     if terminated:
-        print("stopped:", info["stop_reason"])
+        print("ended:", info["termination_reason"])
     if args.frame:
         try:
             import matplotlib
@@ -62,6 +63,7 @@ def main():
             return
         plt.imsave(args.frame, env.render())
         print("wrote", args.frame)
+    env.close()
 
 
 if __name__ == "__main__":

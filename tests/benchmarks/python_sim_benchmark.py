@@ -38,11 +38,11 @@ def main():
     for cls, scene in ((sim.PourEnv, "scenes/pour.yaml"), (sim.ReachEnv, "scenes/reach.yaml")):
         for carrier in ("pr2", "floating_hands"):
             plan = sim.demonstration(scene, seed=3)
-            env = cls(scene=scene, seed=3, carrier=carrier)
-            reset = best(lambda: env.reset(), args.repeats)
+            env = cls(scene=scene, seed=3, carrier=carrier, render_mode="rgb_array")
+            reset = best(lambda: env.reset(seed=3), args.repeats)  # the layout of the plan
 
             def steps():
-                env.reset()
+                env.reset(seed=3)
                 start = time.perf_counter()
                 for k in range(1, args.steps + 1):
                     env.step(plan[k])
@@ -51,7 +51,8 @@ def main():
             step = min(steps() for _ in range(args.repeats)) / args.steps
             env.render()  # the renderer is built on first use
             big = best(env.render, args.repeats)
-            small_env = cls(scene=scene, seed=3, carrier=carrier, render_size=(240, 320))
+            small_env = cls(scene=scene, seed=3, carrier=carrier, render_size=(240, 320),
+                            render_mode="rgb_array")
             small_env.reset()
             small_env.render()
             small = best(small_env.render, args.repeats)

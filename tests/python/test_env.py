@@ -57,7 +57,8 @@ def test_pour_reset_with_another_seed_moves_the_layout_deterministically(pour_en
 
 def test_render_gives_an_rgb_image(source_dir):
     env = ltldmp.sim.ReachEnv(scene=source_dir / "scenes" / "reach.yaml", seed=1,
-                              carrier="floating_hands", render_size=(120, 160))
+                              carrier="floating_hands", render_size=(120, 160),
+                              render_mode="rgb_array")
     env.reset()
     image = env.render()
     assert image.shape == (120, 160, 3) and image.dtype == np.uint8
@@ -65,9 +66,9 @@ def test_render_gives_an_rgb_image(source_dir):
     env.step(env.start_pose + np.array([0.05, 0, 0, 0, 0, 0]))
     moved = env.render()
     assert moved.shape == image.shape and not np.array_equal(moved, image)
-    env.camera = "nowhere"
     with pytest.raises(ValueError, match="unknown camera 'nowhere'.*overview"):
-        env.render()
+        env.camera = "nowhere"
+    assert env.camera == "overview" and np.array_equal(env.render(), moved)
 
 
 @pytest.mark.parametrize("carrier", ["pr2", "floating_hands"])

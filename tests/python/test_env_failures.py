@@ -57,6 +57,7 @@ def snapshot(env):
         "stopped": episode.stopped, "metrics": episode.metrics(),
         "physics_steps_per_step": episode.physics_steps_per_step,
         "episode_samples": episode.episode_samples, "task": episode.task,
+        "generator": env.np_random.bit_generator.state,
     }
 
 
@@ -77,8 +78,10 @@ def step_towards(env, k):
 
 def check_failed_reset_changes_nothing(env_class, scene):
     good, bad = good_and_bad_seeds(env_class, scene)
-    env = env_class(scene=scene, seed=good, carrier="pr2", render_size=(60, 80))
-    twin = env_class(scene=scene, seed=good, carrier="pr2", render_size=(60, 80))
+    env = env_class(scene=scene, seed=good, carrier="pr2", render_size=(60, 80),
+                    render_mode="rgb_array")
+    twin = env_class(scene=scene, seed=good, carrier="pr2", render_size=(60, 80),
+                     render_mode="rgb_array")
     for e in (env, twin):
         e.reset()
         for k in range(1, 4):
@@ -107,12 +110,11 @@ def check_failed_reset_changes_nothing(env_class, scene):
         assert info["steps"] == k
     assert_same(snapshot(env), snapshot(twin))
     assert np.array_equal(env.render(), twin.render())
-    # reset() without a seed restarts the old seed's episode; with it, too.
-    obs, info = env.reset()
+    # The failed resets left the layout generator as it was (snapshot: "generator"), and a
+    # seeded reset gives the twin's episode.
+    obs, info = env.reset(seed=good)
     obs_t, info_t = twin.reset(seed=good)
     assert np.array_equal(obs, obs_t) and info["steps"] == 0 and env.seed == good
-    obs, _ = env.reset(seed=good)
-    assert np.array_equal(obs, obs_t)
 
 
 def test_reach_env_failed_reset_with_a_new_seed_changes_nothing(tmp_path):
@@ -131,7 +133,8 @@ def test_env_whose_first_reset_fails_raises_until_a_reset_works(tmp_path):
     scene = tmp_path / "wide_start.yaml"
     scene.write_text(REACH_YAML)
     good, bad = good_and_bad_seeds(ltldmp.sim.ReachEnv, scene)
-    env = ltldmp.sim.ReachEnv(scene=scene, seed=bad, carrier="pr2", render_size=(60, 80))
+    env = ltldmp.sim.ReachEnv(scene=scene, seed=bad, carrier="pr2", render_size=(60, 80),
+                              render_mode="rgb_array")
     message = rf"reset\(seed={bad}\): .*{UNREACHABLE}.*unchanged \(still seed {bad}\)"
     with pytest.raises(RuntimeError, match=message):
         env.reset()
