@@ -13,19 +13,44 @@ Contents:
     dmp.Dmp        DMP rollouts (batched), their gradients, fits to demonstrations
     torch          ltl_loss: the loss as a torch.autograd.Function (needs PyTorch)
     sim            the MuJoCo pour and reach scenes: run_episode, render_episode,
-                   demonstration, and the environments PourEnv / ReachEnv
+                   demonstration, the environments PourEnv / ReachEnv (Gymnasium's
+                   interface) and check_env, Gymnasium's environment checker rules
     run            run(experiment_yaml, out=..., jobs=...): `ltldmp run`, returns results.csv rows
+    spaces         Box, Gymnasium's box space (gymnasium.spaces.Box when it is installed)
     build_info     build_info(): version, commit, build flags and CPU, as `ltldmp --version`
+    __version__    the version, as `ltldmp --version`
 
 Every function runs the same C++ code as the `ltldmp` command line. Arrays are float64 numpy
 arrays; shapes and values are checked and bad ones raise ValueError.
 """
 
 from ._ltldmp import Evaluation, Formula, FormulaError, build_info
-from . import dmp, sim
+from . import dmp, sim, spaces
 from .experiments import run
 
-__all__ = ["Evaluation", "Formula", "FormulaError", "build_info", "dmp", "run", "sim", "torch"]
+__all__ = ["Evaluation", "Formula", "FormulaError", "build_info", "dmp", "run", "sim", "spaces",
+           "torch", "__version__"]
+
+_evaluate = Formula.evaluate
+
+
+def _evaluate_with_signature(self, /, *, gamma=0.005, soft="mean", zeta=1.0, false_loss=1.0,
+                             margin=0.0, at=0, grad=False, **arrays):
+    return _evaluate(self, gamma=gamma, soft=soft, zeta=zeta, false_loss=false_loss,
+                     margin=margin, at=at, grad=grad, **arrays)
+
+
+# Formula.evaluate with its real signature (inspect.signature, help(), IDEs) in front of the
+# compiled one, which takes **kwargs; the defaults are ltl::LossOptions' (learn/ltl/evaluate.h).
+_evaluate_with_signature.__name__ = _evaluate_with_signature.__qualname__ = "evaluate"
+_evaluate_with_signature.__qualname__ = "Formula.evaluate"
+_evaluate_with_signature.__doc__ = _evaluate.__doc__.split("\n", 1)[1].lstrip("\n") \
+    if _evaluate.__doc__.startswith("evaluate(") else _evaluate.__doc__
+Formula.evaluate = _evaluate_with_signature
+
+#: The version of the C++ library this package was built with (CMake's project VERSION), as
+#: `ltldmp --version` and build_info()["version"].
+__version__ = build_info()["version"]
 
 
 def __getattr__(name):

@@ -18,6 +18,14 @@ __all__ = ["ltl_loss"]
 _OPTIONS = ("gamma", "soft", "zeta", "false_loss", "margin", "at")
 
 
+def _loss_tensor(result, first):
+    """The evaluation's loss as a tensor of the first argument's float dtype and device."""
+    return _torch.from_numpy(_np.asarray(result.loss, dtype=_np.float64).copy()).to(
+        dtype=first.dtype if first.is_floating_point() else _torch.float64,
+        device=first.device,
+    )
+
+
 class _LtlLoss(_torch.autograd.Function):
     @staticmethod
     def forward(ctx, formula, options, names, *tensors):
@@ -29,11 +37,7 @@ class _LtlLoss(_torch.autograd.Function):
         ctx.names = names
         ctx.grads = [_torch.from_numpy(_np.ascontiguousarray(result.grad[n])) for n in names]
         ctx.meta = [(t.dtype, t.device, t.shape) for t in tensors]
-        first = tensors[0]
-        return _torch.from_numpy(_np.asarray(result.loss, dtype=_np.float64).copy()).to(
-            dtype=first.dtype if first.is_floating_point() else _torch.float64,
-            device=first.device,
-        )
+        return _loss_tensor(result, tensors[0])
 
     @staticmethod
     def backward(ctx, grad_loss):
@@ -57,7 +61,9 @@ def ltl_loss(formula, **kwargs):
 
     Options as for Formula.evaluate (gamma, soft, zeta, false_loss, margin, at). Returns the
     loss, shape (B,) for a batch or () for one trace, differentiable with respect to every
-    tensor argument that requires grad (through ltldmp's adjoint pass).
+    tensor argument that requires grad (through ltldmp's adjoint pass). When no argument
+    requires grad, or under torch.no_grad(), only the loss is computed (no adjoint pass) and
+    the result has no grad_fn.
     """
     options = {k: kwargs.pop(k) for k in list(kwargs) if k in _OPTIONS}
     names = tuple(kwargs)
@@ -69,4 +75,10 @@ def ltl_loss(formula, **kwargs):
         tensors.append(value)
     if not tensors:
         raise ValueError("ltl_loss: expected the formula's signals and constants as tensors")
+    if not (_torch.is_grad_enabled() and any(t.requires_grad for t in tensors)):
+        # Nothing to differentiate (torch.no_grad(), or no input requires grad): the loss
+        # alone, without the adjoint pass.
+        arrays = {name: t.detach().to(device="cpu", dtype=_torch.float64).numpy()
+                  for name, t in zip(names, tensors)}
+        return _loss_tensor(formula.evaluate(grad=False, **options, **arrays), tensors[0])
     return _LtlLoss.apply(formula, options, names, *tensors)

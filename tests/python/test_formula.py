@@ -253,3 +253,22 @@ def test_bad_arrays_raise_value_errors_that_say_what_was_wrong():
     expect_value_error(r"signals\['p'\]: expected a dimension",
                        lambda: ltldmp.Formula(AVOID, signals={"p": "2"}))
     expect_value_error(r"at least one signal", lambda: ltldmp.Formula("true", signals={}))
+
+
+def test_version_and_evaluate_signature():
+    import inspect
+    import re
+
+    assert ltldmp.__version__ == ltldmp.build_info()["version"]
+    assert re.fullmatch(r"\d+\.\d+\.\d+", ltldmp.__version__)
+    parameters = inspect.signature(ltldmp.Formula.evaluate).parameters
+    assert list(parameters) == ["self", "gamma", "soft", "zeta", "false_loss", "margin", "at",
+                                "grad", "arrays"]
+    assert parameters["gamma"].default == 0.005 and parameters["soft"].default == "mean"
+    assert "Evaluates the formula at sample" in ltldmp.Formula.evaluate.__doc__
+    # The defaults are the compiled evaluate's: the same numbers as leaving them out there.
+    f = ltldmp.Formula("G(norm(p - o2)^2 >= 0.1)", signals={"p": 2}, constants={"o2": 2})
+    p = np.random.default_rng(0).random((8, 2))
+    ours = f.evaluate(p=p, o2=np.array([0.5, 0.5]), grad=True)
+    compiled = ltldmp._evaluate(f, p=p, o2=np.array([0.5, 0.5]), grad=True)
+    assert ours.loss == compiled.loss and np.array_equal(ours.grad["p"], compiled.grad["p"])

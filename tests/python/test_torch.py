@@ -61,3 +61,29 @@ def test_a_torch_network_learns_to_avoid_the_obstacle():
     last = constraint().item()
     assert first > 0.01
     assert last <= first / 10, (first, last)
+
+
+class _CountingFormula:
+    """A Formula that records the grad= of every evaluate() call."""
+
+    def __init__(self, formula):
+        self.formula, self.grads = formula, []
+
+    def evaluate(self, **kwargs):
+        self.grads.append(kwargs["grad"])
+        return self.formula.evaluate(**kwargs)
+
+
+def test_no_adjoint_pass_when_nothing_requires_grad():
+    f = _CountingFormula(ltldmp.Formula(AVOID, signals={"p": 2}, constants={"o2": 2}))
+    p = torch.rand((3, 8, 2), dtype=torch.float64, generator=torch.Generator().manual_seed(2))
+    o2 = torch.tensor([0.5, 0.5], dtype=torch.float64)
+    with_grad = ltl_loss(f, p=p.clone().requires_grad_(), o2=o2, gamma=0.05)
+    assert f.grads == [True] and with_grad.grad_fn is not None
+    plain = ltl_loss(f, p=p, o2=o2, gamma=0.05)  # no input requires grad
+    with torch.no_grad():
+        under_no_grad = ltl_loss(f, p=p.clone().requires_grad_(), o2=o2, gamma=0.05)
+    assert f.grads == [True, False, False]
+    assert plain.grad_fn is None and under_no_grad.grad_fn is None
+    assert torch.equal(plain, with_grad.detach()) and torch.equal(under_no_grad, plain)
+    assert plain.dtype == torch.float64 and plain.shape == (3,)
