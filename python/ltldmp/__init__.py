@@ -25,11 +25,11 @@ arrays; shapes and values are checked and bad ones raise ValueError.
 """
 
 from ._ltldmp import Evaluation, Formula, FormulaError, build_info
-from . import dmp, sim, spaces
+from . import dmp, sim, spaces, vector
 from .experiments import run
 
 __all__ = ["Evaluation", "Formula", "FormulaError", "build_info", "dmp", "run", "sim", "spaces",
-           "torch", "__version__"]
+           "torch", "vector", "__version__"]
 
 _evaluate = Formula.evaluate
 

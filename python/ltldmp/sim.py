@@ -28,6 +28,7 @@ package installed or in the build tree).
 """
 
 import copy
+import functools
 import os
 import pathlib
 
@@ -35,11 +36,11 @@ import numpy as np
 
 from ._ltldmp import sim as _sim
 from .env_checker import check_env
-from .spaces import Box, EnvBase
+from .spaces import Box, Closing, EnvBase
 
 __all__ = ["run_episode", "render_episode", "demonstration", "scene_info",
            "read_trajectory_csv", "write_trajectory_csv", "data_dir", "PourEnv", "ReachEnv",
-           "check_env", "check_seed", "WORKSPACE_LOW", "WORKSPACE_HIGH"]
+           "check_env", "check_seed", "make_vec", "WORKSPACE_LOW", "WORKSPACE_HIGH"]
 
 
 def data_dir():
@@ -217,7 +218,7 @@ def _as_pose(action, name="action"):
     return array
 
 
-class _SceneEnv(EnvBase):
+class _SceneEnv(Closing, EnvBase):
     """What PourEnv and ReachEnv share; see their docstrings."""
 
     _task = None
@@ -228,6 +229,14 @@ class _SceneEnv(EnvBase):
                  camera, render_mode, action_mode, out_of_bounds, max_delta_m, max_delta_rad,
                  terminate_on_failure):
         self._episode = None  # close() works even if the constructor raises below
+        # What pickling rebuilds the environment from (__getstate__).
+        self._arguments = dict(
+            scene=os.path.abspath(_scene_path(scene)), seed=seed, carrier=carrier,
+            max_steps=max_steps,
+            control_period_s=control_period_s, settle_s=settle_s, render_size=render_size,
+            camera=camera, render_mode=render_mode, action_mode=action_mode,
+            out_of_bounds=out_of_bounds, max_delta_m=max_delta_m, max_delta_rad=max_delta_rad,
+            terminate_on_failure=terminate_on_failure)
         scene = _scene_path(scene)
         task = scene_info(scene)["task"]
         if task != self._task:
@@ -417,12 +426,26 @@ class _SceneEnv(EnvBase):
         RuntimeError afterwards; closing again does nothing."""
         self._episode = None
 
-    def __enter__(self):
-        return self
+    def __getstate__(self):
+        """Pickling (and copy.deepcopy): the constructor's arguments, the current layout seed,
+        the camera and np_random, from which __setstate__ rebuilds the environment. The copy
+        has the current layout and continues the same sequence of layouts: its reset() (without
+        a seed) builds the layout the original's reset() would. The physics state of an episode
+        under way is not carried: the copy needs reset() before step(), as a new environment
+        does. A closed environment cannot be pickled (RuntimeError)."""
+        episode = self._open()
+        return {"arguments": dict(self._arguments, seed=episode.seed),
+                "camera": self._camera, "np_random": self._np_random,
+                "pending_seed": self._pending_seed}
 
-    def __exit__(self, *exc):
-        self.close()
-        return False
+    def __setstate__(self, state):
+        _SceneEnv.__init__(self, **state["arguments"])
+        self.camera = state["camera"]
+        self._np_random = state["np_random"]
+        self._pending_seed = state["pending_seed"]
+
+    def __reduce__(self):
+        return (_rebuilt, (type(self),), self.__getstate__())
 
     def __repr__(self):
         state = "closed" if self._episode is None else f"seed {self._episode.seed}"
@@ -544,6 +567,11 @@ _ENV_PARAMETERS = """Parameters (all checked here; a bad one raises ValueError n
         terminate_on_failure  end the episode when the PR-2's IK of the target fails or a motor
                               hits its torque limit in the step (info["termination_reason"] says
                               which); False: such steps are only listed in info["issues"]"""
+
+
+def _rebuilt(env_class):
+    """An uninitialised env_class, which __setstate__ then builds (pickling)."""
+    return env_class.__new__(env_class)
 
 
 class PourEnv(_SceneEnv):
@@ -713,3 +741,39 @@ class ReachEnv(_SceneEnv):
         return reward, None
 
 
+
+
+_TASKS = {"pour": PourEnv, "reach": ReachEnv}
+_VECTORIZATIONS = ("sync", "subprocess")
+
+
+def make_vec(task, n, *, vectorization="sync", seed=None, context="spawn", **env_kwargs):
+    """n environments of `task` ("pour": PourEnv, "reach": ReachEnv) as one vector env with
+    Gymnasium's vector API (ltldmp.vector's docstring: shapes, infos, next-step autoreset).
+
+    vectorization  "sync" (SyncVectorEnv: one after the other in this process) or
+                   "subprocess" (SubprocVectorEnv: a worker process each, all at once;
+                   context: the multiprocessing start method, "spawn" or "forkserver")
+    seed           env i is constructed with seed + i (None: seed i), as reset(seed=s) seeds
+                   env i with s + i
+    env_kwargs     the environments' other constructor arguments (scene, carrier, ...)
+
+        with ltldmp.sim.make_vec("pour", 4, vectorization="subprocess", seed=0) as envs:
+            obs, infos = envs.reset(seed=3)          # obs (4, 15)
+            obs, rewards, terminated, truncated, infos = envs.step(actions)  # actions (4, 6)
+    """
+    from . import vector
+    if task not in _TASKS:
+        raise ValueError(f"task: expected 'pour' or 'reach', got {task!r}")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValueError(f"n: expected an integer >= 1, got {n!r}")
+    if vectorization not in _VECTORIZATIONS:
+        raise ValueError(f"vectorization: expected 'sync' or 'subprocess', got "
+                         f"{vectorization!r}")
+    first = 0 if seed is None else check_seed(seed)
+    if first + int(n) > _SEED_LIMIT:
+        raise ValueError(f"seed: seed + n - 1 must be below 2**64, got seed {first}, n {n}")
+    makers = [functools.partial(_TASKS[task], seed=first + i, **env_kwargs) for i in range(n)]
+    if vectorization == "sync":
+        return vector.SyncVectorEnv(makers)
+    return vector.SubprocVectorEnv(makers, context=context)

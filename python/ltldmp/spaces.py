@@ -16,7 +16,7 @@ try:  # pragma: no cover - gymnasium is optional
 except ImportError:  # pragma: no cover
     _gymnasium = None
 
-__all__ = ["Box", "EnvBase", "HAVE_GYMNASIUM"]
+__all__ = ["Box", "EnvBase", "Closing", "HAVE_GYMNASIUM"]
 
 HAVE_GYMNASIUM = _gymnasium is not None
 
@@ -104,3 +104,15 @@ Box = _gymnasium.spaces.Box if HAVE_GYMNASIUM else _Box
 
 # What ltldmp.sim's environments derive from: gymnasium.Env when gymnasium is importable.
 EnvBase = _gymnasium.Env if HAVE_GYMNASIUM else object
+
+
+class Closing:
+    """The `with` statement of the environments and vector envs: leaving the block calls
+    close()."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False

@@ -4,7 +4,7 @@ execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest"
 if(ltldmp_no_pytest)
   message(FATAL_ERROR "the Python tests need pytest; on Debian 12: apt-get install python3-pytest")
 endif()
-foreach(suite formula dmp torch sim env env_failures gym run locale)
+foreach(suite formula dmp torch sim env env_failures gym vector run locale)
   add_test(NAME python.${suite}
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_${suite}.py)

@@ -38,3 +38,25 @@ def check(ltldmp_binary):
         return json.loads(done.stdout)
 
     return run
+
+
+# A pour scene with few balls (the checker resets it often; the scene's 100 balls take 0.5 s a
+# reset with the PR-2).
+SMALL_POUR = """\
+task: pour
+pour:
+  ball_count: 12
+  settle_s: 0.3
+"""
+
+
+@pytest.fixture(scope="session")
+def reach_scene(source_dir):
+    return source_dir / "scenes" / "reach.yaml"
+
+
+@pytest.fixture(scope="session")
+def small_pour(tmp_path_factory):
+    path = tmp_path_factory.mktemp("scenes") / "small_pour.yaml"
+    path.write_text(SMALL_POUR)
+    return path
