@@ -267,7 +267,9 @@ class SubprocVectorEnv(_VectorEnv):
     second (importing numpy and ltldmp). One pipe per worker. An exception in a worker is
     raised here with the same type (VectorEnvError when it cannot be rebuilt) and the worker's
     traceback in its message; the worker and its env live on. close(), leaving a `with`
-    block or the object's garbage collection stop the workers."""
+    block or the object's garbage collection stop the workers. As with every spawned process,
+    a script that makes one must do so under `if __name__ == "__main__":` (each worker imports
+    the script's main module)."""
 
     def __init__(self, env_fns, context="spawn"):
         if context not in ("spawn", "forkserver"):
