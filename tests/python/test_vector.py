@@ -121,12 +121,15 @@ def test_sync_and_subprocess_are_bit_identical(kind, reach_scene, small_pour):
     kwargs = dict(scene=reach_scene if kind == "reach" else small_pour, carrier="floating_hands",
                   max_steps=4)
     results = []
-    for vectorization in ("sync", "subprocess"):
-        with make_vec(kind, 2, vectorization=vectorization, seed=1, **kwargs) as envs:
+    for vectorization, context in (("sync", "spawn"), ("subprocess", "spawn"),
+                                   ("subprocess", "forkserver")):
+        with make_vec(kind, 2, vectorization=vectorization, seed=1, context=context,
+                      **kwargs) as envs:
             results.append(rollout(envs, actions_of(envs, 9), seed=3))
-    assert len(results[0]) == len(results[1]) == 1 + 6 * 9
-    for a, b in zip(*results):
-        assert a.dtype == b.dtype and np.array_equal(a, b)
+    assert [len(r) for r in results] == [1 + 6 * 9] * 3
+    for other in results[1:]:
+        for a, b in zip(results[0], other):
+            assert a.dtype == b.dtype and np.array_equal(a, b)
     assert results[0][0][0].tolist() != results[0][0][1].tolist()  # the envs differ
 
 
