@@ -1,4 +1,4 @@
-"""PourEnv / ReachEnv against Gymnasium's contract (issue 20): spaces, metadata, seeding,
+"""PourEnv / ReachEnv against Gymnasium's contract: spaces, metadata, seeding,
 actions of every dtype, bounds, termination, close, constructor checks, and ltldmp.sim.check_env
 on both environments and both carriers."""
 

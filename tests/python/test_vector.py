@@ -1,4 +1,4 @@
-"""Vector envs (issue 20 item 5): ltldmp.sim.make_vec's shapes and dtypes, seeding, next-step
+"""Vector envs: ltldmp.sim.make_vec's shapes and dtypes, seeding, next-step
 autoreset, the sync and subprocess variants giving bit-identical results, worker errors raised
 in the parent with the worker's traceback, close; and pickling of PourEnv / ReachEnv."""
 
