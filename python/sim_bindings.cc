@@ -46,14 +46,8 @@ auto WithoutGil(Work&& work) -> decltype(work()) {
   return work();
 }
 
-// An enum's name from Python, through the enum's own table (ValueError listing the names).
-template <typename Enum, std::size_t N>
-Enum ParseName(const base::Named<Enum> (&table)[N], const std::string& name, const char* what) {
-  return base::ValueOf(table, name, what);
-}
-
 sim::Carrier ParseCarrier(const std::string& name) {
-  return ParseName(sim::kCarrierNames, name, "carrier");
+  return base::ValueOf(sim::kCarrierNames, name, "carrier");
 }
 
 std::uint64_t ParseSeed(long long seed) {
@@ -103,11 +97,11 @@ py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
                     const std::string& video, const std::string& camera,
                     const std::string& execution) {
   experiments::SimEpisodeArgs args;
-  args.execution = ParseName(sim::kTimingNames, execution, "execution");
+  args.execution = base::ValueOf(sim::kTimingNames, execution, "execution");
   args.scene_path = scene_path;
   args.seed = ParseSeed(seed);
   args.carrier = ParseCarrier(carrier);
-  args.controller = ParseName(sim::kArmControlNames, controller, "controller");
+  args.controller = base::ValueOf(sim::kArmControlNames, controller, "controller");
   args.hold_s = hold_s;
   args.video_path = video;
   args.camera = camera;
@@ -138,7 +132,7 @@ py::dict RunEpisode(const std::string& scene_path, const py::object& poses,
 
 py::tuple Demonstration(const std::string& scene_path, long long seed, const std::string& style) {
   const std::uint64_t layout_seed = ParseSeed(seed);
-  const sim::PourStyle pour_style = ParseName(sim::kPourStyleNames, style, "style");
+  const sim::PourStyle pour_style = base::ValueOf(sim::kPourStyleNames, style, "style");
   const sim::PoseTrajectory demo =
       WithoutGil([&] { return experiments::DemonstrationOf(scene_path, layout_seed, pour_style); });
   return py::make_tuple(ArrayOf(demo.poses), demo.duration_s);

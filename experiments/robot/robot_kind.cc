@@ -163,30 +163,34 @@ void WriteTrajectories(const RobotResult& result, const std::filesystem::path& d
 // A results.csv column of the robot kind and how a run's result gives it: a mean over the
 // executed scenes of what learning planned, an episode metric (episode_metrics.h, which also
 // says how the scenes combine), or a number of the whole run.
+// A run's result with its executed scenes' episodes listed once for all the columns.
+struct ColumnInput {
+  const RobotResult& result;
+  std::vector<const sim::EpisodeResult*> episodes;
+};
+
 struct RobotColumn {
   std::string name;
-  std::function<std::string(const RobotResult&)> value;
+  std::function<std::string(const ColumnInput&)> value;
 };
 
 RobotColumn Planned(const char* name, double (*value)(const ExecutedScene&)) {
-  return {name, [value](const RobotResult& result) {
-            return FormatMetric(Mean(result.executed, value));
+  return {name, [value](const ColumnInput& input) {
+            return FormatMetric(Mean(input.result.executed, value));
           }};
 }
 
 RobotColumn Episode(const char* column) {
   const EpisodeMetric& metric = EpisodeColumn(column);
-  return {column, [&metric](const RobotResult& result) {
-            std::vector<const sim::EpisodeResult*> episodes;
-            for (const ExecutedScene& scene : result.executed) episodes.push_back(&scene.episode);
-            const std::variant<double, std::string> value = AggregateColumn(metric, episodes);
+  return {column, [&metric](const ColumnInput& input) {
+            const std::variant<double, std::string> value = AggregateColumn(metric, input.episodes);
             return std::holds_alternative<double>(value) ? FormatMetric(std::get<double>(value))
                                                          : std::get<std::string>(value);
           }};
 }
 
 RobotColumn Whole(const char* name, double (*value)(const RobotResult&)) {
-  return {name, [value](const RobotResult& result) { return FormatMetric(value(result)); }};
+  return {name, [value](const ColumnInput& input) { return FormatMetric(value(input.result)); }};
 }
 
 // In the order of results.csv (which files in the repository and users' folders have).
@@ -237,8 +241,10 @@ runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext
   });
   runner::RunOutput output;
   output.failure = result.failure;
+  ColumnInput input{result, {}};
+  for (const ExecutedScene& scene : result.executed) input.episodes.push_back(&scene.episode);
   for (const RobotColumn& column : RobotColumns()) {
-    output.metrics.push_back({column.name, column.value(result)});
+    output.metrics.push_back({column.name, column.value(input)});
   }
   output.log_header = {"epoch", "train_imitation", "train_constraint_soft",
                        "train_constraint_exact", "test_constraint_soft", "seconds"};
