@@ -6,4 +6,5 @@ target_sources(ltldmp_learn PRIVATE
   forward.cc
   adjoint.cc
   evaluate.cc
+  robustness_adjoint.cc
 )

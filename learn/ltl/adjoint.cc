@@ -130,83 +130,6 @@ void DistBackward(int length, const Values<double>& out, const Values<double>& a
   }
 }
 
-void TermsBackward(const Program& program, const ForwardState<double>& forward,
-                   std::vector<Values<double>>* bars, Trace* gradient) {
-  const std::vector<Values<double>>& values = forward.terms;
-  const int length = forward.length;
-  for (int k = static_cast<int>(program.terms.size()) - 1; k >= 0; --k) {
-    const TermNode& node = program.terms[k];
-    const Values<double>& bar = (*bars)[k];
-    if (node.kind == TermKind::kNumber || node.kind == TermKind::kVector) continue;
-    if (node.kind == TermKind::kName) {
-      if (node.is_signal) {
-        gradient->signals[node.slot] += bar;
-      } else {
-        gradient->constants[node.slot] += bar.colwise().sum().transpose();
-      }
-      continue;
-    }
-    const Values<double>& out = values[k];
-    const Values<double>& a = values[node.args[0]];
-    Values<double>& bar_a = (*bars)[node.args[0]];
-    switch (node.kind) {
-      case TermKind::kIndex:
-      case TermKind::kSlice:
-        bar_a.middleCols(node.first, node.dim) += bar;
-        break;
-      case TermKind::kAdd:
-      case TermKind::kSub:
-      case TermKind::kMul:
-      case TermKind::kDiv:
-        ArithmeticBackward(node, length, a, values[node.args[1]], bar, &bar_a,
-                           &(*bars)[node.args[1]]);
-        break;
-      case TermKind::kNeg:
-        bar_a -= bar;
-        break;
-      case TermKind::kPow: {
-        const double e = node.numbers[0];
-        if (e == 0) break;
-        if (e == 2.0) {
-          bar_a.array() += 2.0 * bar.array() * a.array();
-        } else {
-          bar_a.array() += e * bar.array() * a.array().pow(e - 1.0);
-        }
-        break;
-      }
-      case TermKind::kNorm:
-        for (int t = 0; t < length; ++t) {
-          if (out(t, 0) > 0) bar_a.row(t) += (bar(t, 0) / out(t, 0)) * a.row(t);
-        }
-        break;
-      case TermKind::kAbs:
-        bar_a.array() += bar.array() * a.array().sign();
-        break;
-      case TermKind::kSqrt:
-        bar_a.array() += (out.array() > 0).select(0.5 * bar.array() / out.array(), 0.0);
-        break;
-      case TermKind::kDot: {
-        const Values<double>& b = values[node.args[1]];
-        Values<double>& bar_b = (*bars)[node.args[1]];
-        bar_a += bar.col(0).asDiagonal() * b;
-        bar_b += bar.col(0).asDiagonal() * a;
-        break;
-      }
-      case TermKind::kDist:
-        DistBackward(length, out, a, values[node.args[1]], bar, &bar_a, &(*bars)[node.args[1]]);
-        break;
-      case TermKind::kDiff:
-        for (int t = 1; t < length; ++t) {
-          bar_a.row(t) += bar.row(t);
-          bar_a.row(t - 1) -= bar.row(t);
-        }
-        break;
-      default:
-        break;
-    }
-  }
-}
-
 // Sizes and zeroes the adjoints for a trace of `length` samples and grows the scratch
 // buffers to the widest node (a window of the trace, or a conjunction's children).
 void PrepareAdjoint(const Program& program, int length, AdjointState* state) {
@@ -419,6 +342,81 @@ class NodeBackward {
 
 }  // namespace
 
+void TermsBackward(const Program& program, const std::vector<Values<double>>& values, int length,
+                   std::vector<Values<double>>* bars, Trace* gradient) {
+  for (int k = static_cast<int>(program.terms.size()) - 1; k >= 0; --k) {
+    const TermNode& node = program.terms[k];
+    const Values<double>& bar = (*bars)[k];
+    if (node.kind == TermKind::kNumber || node.kind == TermKind::kVector) continue;
+    if (node.kind == TermKind::kName) {
+      if (node.is_signal) {
+        gradient->signals[node.slot] += bar;
+      } else {
+        gradient->constants[node.slot] += bar.colwise().sum().transpose();
+      }
+      continue;
+    }
+    const Values<double>& out = values[k];
+    const Values<double>& a = values[node.args[0]];
+    Values<double>& bar_a = (*bars)[node.args[0]];
+    switch (node.kind) {
+      case TermKind::kIndex:
+      case TermKind::kSlice:
+        bar_a.middleCols(node.first, node.dim) += bar;
+        break;
+      case TermKind::kAdd:
+      case TermKind::kSub:
+      case TermKind::kMul:
+      case TermKind::kDiv:
+        ArithmeticBackward(node, length, a, values[node.args[1]], bar, &bar_a,
+                           &(*bars)[node.args[1]]);
+        break;
+      case TermKind::kNeg:
+        bar_a -= bar;
+        break;
+      case TermKind::kPow: {
+        const double e = node.numbers[0];
+        if (e == 0) break;
+        if (e == 2.0) {
+          bar_a.array() += 2.0 * bar.array() * a.array();
+        } else {
+          bar_a.array() += e * bar.array() * a.array().pow(e - 1.0);
+        }
+        break;
+      }
+      case TermKind::kNorm:
+        for (int t = 0; t < length; ++t) {
+          if (out(t, 0) > 0) bar_a.row(t) += (bar(t, 0) / out(t, 0)) * a.row(t);
+        }
+        break;
+      case TermKind::kAbs:
+        bar_a.array() += bar.array() * a.array().sign();
+        break;
+      case TermKind::kSqrt:
+        bar_a.array() += (out.array() > 0).select(0.5 * bar.array() / out.array(), 0.0);
+        break;
+      case TermKind::kDot: {
+        const Values<double>& b = values[node.args[1]];
+        Values<double>& bar_b = (*bars)[node.args[1]];
+        bar_a += bar.col(0).asDiagonal() * b;
+        bar_b += bar.col(0).asDiagonal() * a;
+        break;
+      }
+      case TermKind::kDist:
+        DistBackward(length, out, a, values[node.args[1]], bar, &bar_a, &(*bars)[node.args[1]]);
+        break;
+      case TermKind::kDiff:
+        for (int t = 1; t < length; ++t) {
+          bar_a.row(t) += bar.row(t);
+          bar_a.row(t - 1) -= bar.row(t);
+        }
+        break;
+      default:
+        break;
+    }
+  }
+}
+
 void Backward(const Program& program, const LossOptions& options,
               const ForwardState<double>& forward, int at, AdjointState* state, Trace* gradient) {
   const NodeList& list = program.nnf;
@@ -427,7 +425,7 @@ void Backward(const Program& program, const LossOptions& options,
   for (int id = static_cast<int>(list.nodes.size()) - 1; id >= 0; --id) {
     NodeBackward(options, forward, state, id, list.nodes[id]).Run();
   }
-  TermsBackward(program, forward, &state->terms, gradient);
+  TermsBackward(program, forward.terms, forward.length, &state->terms, gradient);
 }
 
 }  // namespace ltldmp::learn::ltl::internal

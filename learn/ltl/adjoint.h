@@ -22,4 +22,9 @@ void Backward(const Program& program, const LossOptions& options,
               const ForwardState<double>& forward, int at, AdjointState* state,
               Trace* gradient);
 
+// Adds d out / d trace to `gradient` given d out / d term value in `bars` (consumed: the
+// arguments' entries accumulate their users'), for the term values `values` of a forward pass.
+void TermsBackward(const Program& program, const std::vector<Values<double>>& values, int length,
+                   std::vector<Values<double>>* bars, Trace* gradient);
+
 }  // namespace ltldmp::learn::ltl::internal

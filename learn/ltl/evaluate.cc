@@ -1,5 +1,6 @@
 #include "learn/ltl/evaluate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -8,6 +9,7 @@
 #include "learn/ltl/adjoint.h"
 #include "learn/ltl/boolean.h"
 #include "learn/ltl/forward_impl.h"
+#include "learn/ltl/robustness_adjoint.h"
 
 namespace ltldmp::learn::ltl {
 
@@ -28,12 +30,33 @@ void LossOptions::Validate() const {
     throw base::InputError("LossOptions.false_loss: expected a finite number > 0, got " +
                            number(false_loss));
   }
+  robustness.Validate();
+}
+
+void RobustnessParameters::Validate() const {
+  auto positive = [](const char* field, double v) {
+    if (!std::isfinite(v) || v <= 0) {
+      throw base::InputError(std::string("RobustnessParameters.") + field +
+                             ": expected a finite number > 0, got " +
+                             base::FormatSignificant(v, 6));
+    }
+  };
+  positive("temperature", temperature);
+  positive("agm_scale", agm_scale);
+  positive("dgmsr_eps", dgmsr_eps);
+  positive("dgmsr_weight", dgmsr_weight);
+  if (dgmsr_p < 1 || dgmsr_p > 64) {
+    throw base::InputError("RobustnessParameters.dgmsr_p: expected an integer in [1, 64], got " +
+                           std::to_string(dgmsr_p));
+  }
 }
 
 struct Evaluator::Workspace {
   internal::ForwardState<double> forward;
   internal::AdjointState adjoint;
   std::vector<std::vector<int8_t>> memo;
+  internal::RobustnessState<double> robustness;
+  internal::RobustnessAdjoint robustness_adjoint;
 };
 
 Evaluator::Evaluator(std::shared_ptr<const CompiledFormula> formula)
@@ -68,9 +91,56 @@ void CheckTerms(const internal::Program& program, const std::vector<internal::Va
     }
   }
 }
+// Zeros `gradient` and shapes it like `trace`.
+void ZeroLike(const Trace& trace, Trace* gradient) {
+  gradient->signals.resize(trace.signals.size());
+  for (size_t k = 0; k < trace.signals.size(); ++k) {
+    gradient->signals[k].setZero(trace.signals[k].rows(), trace.signals[k].cols());
+  }
+  gradient->constants.resize(trace.constants.size());
+  for (size_t k = 0; k < trace.constants.size(); ++k) {
+    gradient->constants[k].setZero(trace.constants[k].size());
+  }
+}
 }  // namespace
 
+double Evaluator::Robustness(const Trace& trace, const LossOptions& options, int at,
+                             Trace* gradient, double* positive, double* negative) {
+  options.Validate();
+  if (options.semantics == Semantics::kLoss) {
+    throw base::InputError(
+        "robustness: the semantics 'loss' has no signed robustness (choose classical, lse, agm, "
+        "dgmsr or cumulative)");
+  }
+  formula_->CheckTrace(trace);
+  CheckIndex(at, trace.length());
+  const internal::Program& program = formula_->program();
+  internal::RobustnessState<double>& state = workspace_->robustness;
+  double plus = 0, minus = 0;
+  const double rho = internal::RobustnessOf(program, trace, options, at, &state, &plus, &minus);
+  CheckTerms(program, state.terms);
+  internal::Part part = internal::Part::kValue;
+  if (options.semantics == Semantics::kCumulative) {
+    if (positive != nullptr) *positive = plus;
+    if (negative != nullptr) *negative = minus;
+    part = plus > 0 ? internal::Part::kPositive : internal::Part::kNegative;
+  }
+  if (gradient != nullptr) {
+    ZeroLike(trace, gradient);
+    const internal::SemanticsSpec spec = internal::SpecOf(options, part);
+    // The state holds the last part computed (rho-); recompute rho+ when it is the one read.
+    if (part == internal::Part::kPositive)
+      internal::ForwardRobustness(program, trace, spec, at, &state);
+    internal::RobustnessBackward(program, spec, state, at, 1.0, &workspace_->robustness_adjoint,
+                                 gradient);
+  }
+  return rho;
+}
+
 double Evaluator::Loss(const Trace& trace, const LossOptions& options, int at) {
+  if (options.semantics != Semantics::kLoss) {
+    return std::max(0.0, options.margin - Robustness(trace, options, at));
+  }
   options.Validate();
   formula_->CheckTrace(trace);
   CheckIndex(at, trace.length());
@@ -83,15 +153,19 @@ double Evaluator::Loss(const Trace& trace, const LossOptions& options, int at) {
 double Evaluator::LossAndGradient(const Trace& trace, const LossOptions& options, int at,
                                   Trace* gradient) {
   if (gradient == nullptr) throw base::InputError("LossAndGradient: null gradient");
+  if (options.semantics != Semantics::kLoss) {
+    // d/d trace of max(0, margin - rho): -d rho where the hinge is active and rho finite.
+    const double gap = options.margin - Robustness(trace, options, at, gradient);
+    if (gap > 0 && std::isfinite(gap)) {
+      for (auto& signal : gradient->signals) signal = -signal;
+      for (auto& constant : gradient->constants) constant = -constant;
+    } else {
+      ZeroLike(trace, gradient);
+    }
+    return std::max(0.0, gap);
+  }
   const double loss = Loss(trace, options, at);
-  gradient->signals.resize(trace.signals.size());
-  for (size_t k = 0; k < trace.signals.size(); ++k) {
-    gradient->signals[k].setZero(trace.signals[k].rows(), trace.signals[k].cols());
-  }
-  gradient->constants.resize(trace.constants.size());
-  for (size_t k = 0; k < trace.constants.size(); ++k) {
-    gradient->constants[k].setZero(trace.constants[k].size());
-  }
+  ZeroLike(trace, gradient);
   internal::Backward(formula_->program(), options, workspace_->forward, at,
                      &workspace_->adjoint, gradient);
   return loss;
@@ -109,7 +183,13 @@ bool Evaluator::Satisfied(const Trace& trace, int at) {
 
 Evaluation Evaluator::Evaluate(const Trace& trace, const LossOptions& options, int at) {
   Evaluation result;
-  result.loss = Loss(trace, options, at);
+  if (options.semantics != Semantics::kLoss) {
+    result.robustness = Robustness(trace, options, at, nullptr, &result.robustness_positive,
+                                   &result.robustness_negative);
+    result.loss = std::max(0.0, options.margin - result.robustness);
+  } else {
+    result.loss = Loss(trace, options, at);
+  }
   result.exact_loss = internal::ForwardLoss(formula_->program(), trace, options, 0.0, 0.0, at,
                                             &workspace_->forward);
   // The forward pass left the term values in the workspace: reuse them for the verdict.

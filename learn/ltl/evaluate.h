@@ -5,12 +5,14 @@
 // respect to every sample of every signal and every constant (an adjoint pass).
 // The soft loss is also available templated on the scalar (forward.h) for ceres::Jet.
 
+#include <limits>
 #include <memory>
 #include <vector>
 
 #include "base/input_error.h"
 #include "base/name_table.h"
 #include "learn/ltl/compile.h"
+#include "learn/ltl/semantics.h"
 
 namespace ltldmp::learn::ltl {
 
@@ -33,6 +35,11 @@ struct LossOptions {
   // max(a - b + margin, 0) for a <= b, so minimising pushes motions strictly inside the
   // constraint. 0 is docs/ltl.md's loss. The exact loss and the verdict never use it.
   double margin = 0.0;
+  // kLoss is the paper's loss above. A signed semantics makes the soft loss the hinge
+  // max(0, margin - rho) of its robustness rho (so `margin` is in the robustness' units and
+  // gamma, zeta and false_loss are not used); the exact loss and the verdict stay as they are.
+  Semantics semantics = Semantics::kLoss;
+  RobustnessParameters robustness;
   // Throws base::InputError naming the field: gamma and margin must be finite and >= 0,
   // zeta and false_loss finite and > 0 (a zero would make violated formulas look satisfied).
   void Validate() const;
@@ -42,6 +49,11 @@ struct Evaluation {
   double loss = 0;        // soft loss with the options' gamma
   double exact_loss = 0;  // the same with gamma = 0 (and margin 0)
   bool satisfied = false; // Boolean semantics
+  // Signed semantics only (NaN under kLoss): the robustness rho, and for cumulative robustness
+  // its parts rho+ >= 0 >= rho- (NaN for the others).
+  double robustness = std::numeric_limits<double>::quiet_NaN();
+  double robustness_positive = std::numeric_limits<double>::quiet_NaN();
+  double robustness_negative = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Reusable evaluation state for one compiled formula (like mjData for an mjModel): buffers
@@ -64,6 +76,12 @@ class Evaluator {
   double LossAndGradient(const Trace& trace, const LossOptions& options, int at,
                          Trace* gradient);
   bool Satisfied(const Trace& trace, int at = 0);
+  // Signed robustness under options.semantics (not kLoss: InputError) and, when `gradient` is
+  // not null, its gradient (reshaped like `trace`). For cumulative robustness `positive` and
+  // `negative`, when not null, receive rho+ and rho- (and the result is rho+ if > 0, else rho-).
+  double Robustness(const Trace& trace, const LossOptions& options, int at = 0,
+                    Trace* gradient = nullptr, double* positive = nullptr,
+                    double* negative = nullptr);
   Evaluation Evaluate(const Trace& trace, const LossOptions& options, int at = 0);
 
  private:

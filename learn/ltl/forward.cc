@@ -1,6 +1,6 @@
 #include "learn/ltl/forward.h"
 
-#include "learn/ltl/forward_impl.h"
+#include "learn/ltl/soft_loss_impl.h"
 
 namespace ltldmp::learn::ltl {
 namespace internal {

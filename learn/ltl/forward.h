@@ -2,7 +2,7 @@
 // The soft loss templated on the scalar, for automatic differentiation with ceres::Jet
 // (Ceres' AutoDiffFirstOrderFunction, AutoDiffCostFunction). Same definition, same numbers
 // (to rounding) as Evaluator::Loss; allocates its buffers on each call. The double version is
-// instantiated in forward.cc; include forward_impl.h to instantiate it for other scalars.
+// instantiated in forward.cc; include soft_loss_impl.h to instantiate it for other scalars.
 
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"

@@ -1,7 +1,7 @@
 #pragma once
 // Template implementation of the forward pass: term values over the whole trace, then the
 // loss of every node of the negation normal form over the sample range its parent needs.
-// Include this (not just forward.h) to instantiate SoftLoss for a scalar such as ceres::Jet.
+// soft_loss_impl.h builds SoftLoss on it.
 //
 // Cost: linear in T per node, except U/R, which cost O(T) per index they are needed at
 // (so O(T^2) when nested under another temporal operator), and bounded G/F needed at many
@@ -367,15 +367,3 @@ S ForwardLoss(const Program& program, const TraceT<S>& trace, const LossOptions&
 }
 
 }  // namespace ltldmp::learn::ltl::internal
-
-namespace ltldmp::learn::ltl {
-
-template <typename Scalar>
-Scalar SoftLoss(const CompiledFormula& formula, const TraceT<Scalar>& trace,
-                const LossOptions& options, int at) {
-  internal::ForwardState<Scalar> state;
-  return internal::ForwardLoss(formula.program(), trace, options, options.gamma, options.margin,
-                               at, &state);
-}
-
-}  // namespace ltldmp::learn::ltl

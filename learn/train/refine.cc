@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "base/input_error.h"
-#include "learn/ltl/forward_impl.h"
+#include "learn/ltl/soft_loss_impl.h"
 #include "learn/train/motion_loss.h"
 
 namespace ltldmp::learn::train {

@@ -14,7 +14,7 @@
 
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
-#include "learn/ltl/forward_impl.h"
+#include "learn/ltl/soft_loss_impl.h"
 #include "tests/learn/ltl/random_formula.h"
 
 namespace ltldmp::learn::ltl {
