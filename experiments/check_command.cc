@@ -36,6 +36,12 @@ std::string WithOptionName(const std::string& message) {
       {"LossOptions.normalization", "--soft"},
       {"LossOptions.zeta", "--zeta"},
       {"LossOptions.false_loss", "--false-loss"},
+      {"LossOptions.margin", "--margin"},
+      {"RobustnessParameters.temperature", "--temperature"},
+      {"RobustnessParameters.agm_scale", "--agm-scale"},
+      {"RobustnessParameters.dgmsr_eps", "--dgmsr-eps"},
+      {"RobustnessParameters.dgmsr_p", "--dgmsr-p"},
+      {"RobustnessParameters.dgmsr_weight", "--dgmsr-weight"},
   };
   for (const auto& [field, option] : kOptionOfField) {
     if (message.rfind(field, 0) == 0) return std::string(option) + ": " + message;
@@ -64,10 +70,35 @@ std::string DescribeConstants(const std::vector<LetConstant>& constants) {
   return text;
 }
 
+// The options line's words for the semantics and the parameters it reads (nothing for the
+// default, so that the loss semantics prints what it always printed).
+std::string SemanticsOptions(const ltl::LossOptions& options) {
+  const ltl::RobustnessParameters& p = options.robustness;
+  std::string text = options.margin != 0 ? ", margin " + Shortest(options.margin) : "";
+  if (options.semantics == ltl::Semantics::kLoss) return text;
+  text += ", semantics " + std::string(base::NameOf(ltl::kSemanticsNames, options.semantics));
+  switch (options.semantics) {
+    case ltl::Semantics::kLse:
+      text += ", temperature " + Shortest(p.temperature);
+      break;
+    case ltl::Semantics::kAgm:
+      text += ", agm-scale " + Shortest(p.agm_scale);
+      break;
+    case ltl::Semantics::kDgmsr:
+      text += ", dgmsr-eps " + Shortest(p.dgmsr_eps) + ", dgmsr-p " + std::to_string(p.dgmsr_p) +
+              ", dgmsr-weight " + Shortest(p.dgmsr_weight);
+      break;
+    default:
+      break;
+  }
+  return text;
+}
+
 void PrintText(const CheckArgs& args, const ltl::CompiledFormula& formula, const TraceData& data,
                const std::vector<LetConstant>& constants, const ltl::Evaluation& evaluation,
                std::ostream& out) {
   const ltl::LossOptions& options = args.options;
+  const bool signed_semantics = options.semantics != ltl::Semantics::kLoss;
   out << "formula     " << args.formula << "\n"
       << "nnf         " << formula.NnfString() << "\n"
       << "trace       " << args.trace_path << ": T = " << data.trace.length()
@@ -75,8 +106,16 @@ void PrintText(const CheckArgs& args, const ltl::CompiledFormula& formula, const
       << "constants   " << DescribeConstants(constants) << "\n"
       << "options     at " << args.at << ", gamma " << Shortest(options.gamma) << ", soft "
       << NormalizationName(options.normalization) << ", zeta " << Shortest(options.zeta)
-      << ", false-loss " << Shortest(options.false_loss) << "\n"
-      << "soft loss   " << Shortest(evaluation.loss) << "\n"
+      << ", false-loss " << Shortest(options.false_loss) << SemanticsOptions(options) << "\n";
+  if (signed_semantics) {
+    out << "robustness  " << Shortest(evaluation.robustness);
+    if (options.semantics == ltl::Semantics::kCumulative) {
+      out << " (rho+ " << Shortest(evaluation.robustness_positive) << ", rho- "
+          << Shortest(evaluation.robustness_negative) << ")";
+    }
+    out << "\n";
+  }
+  out << (signed_semantics ? "hinge loss  " : "soft loss   ") << Shortest(evaluation.loss) << "\n"
       << "exact loss  " << Shortest(evaluation.exact_loss) << "\n"
       << "verdict     " << (evaluation.satisfied ? "satisfied" : "violated") << "\n";
 }
@@ -84,9 +123,17 @@ void PrintText(const CheckArgs& args, const ltl::CompiledFormula& formula, const
 }  // namespace
 
 std::string FormatEvaluationJson(const ltl::Evaluation& evaluation) {
-  return FormatJson(JsonObject{{"loss", evaluation.loss},
-                               {"exact_loss", evaluation.exact_loss},
-                               {"satisfied", evaluation.satisfied}});
+  JsonObject object{{"loss", evaluation.loss},
+                    {"exact_loss", evaluation.exact_loss},
+                    {"satisfied", evaluation.satisfied}};
+  // The signed semantics add their robustness (and cumulative its two parts); the loss
+  // semantics prints exactly what it always printed.
+  if (!std::isnan(evaluation.robustness)) object.emplace_back("robustness", evaluation.robustness);
+  if (!std::isnan(evaluation.robustness_positive)) {
+    object.emplace_back("robustness_positive", evaluation.robustness_positive);
+    object.emplace_back("robustness_negative", evaluation.robustness_negative);
+  }
+  return FormatJson(object);
 }
 
 int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err) {
@@ -124,7 +171,8 @@ int RunCheck(const CheckArgs& args, std::ostream& out, std::ostream& err) {
     } else {
       PrintText(args, *formula, data, constants, evaluation, out);
     }
-    if (!std::isfinite(evaluation.loss) || !std::isfinite(evaluation.exact_loss)) {
+    if (!std::isfinite(evaluation.exact_loss) ||
+        (!std::isfinite(evaluation.loss) && args.options.semantics == ltl::Semantics::kLoss)) {
       // Reported, not hidden: huge trace values can overflow a difference or a square.
       return ReportError(
           err,
@@ -188,13 +236,49 @@ void AddCheckCommand(CLI::App& app, CommandRunner* runner) {
                    "window), > 0.")
       ->type_name("C")
       ->default_str(Shortest(defaults.false_loss));
+  AddEnumOption(check, "--semantics", &args->options.semantics, ltl::kSemanticsNames,
+                "Quantitative semantics: 'loss' is the paper's loss (the soft loss above); the "
+                "others are signed robustness (> 0 when the formula holds, by how much), printed "
+                "with the hinge loss max(0, margin - robustness). docs/ltl.md has the equations.");
+  check
+      ->add_option("--margin", args->options.margin,
+                   "Robustness margin, >= 0: with 'loss' the orders must hold by it; with a "
+                   "signed semantics the hinge loss is max(0, margin - robustness).")
+      ->type_name("M")
+      ->default_str(Shortest(defaults.margin));
+  check
+      ->add_option("--temperature", args->options.robustness.temperature,
+                   "lse: temperature tau of the log-sum-exp min/max, > 0.")
+      ->type_name("TAU")
+      ->default_str(Shortest(defaults.robustness.temperature));
+  check
+      ->add_option("--agm-scale", args->options.robustness.agm_scale,
+                   "agm: an atom's robustness r enters as clamp(r / scale, -1, 1), > 0.")
+      ->type_name("S")
+      ->default_str(Shortest(defaults.robustness.agm_scale));
+  check->add_option("--dgmsr-eps", args->options.robustness.dgmsr_eps, "dgmsr: eps, > 0.")
+      ->type_name("EPS")
+      ->default_str(Shortest(defaults.robustness.dgmsr_eps));
+  check
+      ->add_option("--dgmsr-p", args->options.robustness.dgmsr_p,
+                   "dgmsr: p, an integer in [1, 64].")
+      ->type_name("P")
+      ->default_str(std::to_string(defaults.robustness.dgmsr_p));
+  check
+      ->add_option("--dgmsr-weight", args->options.robustness.dgmsr_weight,
+                   "dgmsr: the weight of every argument, > 0.")
+      ->type_name("W")
+      ->default_str(Shortest(defaults.robustness.dgmsr_weight));
   check->add_option("--at", args->at, "Sample index the formula is evaluated at, 0 <= I < T.")
       ->type_name("I")
       ->default_str("0");
-  check->add_flag("--json", args->json,
-                  "Print one JSON object on one line, {\"loss\":L,\"exact_loss\":E,"
-                  "\"satisfied\":true|false}, numbers as the shortest text that reads back as the "
-                  "same double.");
+  check->add_flag(
+      "--json", args->json,
+      "Print one JSON object on one line, {\"loss\":L,\"exact_loss\":E,"
+      "\"satisfied\":true|false} (a signed --semantics adds \"robustness\", cumulative also "
+      "\"robustness_positive\" and \"robustness_negative\"), numbers as the shortest text that "
+      "reads back as the "
+      "same double.");
 
   check->footer(
       "Formula syntax: comparisons < <= == != >= > between terms, true, false; ! & | -> "

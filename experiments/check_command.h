@@ -4,6 +4,9 @@
 // formula holds) and the Boolean verdict, as text or as one line of JSON:
 //   ltldmp check --formula TEXT --trace FILE.csv [--let NAME=v1,v2,...]... [--gamma G]
 //                [--soft sum|mean] [--zeta Z] [--false-loss C] [--at I] [--json]
+//                [--semantics loss|classical|lse|agm|dgmsr|cumulative] [--margin M]
+//                [--temperature TAU] [--agm-scale S] [--dgmsr-eps EPS] [--dgmsr-p P]
+//                [--dgmsr-weight W]
 
 #include <ostream>
 #include <string>

@@ -22,6 +22,7 @@ constexpr const auto& kSoftNormalizations = learn::ltl::kSoftNormalizationNames;
 constexpr const auto& kAdversaries = learn::train::kAdversaryNames;
 constexpr const auto& kDmpForms = learn::dmp::kDmpFormNames;
 constexpr const auto& kRefineGradients = learn::train::kRefineGradientNames;
+constexpr const auto& kSemantics = learn::ltl::kSemanticsNames;
 
 // The ranges of the number settings. The maxima are where a larger value can only be a typo
 // (epochs: 99999999999999 runs until killed): 10 to 100 times the largest value the committed
@@ -40,6 +41,11 @@ const NumberRange kPositiveWeight{0, 100, /*exclude_minimum=*/true};  // zeta, f
 const NumberRange kGamma{0, 1};
 const NumberRange kEpsilon{0, 1};  // the inputs are positions of about unit size
 const NumberRange kRefineMargin{0, 1};
+const NumberRange kMargin{0, 1};  // the training margin, in the robustness' units
+const NumberRange kTemperature{0, 1, /*exclude_minimum=*/true};
+const NumberRange kAgmScale{0, 100, /*exclude_minimum=*/true};
+const NumberRange kDgmsrEps{0, 1, /*exclude_minimum=*/true};
+const IntegerRange kDgmsrP{1, 64};
 
 // Bounds of the hidden layers: the paper's networks are 2 x 256; wider or deeper ones than these
 // can only be a typo (a 10^8-wide layer would try to allocate terabytes).
@@ -82,6 +88,20 @@ std::vector<runner::SettingSpec> LearningSettings() {
        NamesOf(kSoftNormalizations)},
       {"zeta", SettingType::kDouble, "1", "loss of a violated != and of ties in < >", {}},
       {"false_loss", SettingType::kDouble, "1", "loss of false / empty minimum", {}},
+      {"semantics", SettingType::kString, "loss",
+       "constraint semantics: loss (the paper's) or a signed robustness (classical, lse, agm, "
+       "dgmsr, cumulative) trained through max(0, margin - robustness)",
+       NamesOf(kSemantics)},
+      {"margin",
+       SettingType::kDouble,
+       "0",
+       "training: robustness margin (loss: orders must hold by it; signed: the hinge's)",
+       {}},
+      {"temperature", SettingType::kDouble, "0.005", "lse: log-sum-exp temperature", {}},
+      {"agm_scale", SettingType::kDouble, "1", "agm: atoms enter as clamp(r / scale, -1, 1)", {}},
+      {"dgmsr_eps", SettingType::kDouble, "1e-08", "dgmsr: eps", {}},
+      {"dgmsr_p", SettingType::kInt, "2", "dgmsr: p", {}},
+      {"dgmsr_weight", SettingType::kDouble, "1", "dgmsr: weight of every argument", {}},
       {"epsilon", SettingType::kDouble, "0.01", "adversary: L-infinity radius", {}},
       {"iterations", SettingType::kInt, "10", "adversary: projected gradient steps", {}},
       {"adversary", SettingType::kString, "pgd",
@@ -115,6 +135,13 @@ LearningConfig ReadLearningSettings(const runner::Settings& s) {
   train.ltl.normalization = s.GetEnum("soft", kSoftNormalizations);
   train.ltl.zeta = s.GetDouble("zeta");
   train.ltl.false_loss = s.GetDouble("false_loss");
+  train.ltl.semantics = s.GetEnum("semantics", kSemantics);
+  train.ltl.margin = s.GetDouble("margin");
+  train.ltl.robustness.temperature = s.GetDouble("temperature");
+  train.ltl.robustness.agm_scale = s.GetDouble("agm_scale");
+  train.ltl.robustness.dgmsr_eps = s.GetDouble("dgmsr_eps");
+  train.ltl.robustness.dgmsr_p = static_cast<int>(s.GetInt("dgmsr_p"));
+  train.ltl.robustness.dgmsr_weight = s.GetDouble("dgmsr_weight");
   train.epsilon = s.GetDouble("epsilon");
   train.iterations = static_cast<int>(s.GetInt("iterations"));
   train.adversary = s.GetEnum("adversary", kAdversaries);
@@ -142,6 +169,12 @@ void ValidateLearningSettings(const runner::Settings& s) {
   s.RequireIn("epsilon", kEpsilon);
   s.RequireIn("refine_eta", kWeight);
   s.RequireIn("refine_margin", kRefineMargin);
+  s.RequireIn("margin", kMargin);
+  s.RequireIn("temperature", kTemperature);
+  s.RequireIn("agm_scale", kAgmScale);
+  s.RequireIn("dgmsr_eps", kDgmsrEps);
+  s.RequireIn("dgmsr_p", kDgmsrP);
+  s.RequireIn("dgmsr_weight", kAgmScale);
   // Every enum setting through its table, so a name the table lacks stops the sweep before
   // any run instead of failing the first run that reads it.
   ReadLearningSettings(s);

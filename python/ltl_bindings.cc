@@ -88,6 +88,18 @@ class Evaluated {
     Complete();
     return satisfied_;
   }
+  py::object robustness() {
+    Complete();
+    return robustness_;
+  }
+  py::object robustness_positive() {
+    Complete();
+    return positive_;
+  }
+  py::object robustness_negative() {
+    Complete();
+    return negative_;
+  }
 
  private:
   void Complete() {
@@ -95,24 +107,37 @@ class Evaluated {
     const py::ssize_t count = static_cast<py::ssize_t>(traces_.size());
     py::array_t<double> exact(count);
     py::array_t<bool> satisfied(count);
+    const bool signed_semantics = options_.semantics != ltl::Semantics::kLoss;
+    const bool cumulative = options_.semantics == ltl::Semantics::kCumulative;
+    py::array_t<double> robustness(signed_semantics ? count : 0);
+    py::array_t<double> positive(cumulative ? count : 0), negative(cumulative ? count : 0);
     {
       py::gil_scoped_release release;
       ltl::Evaluator evaluator(formula_);
       ltl::LossOptions options = options_;
+      options.semantics = ltl::Semantics::kLoss;
       options.gamma = 0;
       options.margin = 0;
       for (py::ssize_t b = 0; b < count; ++b) {
         const ltl::Trace& trace = traces_[static_cast<size_t>(b)];
         exact.mutable_data()[b] = evaluator.Loss(trace, options, at_);
         satisfied.mutable_data()[b] = evaluator.Satisfied(trace, at_);
+        if (signed_semantics) {
+          robustness.mutable_data()[b] = evaluator.Robustness(
+              trace, options_, at_, nullptr, cumulative ? positive.mutable_data() + b : nullptr,
+              cumulative ? negative.mutable_data() + b : nullptr);
+        }
       }
     }
-    if (batched_) {
-      exact_loss_ = exact;
-      satisfied_ = satisfied;
-    } else {
-      exact_loss_ = exact.attr("reshape")(py::tuple());
-      satisfied_ = satisfied.attr("reshape")(py::tuple());
+    auto shaped = [&](py::array array) -> py::object {
+      return batched_ ? py::object(array) : array.attr("reshape")(py::tuple());
+    };
+    exact_loss_ = shaped(exact);
+    satisfied_ = shaped(satisfied);
+    if (signed_semantics) robustness_ = shaped(robustness);
+    if (cumulative) {
+      positive_ = shaped(positive);
+      negative_ = shaped(negative);
     }
     traces_.clear();
   }
@@ -124,6 +149,9 @@ class Evaluated {
   bool batched_;
   py::object exact_loss_ = py::none();
   py::object satisfied_ = py::none();
+  py::object robustness_ = py::none();  // None under the loss semantics
+  py::object positive_ = py::none();    // cumulative only
+  py::object negative_ = py::none();
 };
 
 class Formula {
@@ -224,6 +252,23 @@ class Formula {
         call.options.false_loss = Number(value, name);
       } else if (name == "margin") {
         call.options.margin = Number(value, name);
+      } else if (name == "semantics") {
+        call.options.semantics = SemanticsOf(value);
+      } else if (name == "temperature") {
+        call.options.robustness.temperature = Number(value, name);
+      } else if (name == "agm_scale") {
+        call.options.robustness.agm_scale = Number(value, name);
+      } else if (name == "dgmsr_eps") {
+        call.options.robustness.dgmsr_eps = Number(value, name);
+      } else if (name == "dgmsr_p") {
+        if (!py::isinstance<py::int_>(value) || py::isinstance<py::bool_>(value)) {
+          throw py::value_error("dgmsr_p: expected an integer in [1, 64], got " +
+                                py::repr(value).cast<std::string>());
+        }
+        const long long p = value.cast<long long>();
+        call.options.robustness.dgmsr_p = p < 1 || p > 64 ? 0 : static_cast<int>(p);
+      } else if (name == "dgmsr_weight") {
+        call.options.robustness.dgmsr_weight = Number(value, name);
       } else if (name == "grad") {
         if (!py::isinstance<py::bool_>(value)) {
           throw py::value_error("grad: expected True or False, got " +
@@ -362,6 +407,13 @@ class Formula {
                           py::repr(value).cast<std::string>());
   }
 
+  static ltl::Semantics SemanticsOf(const py::handle& value) {
+    const std::string text = py::isinstance<py::str>(value) ? value.cast<std::string>() : "";
+    if (const auto* entry = base::FindNamed(ltl::kSemanticsNames, text)) return entry->value;
+    throw py::value_error("semantics: expected " + base::QuotedNames(ltl::kSemanticsNames) +
+                          ", got " + py::repr(value).cast<std::string>());
+  }
+
   Argument ReadArgument(const std::string& name, const py::handle& value) const {
     const ltl::Signature& signature = compiled_->signature();
     Argument a;
@@ -377,10 +429,12 @@ class Formula {
       std::string known;
       for (const auto& e : signature.signals()) known += (known.empty() ? "" : ", ") + e.name;
       for (const auto& e : signature.constants()) known += (known.empty() ? "" : ", ") + e.name;
-      throw py::value_error("unknown argument '" + name +
-                            "': expected an option (gamma, soft, zeta, false_loss, margin, "
-                            "grad, at) or an array named in the formula's signature (" +
-                            known + ")");
+      throw py::value_error(
+          "unknown argument '" + name +
+          "': expected an option (gamma, soft, zeta, false_loss, margin, "
+          "semantics, temperature, agm_scale, dgmsr_eps, dgmsr_p, "
+          "dgmsr_weight, grad, at) or an array named in the formula's signature (" +
+          known + ")");
     }
     a.values = AsFloat64(value, name);
     const py::ssize_t ndim = a.values.ndim();
@@ -435,6 +489,14 @@ void BindLtl(py::module_& m) {
           "first access.")
       .def_property_readonly("satisfied", &Evaluated::satisfied,
                              "Boolean verdict, (B,) or (). Computed on first access.")
+      .def_property_readonly(
+          "robustness", &Evaluated::robustness,
+          "Signed robustness under the call's semantics, (B,) or (); None for semantics='loss'. "
+          "For 'cumulative', rho+ where it is > 0, else rho-. Computed on first access.")
+      .def_property_readonly("robustness_positive", &Evaluated::robustness_positive,
+                             "Cumulative robustness' rho+ >= 0 (None for other semantics).")
+      .def_property_readonly("robustness_negative", &Evaluated::robustness_negative,
+                             "Cumulative robustness' rho- <= 0 (None for other semantics).")
       .def_readonly("grad", &Evaluated::grad,
                     "dict name -> d loss / d array, (B, T, d) for signals and (B, d) for "
                     "constants (no B for one trace); None unless grad=True.")
@@ -456,7 +518,8 @@ The syntax and semantics are those of `ltldmp check` (docs/ltl.md). A formula th
 parse or does not fit raises FormulaError (a ValueError) with .column and a caret message.
 )doc");
   formula.attr("__module__") = "ltldmp";
-  formula.def(py::init<const std::string&, const py::dict&, const py::dict&>(), py::arg("text"),
+  formula
+      .def(py::init<const std::string&, const py::dict&, const py::dict&>(), py::arg("text"),
            py::kw_only(), py::arg("signals"), py::arg("constants") = py::dict())
       .def("__repr__", &Formula::Repr)
       .def_property_readonly("text", &Formula::text, "The formula as written.")
@@ -465,19 +528,22 @@ parse or does not fit raises FormulaError (a ValueError) with .column and a care
       .def_property_readonly(
           "signals", [](const Formula& f) { return f.Dims(true); }, "dict name -> dimension.")
       .def_property_readonly(
-          "constants", [](const Formula& f) { return f.Dims(false); },
-          "dict name -> dimension.")
+          "constants", [](const Formula& f) { return f.Dims(false); }, "dict name -> dimension.")
       .def("evaluate", &Formula::Evaluate, R"doc(
-evaluate(*, gamma=0.005, soft="mean", zeta=1.0, false_loss=1.0, margin=0.0, at=0, grad=False,
-         **arrays) -> Evaluation
+evaluate(*, gamma=0.005, soft="mean", zeta=1.0, false_loss=1.0, margin=0.0, semantics="loss",
+         temperature=0.005, agm_scale=1.0, dgmsr_eps=1e-8, dgmsr_p=2, dgmsr_weight=1.0, at=0,
+         grad=False, **arrays) -> Evaluation
 
 Evaluates the formula at sample `at` of one trace or a batch. Each signal and constant of the
 formula is passed by name as a float64 array: signals (T, d) or (B, T, d), constants (d,) or
 (B, d); unbatched arrays are shared by every trace of a batch. gamma is the soft max/min
 temperature (0: exact), soft the normalisation ("mean": the authors' code, "sum": the paper's
 eq. 11-12), zeta the loss of a violated != and of equality in < / >, false_loss the loss of
-`false`, margin a robustness margin for the soft loss. With grad=True, .grad holds d loss /
-d array for every array. Bad names, shapes, dtypes or NaN raise ValueError.
+`false`, margin a robustness margin for the soft loss. semantics "loss" is the paper's loss;
+"classical", "lse", "agm", "dgmsr" and "cumulative" are signed robustness semantics (docs/ltl.md;
+temperature is lse's, agm_scale agm's, dgmsr_* dgmsr's): .robustness holds the robustness and
+.loss the hinge max(0, margin - robustness). With grad=True, .grad holds d loss / d array for
+every array. Bad names, shapes, dtypes or NaN raise ValueError.
 )doc");
 }
 

@@ -35,13 +35,18 @@ _evaluate = Formula.evaluate
 
 
 def _evaluate_with_signature(self, /, *, gamma=0.005, soft="mean", zeta=1.0, false_loss=1.0,
-                             margin=0.0, at=0, grad=False, **arrays):
+                             margin=0.0, semantics="loss", temperature=0.005, agm_scale=1.0,
+                             dgmsr_eps=1e-8, dgmsr_p=2, dgmsr_weight=1.0, at=0, grad=False,
+                             **arrays):
     return _evaluate(self, gamma=gamma, soft=soft, zeta=zeta, false_loss=false_loss,
-                     margin=margin, at=at, grad=grad, **arrays)
+                     margin=margin, semantics=semantics, temperature=temperature,
+                     agm_scale=agm_scale, dgmsr_eps=dgmsr_eps, dgmsr_p=dgmsr_p,
+                     dgmsr_weight=dgmsr_weight, at=at, grad=grad, **arrays)
 
 
 # Formula.evaluate with its real signature (inspect.signature, help(), IDEs) in front of the
-# compiled one, which takes **kwargs; the defaults are ltl::LossOptions' (learn/ltl/evaluate.h).
+# compiled one, which takes **kwargs; the defaults are ltl::LossOptions' (learn/ltl/evaluate.h)
+# and ltl::RobustnessParameters' (learn/ltl/semantics.h).
 _evaluate_with_signature.__name__ = _evaluate_with_signature.__qualname__ = "evaluate"
 _evaluate_with_signature.__qualname__ = "Formula.evaluate"
 _evaluate_with_signature.__doc__ = _evaluate.__doc__.split("\n", 1)[1].lstrip("\n") \

@@ -15,7 +15,8 @@ import torch as _torch
 
 __all__ = ["ltl_loss"]
 
-_OPTIONS = ("gamma", "soft", "zeta", "false_loss", "margin", "at")
+_OPTIONS = ("gamma", "soft", "zeta", "false_loss", "margin", "semantics", "temperature",
+            "agm_scale", "dgmsr_eps", "dgmsr_p", "dgmsr_weight", "at")
 
 
 def _loss_tensor(result, first):
@@ -59,7 +60,8 @@ class _LtlLoss(_torch.autograd.Function):
 def ltl_loss(formula, **kwargs):
     """The soft loss of `formula` on tensors named as its signals and constants.
 
-    Options as for Formula.evaluate (gamma, soft, zeta, false_loss, margin, at). Returns the
+    Options as for Formula.evaluate (gamma, soft, zeta, false_loss, margin, semantics and its
+    parameters, at). Returns the
     loss, shape (B,) for a batch or () for one trace, differentiable with respect to every
     tensor argument that requires grad (through ltldmp's adjoint pass). When no argument
     requires grad, or under torch.no_grad(), only the loss is computed (no adjoint pass) and

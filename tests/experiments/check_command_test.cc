@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "base/format_number.h"
 #include "experiments/trace_csv.h"
 #include "learn/ltl/compile.h"
 #include "learn/ltl/evaluate.h"
@@ -318,6 +319,47 @@ TEST_F(CheckCommandTest, LetNameOfASignalIsAnInputError) {
             "error: --let p: expected a name that is not a signal of the trace, "
             "got 'p', a signal (column) of " +
                 trace + "\n");
+}
+
+// p = [0.5, 1.5, 1.2] and G(p <= 1.25) fails at sample 1 by 0.25: every signed semantics says
+// so with its own number, the verdict and the exact loss are the loss semantics'.
+TEST_F(CheckCommandTest, SignedSemanticsPrintRobustnessVerdictAndHingeLoss) {
+  const std::string trace = ScalarTrace();
+  const CliResult classical =
+      Check("G(p <= 1.25)", trace, {"--semantics", "classical", "--margin", "0.25"});
+  ASSERT_EQ(classical.exit_code, kExitSuccess) << classical.err;
+  EXPECT_THAT(classical.out, HasSubstr(", margin 0.25, semantics classical\n"));
+  EXPECT_THAT(classical.out, HasSubstr("robustness  -0.25\n"));
+  EXPECT_THAT(classical.out, HasSubstr("hinge loss  0.5\n"));
+  EXPECT_THAT(classical.out, HasSubstr("verdict     violated\n"));
+
+  const CliResult agm = Check("G(p <= 1.25)", trace, {"--semantics", "agm", "--agm-scale", "2"});
+  ASSERT_EQ(agm.exit_code, kExitSuccess) << agm.err;
+  // AGM: mean of the negative parts of (0.75, -0.25, 0.05) / 2 over three samples.
+  EXPECT_THAT(agm.out, HasSubstr("robustness  " + base::FormatShortest(-0.125 / 3) + "\n"));
+
+  const CliResult json = Check("G(p <= 1.25)", trace, {"--semantics", "cumulative", "--json"});
+  ASSERT_EQ(json.exit_code, kExitSuccess) << json.err;
+  EXPECT_THAT(json.out, HasSubstr("\"robustness\":-0.25"));
+  EXPECT_THAT(json.out, HasSubstr("\"robustness_positive\":0,\"robustness_negative\":-0.25"));
+  // The loss semantics' JSON keeps exactly its three keys.
+  const CliResult loss = Check("G(p <= 1.25)", trace, {"--json"});
+  EXPECT_THAT(loss.out, Not(HasSubstr("robustness")));
+}
+
+TEST_F(CheckCommandTest, BadSemanticsOrParameterIsAUsageError) {
+  const CliResult name = Check("true", ScalarTrace(), {"--semantics", "stl"});
+  EXPECT_EQ(name.exit_code, kExitUsageError);
+  EXPECT_THAT(name.err, AllOf(StartsWith("error: --semantics"),
+                              HasSubstr("expected 'loss', 'classical', 'lse', 'agm', 'dgmsr' or "
+                                        "'cumulative', got 'stl'")));
+  const CliResult temperature = Check("true", ScalarTrace(), {"--temperature", "0"});
+  EXPECT_EQ(temperature.exit_code, kExitUsageError);
+  EXPECT_THAT(temperature.err, AllOf(StartsWith("error: --temperature: "),
+                                     HasSubstr("expected a finite number > 0")));
+  const CliResult p = Check("true", ScalarTrace(), {"--dgmsr-p", "0"});
+  EXPECT_EQ(p.exit_code, kExitUsageError);
+  EXPECT_THAT(p.err, AllOf(StartsWith("error: --dgmsr-p: "), HasSubstr("[1, 64], got 0")));
 }
 
 // ------------------------------------------------------------------------------------------

@@ -262,8 +262,9 @@ def test_version_and_evaluate_signature():
     assert ltldmp.__version__ == ltldmp.build_info()["version"]
     assert re.fullmatch(r"\d+\.\d+\.\d+", ltldmp.__version__)
     parameters = inspect.signature(ltldmp.Formula.evaluate).parameters
-    assert list(parameters) == ["self", "gamma", "soft", "zeta", "false_loss", "margin", "at",
-                                "grad", "arrays"]
+    assert list(parameters) == ["self", "gamma", "soft", "zeta", "false_loss", "margin",
+                                "semantics", "temperature", "agm_scale", "dgmsr_eps", "dgmsr_p",
+                                "dgmsr_weight", "at", "grad", "arrays"]
     assert parameters["gamma"].default == 0.005 and parameters["soft"].default == "mean"
     assert "Evaluates the formula at sample" in ltldmp.Formula.evaluate.__doc__
     # The defaults are the compiled evaluate's: the same numbers as leaving them out there.
