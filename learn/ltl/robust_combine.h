@@ -133,6 +133,18 @@ S AgmConjunction(const S* x, int n, double* partials) {
   return result;
 }
 
+// x^k for an integer k >= 1 by repeated squaring (exact for the small k of D-GMSR's 2p).
+template <typename S>
+S IntegerPower(S x, int k) {
+  S result(1.0);
+  while (k > 0) {
+    if (k & 1) result *= x;
+    k >>= 1;
+    if (k > 0) x *= x;
+  }
+  return result;
+}
+
 // ln(exp(a) + exp(b)) without overflow.
 template <typename S>
 S LogAddExp(const S& a, const S& b) {
@@ -167,18 +179,26 @@ S DgmsrConjunction(const S* x, int n, const RobustnessParameters& parameters, do
   if (finite == 0) return S(kInfinity);
   const double log_n = std::log(static_cast<double>(finite));
   if (some_nonpositive) {
-    // ln M_p = (1/p) ln(eps^p + sum_{x_i < 0} exp(2p ln|x_i| - ln n')).
-    S log_mean(p * std::log(eps));
+    // With m = max |x_i| over the negative x_i and the ratios |x_i| / m <= 1:
+    // ln M_p = (1/p) ln(eps^p + m^(2p) (1/n') sum (|x_i| / m)^(2p)), one log per call.
+    S m(0.0);
     for (int i = 0; i < n; ++i) {
-      if (x[i] < S(0.0)) log_mean = LogAddExp(log_mean, S(2.0 * p * log(-x[i]) - log_n));
+      if (x[i] < S(0.0) && -x[i] > m) m = -x[i];
+    }
+    S log_mean(p * std::log(eps));
+    if (m > S(0.0)) {
+      S ratios(0.0);
+      for (int i = 0; i < n; ++i) {
+        if (x[i] < S(0.0)) ratios += IntegerPower(S(-x[i] / m), 2 * p);
+      }
+      log_mean = LogAddExp(log_mean, S(2.0 * p * log(m) + log(ratios) - log_n));
     }
     const S log_mp = log_mean / double(p);
     if (partials != nullptr) {
-      // d/dx_i = M_p^(1/2 - p) |x_i|^(2p - 1) / n'
+      // d/dx_i = M_p^(1/2 - p) |x_i|^(2p - 1) / n' = (|x_i| / M_p^(1/2))^(2p - 1) / n'
+      const double root_mp = std::exp(0.5 * Real(log_mp));
       for (int i = 0; i < n; ++i) {
-        if (!(x[i] < S(0.0))) continue;
-        partials[i] =
-            std::exp((0.5 - p) * Real(log_mp) + (2.0 * p - 1.0) * std::log(-Real(x[i])) - log_n);
+        if (x[i] < S(0.0)) partials[i] = IntegerPower(-Real(x[i]) / root_mp, 2 * p - 1) / finite;
       }
     }
     return std::sqrt(eps) - exp(0.5 * log_mp);

@@ -7,7 +7,8 @@
 //
 // Counters: items_per_second = trajectories per second; per_traj = time per trajectory;
 // per_sample = time per sample of one trajectory; loss = soft loss of the first trace (a
-// sanity check that the benchmark evaluates something meaningful).
+// sanity check that the benchmark evaluates something meaningful). The Semantics/ family times
+// each signed robustness semantics (learn/ltl/semantics.h) beside the loss.
 
 #include <benchmark/benchmark.h>
 
@@ -134,6 +135,9 @@ struct Case {
   int batch = 1;
   bool complexity = false;  // the length comes from state.range(0)
   int length = 0;           // otherwise fixed here
+  // A signed semantics is timed with a margin no trace reaches, so that the hinge is active
+  // and every call runs the full reverse pass.
+  Semantics semantics = Semantics::kLoss;
 };
 
 void Run(benchmark::State& state, const Case& c) {
@@ -147,7 +151,9 @@ void Run(benchmark::State& state, const Case& c) {
   }
   const std::vector<Trace>& all = CachedTraces(c.plane, length);
   const std::vector<Trace> traces(all.begin(), all.begin() + c.batch);
-  const LossOptions options;  // the defaults: gamma 0.005, log-mean-exp
+  LossOptions options;  // the defaults: gamma 0.005, log-mean-exp
+  options.semantics = c.semantics;
+  if (c.semantics != Semantics::kLoss) options.margin = 1.0;
   Evaluator evaluator(compiled);
   Trace gradient;
   std::vector<Trace> gradients;
@@ -239,6 +245,22 @@ void RegisterAll() {
       Register(
           std::string(ModeName(c.mode)) + "/" + spec + "/T:" + std::to_string(length) + "/batch:32",
           c);
+    }
+  }
+  // Every semantics on every spec at the paper's length: the cost of a signed semantics
+  // against today's loss.
+  for (const auto& [spec, formula] : specs) {
+    for (const auto& [semantics_name, semantics] : kSemanticsNames) {
+      for (Mode mode : {Mode::kLossAndGradient, Mode::kLoss}) {
+        Case c;
+        c.formula = formula;
+        c.mode = mode;
+        c.length = 100;
+        c.semantics = semantics;
+        Register("Semantics/" + std::string(semantics_name) + "/" + ModeName(mode) + "/" + spec +
+                     "/T:100",
+                 c);
+      }
     }
   }
   // Linear cost in T: a nested formula and a top-level strong until.
