@@ -29,9 +29,9 @@ def ltldmp_binary():
 def check(ltldmp_binary):
     """Runs `ltldmp check --json` and returns its dict."""
 
-    def run(formula, trace, lets=(), soft="mean", gamma=0.005):
+    def run(formula, trace, lets=(), soft="mean", gamma=0.005, extra=()):
         command = [ltldmp_binary, "check", "--formula", formula, "--trace", str(trace),
-                   "--soft", soft, "--gamma", repr(gamma), "--json"]
+                   "--soft", soft, "--gamma", repr(gamma), "--json", *extra]
         for let in lets:
             command += ["--let", let]
         done = subprocess.run(command, capture_output=True, text=True, check=True)

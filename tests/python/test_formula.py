@@ -273,3 +273,76 @@ def test_version_and_evaluate_signature():
     ours = f.evaluate(p=p, o2=np.array([0.5, 0.5]), grad=True)
     compiled = ltldmp._evaluate(f, p=p, o2=np.array([0.5, 0.5]), grad=True)
     assert ours.loss == compiled.loss and np.array_equal(ours.grad["p"], compiled.grad["p"])
+
+
+SIGNED = ["classical", "lse", "agm", "dgmsr", "cumulative"]
+SEMANTICS_OPTIONS = {"lse": {"temperature": 0.02}, "agm": {"agm_scale": 0.5},
+                     "dgmsr": {"dgmsr_eps": 1e-6, "dgmsr_p": 3, "dgmsr_weight": 2.0}}
+SEMANTICS_FLAGS = {"lse": ["--temperature", "0.02"], "agm": ["--agm-scale", "0.5"],
+                   "dgmsr": ["--dgmsr-eps", "1e-06", "--dgmsr-p", "3", "--dgmsr-weight", "2"]}
+
+
+@pytest.mark.parametrize("formula,constants,trace", EXAMPLES)
+@pytest.mark.parametrize("semantics", SIGNED)
+def test_signed_semantics_agree_with_the_command_line(source_dir, check, formula, constants,
+                                                      trace, semantics):
+    path = source_dir / "experiments" / "examples" / trace
+    _, data = read_trace(path)
+    f = ltldmp.Formula(formula, signals={"p": 2}, constants={k: 2 for k in constants})
+    arrays = {k: np.array(v) for k, v in constants.items()}
+    r = f.evaluate(p=data, semantics=semantics, margin=0.01, **SEMANTICS_OPTIONS.get(semantics, {}),
+                   **arrays)
+    lets = [f"{k}={v[0]!r},{v[1]!r}" for k, v in constants.items()]
+    expected = check(formula, path, lets,
+                     extra=["--semantics", semantics, "--margin", "0.01",
+                            *SEMANTICS_FLAGS.get(semantics, [])])
+    assert float(r.robustness) == expected["robustness"]
+    assert float(r.loss) == expected["loss"] == max(0.0, 0.01 - expected["robustness"])
+    assert float(r.exact_loss) == expected["exact_loss"]
+    assert bool(r.satisfied) == expected["satisfied"]
+    if semantics == "cumulative":
+        assert float(r.robustness_positive) == expected["robustness_positive"] >= 0
+        assert float(r.robustness_negative) == expected["robustness_negative"] <= 0
+    else:
+        assert r.robustness_positive is None and "robustness_positive" not in expected
+    # A sound semantics' sign is the verdict where no atom is 0. Patrol's F(p == o2) is met
+    # exactly, at an atom of robustness 0 (an equality is never met by a positive margin), so
+    # classical gives 0 there and cumulative, whose rho+ stays 0, reads rho- < 0.
+    if semantics != "lse" and "==" not in formula:
+        assert (float(r.robustness) > 0) == bool(r.satisfied)
+
+
+@pytest.mark.parametrize("semantics", SIGNED)
+def test_signed_semantics_gradient_matches_central_differences(semantics):
+    f = ltldmp.Formula("G(norm(p - o2) >= 0.3) & F(p[0] >= 0.8)", signals={"p": 2},
+                       constants={"o2": 2})
+    rng = np.random.default_rng(7)
+    p = np.cumsum(rng.uniform(0.0, 0.05, size=(20, 2)), axis=0)
+    o2 = np.array([0.3, 0.35])
+    options = dict(semantics=semantics, margin=5.0, **SEMANTICS_OPTIONS.get(semantics, {}))
+    r = f.evaluate(p=p, o2=o2, grad=True, **options)
+    h = 1e-6
+    for t, c in [(0, 0), (5, 1), (12, 0), (19, 0), (19, 1)]:
+        up, down = p.copy(), p.copy()
+        up[t, c] += h
+        down[t, c] -= h
+        numeric = (float(f.evaluate(p=up, o2=o2, **options).loss) -
+                   float(f.evaluate(p=down, o2=o2, **options).loss)) / (2 * h)
+        assert r.grad["p"][t, c] == pytest.approx(numeric, rel=1e-4, abs=1e-6), (t, c)
+
+
+def test_loss_semantics_has_no_robustness_and_bad_semantics_are_refused():
+    f = ltldmp.Formula("G(p[0] <= 1)", signals={"p": 2})
+    p = np.zeros((3, 2))
+    assert f.evaluate(p=p).robustness is None
+    assert float(f.evaluate(p=p, semantics="classical").robustness) == 1.0
+    with pytest.raises(ValueError, match="semantics: expected 'loss', 'classical'"):
+        f.evaluate(p=p, semantics="smooth")
+    with pytest.raises(ValueError, match="temperature: expected a finite number > 0"):
+        f.evaluate(p=p, semantics="lse", temperature=0.0)
+    with pytest.raises(ValueError, match=r"dgmsr_p: expected an integer in \[1, 64\], got 1.5"):
+        f.evaluate(p=p, semantics="dgmsr", dgmsr_p=1.5)
+    # A batch: one robustness per trace, as the one-by-one calls give.
+    batch = np.stack([np.full((3, 2), v) for v in (0.0, 0.5, 2.0)])
+    r = f.evaluate(p=batch, semantics="agm")
+    assert list(r.robustness) == [float(f.evaluate(p=b, semantics="agm").robustness) for b in batch]

@@ -87,3 +87,13 @@ def test_no_adjoint_pass_when_nothing_requires_grad():
     assert plain.grad_fn is None and under_no_grad.grad_fn is None
     assert torch.equal(plain, with_grad.detach()) and torch.equal(under_no_grad, plain)
     assert plain.dtype == torch.float64 and plain.shape == (3,)
+
+
+def test_signed_semantics_gradcheck_in_float64():
+    f = ltldmp.Formula("G(norm(p - o2)^2 >= 0.1)", signals={"p": 2}, constants={"o2": 2})
+    generator = torch.Generator().manual_seed(3)
+    p = torch.rand(2, 12, 2, dtype=torch.float64, generator=generator, requires_grad=True)
+    o2 = torch.tensor([0.5, 0.5], dtype=torch.float64)
+    for semantics in ("classical", "lse", "agm", "dgmsr", "cumulative"):
+        assert torch.autograd.gradcheck(
+            lambda x: ltl_loss(f, p=x, o2=o2, semantics=semantics, margin=2.0), (p,))
