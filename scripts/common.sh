@@ -8,17 +8,18 @@ LTLDMP_PACKAGES=(
   libeigen3-dev libceres-dev libyaml-cpp-dev libcli11-dev
   libmujoco-dev liburdfdom-dev libosmesa6-dev
   libcairo2-dev libpng-dev ffmpeg
-  libqhull-dev
+  libqhull-dev libhdf5-dev
   python3-dev pybind11-dev python3-numpy
 )
 # Only the test script needs these: GoogleTest and Google Benchmark; libFuzzer comes with
 # clang's runtime; pytest and PyTorch run the Python package's tests (the package itself needs
-# neither); qemu-user starts the binary on an emulated older CPU (the CPU baseline test);
-# locales generates the decimal-comma locale the locale tests run under; mmdebstrap makes the
-# bare Debian 12 root of scripts/check_bare_machine.sh.
+# neither), h5py reads and writes HDF5 files there independently of ltldmp's own HDF5 code;
+# qemu-user starts the binary on an emulated older CPU (the CPU baseline test); locales
+# generates the decimal-comma locale the locale tests run under; mmdebstrap makes the bare
+# Debian 12 root of scripts/check_bare_machine.sh.
 LTLDMP_TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-14 libclang-rt-14-dev python3-pytest python3-torch qemu-user locales mmdebstrap
+  clang-14 libclang-rt-14-dev python3-pytest python3-torch python3-h5py qemu-user locales mmdebstrap
 )
 # The cluster test (tests/cluster/) starts a single-node Slurm: its controller, node daemon,
 # client commands (sbatch, squeue, ...) and the munge authentication daemon.
