@@ -38,6 +38,17 @@ Handle StringType(std::size_t size) {
   return type;
 }
 
+// A string type to read `file_type`'s strings into: HDF5 converts between ASCII and UTF-8
+// strings not at all, so the memory type takes the file's character set, and (fixed length) its
+// padding, since converting null-padded to null-terminated strings of the same size would cut
+// the last character.
+Handle StringTypeFor(hid_t file_type, std::size_t size) {
+  Handle type = StringType(size);
+  H5Tset_cset(type.get(), H5Tget_cset(file_type));
+  if (size != H5T_VARIABLE) H5Tset_strpad(type.get(), H5Tget_strpad(file_type));
+  return type;
+}
+
 }  // namespace
 
 Session::Session() : lock_(Hdf5Mutex()) {
@@ -81,8 +92,7 @@ Writer::Writer(std::string path) : path_(std::move(path)) {
 
 void Writer::Close() {
   if (!file_.valid()) return;
-  const hid_t id = file_.get();
-  file_ = Handle();  // not closed twice if the close fails
+  const hid_t id = file_.Release();  // not closed again if the close fails
   if (H5Fclose(id) < 0) Fail("cannot close (flush) the file", "");
 }
 
@@ -341,7 +351,7 @@ std::vector<std::string> Reader::ReadStrings(hid_t dataset, const std::string& w
   std::vector<std::string> values;
   Handle file_type(H5Dget_type(dataset), H5Tclose);
   if (H5Tis_variable_str(file_type.get()) > 0) {
-    Handle memory_type = StringType(H5T_VARIABLE);
+    Handle memory_type = StringTypeFor(file_type.get(), H5T_VARIABLE);
     std::vector<char*> pointers(std::max<std::size_t>(count, 1), nullptr);
     if (H5Dread(dataset, memory_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()) < 0) {
       Fail(where, "cannot read the strings");
@@ -353,7 +363,7 @@ std::vector<std::string> Reader::ReadStrings(hid_t dataset, const std::string& w
     return values;
   }
   const std::size_t width = H5Tget_size(file_type.get());
-  Handle memory_type = StringType(width);
+  Handle memory_type = StringTypeFor(file_type.get(), width);
   std::string buffer(std::max<std::size_t>(count * width, 1), '\0');
   if (H5Dread(dataset, memory_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0) {
     Fail(where, "cannot read the strings");
@@ -422,7 +432,7 @@ std::optional<std::string> Reader::StringAttribute(hid_t object, const std::stri
     Fail(where, "attribute " + name + ": expected a string");
   }
   if (H5Tis_variable_str(type.get()) > 0) {
-    Handle memory_type = StringType(H5T_VARIABLE);
+    Handle memory_type = StringTypeFor(type.get(), H5T_VARIABLE);
     char* text = nullptr;
     if (H5Aread(attribute.get(), memory_type.get(), &text) < 0) {
       Fail(where, "attribute " + name + ": cannot read the string");
@@ -432,7 +442,7 @@ std::optional<std::string> Reader::StringAttribute(hid_t object, const std::stri
     return value;
   }
   const std::size_t width = H5Tget_size(type.get());
-  Handle memory_type = StringType(width);
+  Handle memory_type = StringTypeFor(type.get(), width);
   std::string value(width, '\0');
   if (H5Aread(attribute.get(), memory_type.get(), value.data()) < 0) {
     Fail(where, "attribute " + name + ": cannot read the string");

@@ -19,6 +19,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ltldmp::robomimic::internal {
@@ -53,6 +54,8 @@ class Handle {
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
   void Reset();
+  /// Gives up ownership: the caller closes the returned identifier.
+  hid_t Release() { return std::exchange(id_, -1); }
 
  private:
   hid_t id_ = -1;
