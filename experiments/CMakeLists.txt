@@ -9,10 +9,12 @@ add_library(ltldmp_experiments
   figures/figures_config.cc
   figures/results_folder.cc
   episode_metrics.cc
+  episode_recording.cc
   json_output.cc
   learning_settings.cc
   learning_wiring.cc
   let_constant.cc
+  record_command.cc
   sim_command.cc
   sim_episode.cc
   trace_csv.cc
@@ -24,6 +26,7 @@ target_include_directories(ltldmp_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 # Both PUBLIC: the headers expose ltl::Signature, ltl::Trace and ltl::LossOptions, and the
 # command registration API takes a CLI::App.
 target_link_libraries(ltldmp_experiments PUBLIC ltldmp::base ltldmp::learn ltldmp::runner CLI11::CLI11
+                                                 ltldmp::robomimic
                                           PRIVATE ltldmp::figures yaml-cpp)
 ltldmp_target_defaults(ltldmp_experiments)
 # Also linked into the Python extension module: position-independent, and without semantic

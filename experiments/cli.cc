@@ -6,6 +6,7 @@
 #include "base/build_info.h"
 #include "experiments/check_command.h"
 #include "experiments/figures/figures_command.h"
+#include "experiments/record_command.h"
 #include "experiments/robot/robot_kind.h"
 #include "experiments/runner/demo_kind.h"
 #include "experiments/runner/run_command.h"
@@ -60,6 +61,7 @@ std::unique_ptr<CLI::App> MakeApp(CommandRunner* runner) {
   // One registration call per subcommand.
   AddCheckCommand(*app, runner);
   AddSimCommands(*app, runner);
+  AddRecordCommand(*app, runner);
   runner::AddRunCommand(*app, runner, &ExperimentKinds());
   runner::AddSlurmCommand(*app, runner, &ExperimentKinds());
   figures::AddFiguresCommand(*app, runner, &ExperimentKinds());
