@@ -10,10 +10,12 @@
 
 #include "base/parse_number.h"
 #include "experiments/episode_metrics.h"
+#include "experiments/episode_recording.h"
 #include "experiments/learning_settings.h"
 #include "experiments/robot/robot_run.h"
 #include "experiments/robot/scene_config.h"
 #include "learn/ltl/compile.h"
+#include "robomimic/dataset.h"
 #include "sim/data_dir.h"
 #include "sim/tasks/trajectory_io.h"
 
@@ -49,9 +51,18 @@ std::filesystem::path ScenePath(const runner::Settings& s) {
   return sim::ScenesDir() / (s.GetString("task") + ".yaml");
 }
 
+// The demonstrations of the `demonstrations` file (robomimic HDF5) for scenes of `scene`.
+std::vector<DatasetDemonstration> GivenDemonstrations(const runner::Settings& s,
+                                                      const sim::SceneSpec& scene) {
+  const std::string& path = s.GetString("demonstrations");
+  if (path.empty()) return {};
+  return DemonstrationsOf(robomimic::ReadDataset(path), scene, path);
+}
+
 RobotConfig ToConfig(const runner::Settings& s) {
   RobotConfig config;
   config.scene = LoadSceneConfig(ScenePath(s));
+  config.demonstrations = GivenDemonstrations(s, config.scene);
   config.carrier = s.GetEnum("carrier", kCarriers);
   config.episode.execution.control.mode = s.GetEnum("controller", kControllers);
   config.episode.execution.timing = s.GetEnum("execution", kTimings);
@@ -124,6 +135,20 @@ void Validate(const runner::Settings& s) {
   }
   if ((task == RobotTask::kPour) != (scene.task == sim::Task::kPour)) {
     s.Reject("scene", "a " + RobotTaskName(task) + " scene file for task " + RobotTaskName(task));
+  }
+  // The demonstrations file too, and that it has enough demos for train_scenes.
+  if (!s.GetString("demonstrations").empty()) {
+    std::size_t count = 0;
+    try {
+      count = GivenDemonstrations(s, scene).size();
+    } catch (const std::exception& e) {
+      s.Reject("demonstrations", std::string("a robomimic HDF5 file of ") + RobotTaskName(task) +
+                                     " demonstrations (" + e.what() + ")");
+    }
+    if (static_cast<std::size_t>(s.GetInt("train_scenes")) > count) {
+      s.Reject("train_scenes", "at most the " + std::to_string(count) +
+                                   " demonstrations the demonstrations file has to train on");
+    }
   }
   if (!s.GetString("spec").empty()) {
     try {
@@ -233,6 +258,28 @@ const std::vector<RobotColumn>& RobotColumns() {
   return columns;
 }
 
+// files/<run>/episodes.hdf5: every executed scene's plan (the learned rollout, or the
+// demonstration in the demo mode) stepped through its scene as the environments step it
+// (episode_recording.h says why stepped), in robomimic's layout. Replaced by a rerun, whose
+// results are the same.
+void RecordExecuted(const RobotConfig& config, const std::string& scene_path,
+                    const RobotResult& result, const std::filesystem::path& file) {
+  RecordOptions options;
+  options.hold_s = config.episode.hold_after_s;
+  robomimic::Dataset dataset;
+  for (const ExecutedScene& executed : result.executed) {
+    const sim::Scene scene(config.scene, sim::SampleLayout(config.scene, executed.layout_seed),
+                           config.carrier);
+    if (dataset.env_args.empty()) {
+      dataset.env_args = EnvArgsJson(config.scene, scene_path, config.carrier, options, scene);
+    }
+    dataset.demos.push_back(RecordTrajectory(scene, executed.planned, options));
+  }
+  if (dataset.demos.empty()) return;
+  robomimic::SplitTrainValid(0, &dataset);
+  robomimic::WriteDataset(file, dataset, /*overwrite=*/true);
+}
+
 runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext& context) {
   RobotConfig config = ToConfig(settings);
   if (WantsVideo(settings)) config.video_dir = context.output_dir().string();
@@ -257,6 +304,10 @@ runner::RunOutput Run(const runner::Settings& settings, const runner::RunContext
   }
   if (settings.GetBool("save_trajectories") && result.failure.empty()) {
     WriteTrajectories(result, context.output_dir());
+  }
+  if (settings.GetBool("record") && result.failure.empty()) {
+    RecordExecuted(config, ScenePath(settings).string(), result,
+                   context.output_dir() / "episodes.hdf5");
   }
   return output;
 }
@@ -324,6 +375,13 @@ runner::ExperimentKind RobotKind() {
       {"hold_after_s", SettingType::kDouble, "1", "seconds held at the last pose", {}},
       {"save_trajectories", SettingType::kBool, "true",
        "write demonstration.csv, planned.csv and executed.csv into files/<run>/", {}},
+      {"demonstrations", SettingType::kString, "",
+       "robomimic HDF5 file (ltldmp record, ltldmp.sim.export_hdf5) whose demos are the "
+       "training scenes (the first train_scenes of mask/train, each in its layout_seed's "
+       "layout); empty: the scripted demonstrations of the seed's scenes", {}},
+      {"record", SettingType::kBool, "false",
+       "write files/<run>/episodes.hdf5: each executed plan stepped through its scene, in "
+       "robomimic's HDF5 layout (docs/hdf5.md)", {}},
   };
   const std::vector<runner::SettingSpec> shared = LearningSettings();
   kind.settings.insert(kind.settings.end(), shared.begin(), shared.end());

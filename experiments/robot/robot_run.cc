@@ -40,12 +40,16 @@ struct SceneData {
   double perception_error_m = 0;
 };
 
-SceneData MakeScene(const RobotConfig& config, std::uint64_t layout_seed) {
+// The scene of `layout_seed` with its scripted demonstration, or with `given` instead.
+SceneData MakeScene(const RobotConfig& config, std::uint64_t layout_seed,
+                    const sim::PoseTrajectory* given = nullptr) {
   SceneData data;
   data.layout_seed = layout_seed;
   data.layout = sim::SampleLayout(config.scene, layout_seed);
   data.demonstration =
-      sim::ScriptedDemonstration(config.scene, data.layout, layout_seed, config.demonstrator);
+      given != nullptr
+          ? *given
+          : sim::ScriptedDemonstration(config.scene, data.layout, layout_seed, config.demonstrator);
   const RobotTask task = ToRobotTask(config.scene.task);
   data.example.demonstration = ToLearned(data.demonstration.poses);
   std::vector<std::pair<std::string, Eigen::Vector3d>> objects = SceneObjects(task, data.layout);
@@ -66,10 +70,33 @@ std::vector<SceneData> MakeScenes(const RobotConfig& config, int count,
   return scenes;
 }
 
+std::vector<SceneData> GivenScenes(const RobotConfig& config) {
+  std::vector<SceneData> scenes;
+  for (int i = 0; i < config.train_scenes; ++i) {
+    const DatasetDemonstration& given = config.demonstrations[static_cast<size_t>(i)];
+    scenes.push_back(MakeScene(config, given.layout_seed, &given.trajectory));
+  }
+  return scenes;
+}
+
 void ValidateRobotConfig(const RobotConfig& config) {
   config.scene.Validate();
   if (config.train_scenes < 1) throw base::InputError("train_scenes: expected >= 1");
   if (config.test_scenes < 0) throw base::InputError("test_scenes: expected >= 0");
+  if (!config.demonstrations.empty() &&
+      static_cast<size_t>(config.train_scenes) > config.demonstrations.size()) {
+    throw base::InputError("train_scenes: " + std::to_string(config.train_scenes) +
+                           " scenes, but the demonstrations file has " +
+                           std::to_string(config.demonstrations.size()) + " to train on");
+  }
+  for (const DatasetDemonstration& given : config.demonstrations) {
+    if (given.trajectory.poses.rows() != config.scene.episode_samples) {
+      throw base::InputError("demonstrations: " + given.name + " has " +
+                             std::to_string(given.trajectory.poses.rows()) +
+                             " samples, the scene's episode_samples is " +
+                             std::to_string(config.scene.episode_samples));
+    }
+  }
   if (config.dmp.samples != config.scene.episode_samples) {
     throw base::InputError("dmp samples (" + std::to_string(config.dmp.samples) +
                            ") must equal the scene's episode_samples (" +
@@ -222,7 +249,8 @@ RobotResult RunRobot(const RobotConfig& config, const RobotProgress& progress) {
   };
   report(0, "demonstrations");
   const std::vector<SceneData> train_scenes =
-      MakeScenes(config, config.train_scenes, TrainLayoutSeed);
+      config.demonstrations.empty() ? MakeScenes(config, config.train_scenes, TrainLayoutSeed)
+                                    : GivenScenes(config);
   const std::vector<SceneData> test_scenes = MakeScenes(config, config.test_scenes, TestLayoutSeed);
   const std::vector<SceneData>& executed = config.test_scenes > 0 ? test_scenes : train_scenes;
 

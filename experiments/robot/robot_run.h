@@ -14,6 +14,7 @@
 
 #include "base/input_error.h"
 #include "base/name_table.h"
+#include "experiments/episode_recording.h"
 #include "experiments/robot/robot_learning.h"
 #include "learn/dmp/dmp.h"
 #include "learn/train/refine.h"
@@ -54,6 +55,10 @@ struct RobotConfig {
   // execute the training scene, as Table III does).
   int train_scenes = 1;
   int test_scenes = 0;
+  // Non-empty: the first train_scenes of these (an HDF5 file's, DemonstrationsOf) are the
+  // training scenes, each in the layout it was recorded in, instead of the scripted
+  // demonstrations of layouts drawn from the seed.
+  std::vector<DatasetDemonstration> demonstrations;
   std::string spec;  // empty: DefaultSpec(task)
   // Object positions from the PR-2's head camera (colour + depth, camera_inputs.h) instead of
   // the simulator's ground truth, as the paper took them from the real robot's RGB-D camera.
