@@ -23,7 +23,8 @@ set_target_properties(_ltldmp PROPERTIES
   # Static libraries linked into a shared module must be position-independent.
   POSITION_INDEPENDENT_CODE ON)
 
-set(ltldmp_python_files __init__.py dmp.py env_checker.py experiments.py sim.py spaces.py torch.py vector.py)
+set(ltldmp_python_files __init__.py dmp.py env_checker.py experiments.py hdf5.py sim.py spaces.py
+                         torch.py vector.py)
 set(ltldmp_python_outputs)
 foreach(file IN LISTS ltldmp_python_files)
   add_custom_command(

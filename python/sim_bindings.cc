@@ -22,12 +22,14 @@
 #include "base/input_error.h"
 #include "base/name_table.h"
 #include "experiments/episode_metrics.h"
+#include "experiments/episode_recording.h"
 #include "experiments/robot/scene_config.h"
 #include "experiments/sim_episode.h"
 #include "python/arrays.h"
 #include "python/bindings.h"
 #include "python/json_values.h"
 #include "render/renderer.h"
+#include "robomimic/dataset.h"
 #include "sim/data_dir.h"
 #include "sim/mujoco_model.h"
 #include "sim/tasks/demonstrator.h"
@@ -239,6 +241,28 @@ class PyEpisode {
   }
 
   py::array_t<double> ToolPose() const { return ArrayOf(Eigen::VectorXd(Ready().ToolPose())); }
+
+  // The simulator state robomimic's `states` hold (experiments::SimulatorState).
+  py::array_t<double> State() const {
+    const std::vector<double> state =
+        experiments::SimulatorState(Episode().scene().model(), Ready().data());
+    py::array_t<double> out(static_cast<py::ssize_t>(state.size()));
+    std::copy(state.begin(), state.end(), out.mutable_data());
+    return out;
+  }
+
+  // What each part of State() is: name -> size, in order.
+  py::dict StateLayout() const {
+    const mjModel& model = Episode().scene().model();
+    py::dict d;
+    d["time"] = 1;
+    d["qpos"] = model.nq;
+    d["qvel"] = model.nv;
+    d["act"] = model.na;
+    d["mocap_pos"] = 3 * model.nmocap;
+    d["mocap_quat"] = 4 * model.nmocap;
+    return d;
+  }
   double Time() const { return Ready().time_s(); }
   int Steps() const { return Episode().steps(); }
   bool Stopped() const { return Episode().stopped(); }
@@ -352,6 +376,167 @@ class PyEpisode {
   std::unique_ptr<render::Renderer> renderer_;
 };
 
+// --- robomimic HDF5 files (robomimic/dataset.h) ------------------------------------------
+
+std::vector<std::size_t> ShapeOf(const py::array& array) {
+  std::vector<std::size_t> shape;
+  for (py::ssize_t i = 0; i < array.ndim(); ++i) {
+    shape.push_back(static_cast<std::size_t>(array.shape(i)));
+  }
+  return shape;
+}
+
+robomimic::FloatArray FloatArrayOf(const py::handle& object, const std::string& name) {
+  const auto array = py::array_t<double, py::array::c_style>::ensure(AsFloat64(object, name));
+  if (array.ndim() < 1) throw py::value_error(name + ": expected an array with a sample axis");
+  robomimic::FloatArray out;
+  out.shape = ShapeOf(array);
+  out.values.assign(array.data(), array.data() + array.size());
+  return out;
+}
+
+robomimic::ByteArray ByteArrayOf(const py::handle& object, const std::string& name) {
+  const py::array given = py::reinterpret_borrow<py::array>(object);
+  if (!py::isinstance<py::array>(object) || !given.dtype().is(py::dtype::of<std::uint8_t>())) {
+    throw py::value_error(name + ": expected a uint8 array of images (N, H, W, 3)");
+  }
+  const auto array = py::array_t<std::uint8_t, py::array::c_style>::ensure(given);
+  robomimic::ByteArray out;
+  out.shape = ShapeOf(array);
+  out.values.assign(array.data(), array.data() + array.size());
+  return out;
+}
+
+// obs / next_obs: uint8 arrays are images, everything else numbers.
+void ObservationsOf(const py::dict& given, const std::string& name,
+                    std::map<std::string, robomimic::FloatArray>* obs,
+                    std::map<std::string, robomimic::ByteArray>* images) {
+  for (const auto& [key_object, value] : given) {
+    const std::string key = py::str(key_object);
+    const std::string at = name + "[" + py::repr(key_object).cast<std::string>() + "]";
+    if (py::isinstance<py::array>(value) &&
+        py::reinterpret_borrow<py::array>(value).dtype().is(py::dtype::of<std::uint8_t>())) {
+      (*images)[key] = ByteArrayOf(value, at);
+    } else {
+      (*obs)[key] = FloatArrayOf(value, at);
+    }
+  }
+}
+
+// A demo from ltldmp.sim.export_hdf5's dict (its keys checked there).
+robomimic::Demo DemoOf(const py::dict& episode, const std::string& name) {
+  robomimic::Demo demo;
+  demo.actions = FloatArrayOf(episode["actions"], name + "['actions']");
+  demo.rewards = FloatArrayOf(episode["rewards"], name + "['rewards']").values;
+  const robomimic::FloatArray dones = FloatArrayOf(episode["dones"], name + "['dones']");
+  for (double done : dones.values) demo.dones.push_back(static_cast<std::int64_t>(done));
+  for (std::size_t i = 0; i < dones.values.size(); ++i) {
+    if (dones.values[i] != 0 && dones.values[i] != 1) {
+      throw py::value_error(name + "['dones']: expected 0 or 1 (or booleans), got " +
+                            std::to_string(dones.values[i]) + " at index " + std::to_string(i));
+    }
+  }
+  demo.states = FloatArrayOf(episode["states"], name + "['states']");
+  ObservationsOf(episode["obs"].cast<py::dict>(), name + "['obs']", &demo.obs, &demo.images);
+  if (episode.contains("next_obs") && !episode["next_obs"].is_none()) {
+    ObservationsOf(episode["next_obs"].cast<py::dict>(), name + "['next_obs']", &demo.next_obs,
+                   &demo.next_images);
+  }
+  if (episode.contains("attributes")) {
+    for (const auto& [key, value] : episode["attributes"].cast<py::dict>()) {
+      demo.attributes[py::str(key)] = value.cast<std::int64_t>();
+    }
+  }
+  return demo;
+}
+
+void ExportHdf5(const std::string& path, const std::string& env_args, const py::list& episodes,
+                double valid_fraction, bool overwrite) {
+  robomimic::Dataset dataset;
+  dataset.env_args = env_args;
+  for (std::size_t i = 0; i < episodes.size(); ++i) {
+    dataset.demos.push_back(
+        DemoOf(episodes[i].cast<py::dict>(), "episodes[" + std::to_string(i) + "]"));
+  }
+  robomimic::SplitTrainValid(valid_fraction, &dataset);
+  WithoutGil([&] { robomimic::WriteDataset(path, dataset, overwrite); });
+}
+
+py::array_t<double> ArrayOf(const robomimic::FloatArray& array) {
+  std::vector<py::ssize_t> shape(array.shape.begin(), array.shape.end());
+  py::array_t<double> out(shape);
+  std::copy(array.values.begin(), array.values.end(), out.mutable_data());
+  return out;
+}
+
+py::array_t<std::uint8_t> ArrayOf(const robomimic::ByteArray& array) {
+  std::vector<py::ssize_t> shape(array.shape.begin(), array.shape.end());
+  py::array_t<std::uint8_t> out(shape);
+  std::copy(array.values.begin(), array.values.end(), out.mutable_data());
+  return out;
+}
+
+py::dict ObservationsDict(const std::map<std::string, robomimic::FloatArray>& obs,
+                          const std::map<std::string, robomimic::ByteArray>& images) {
+  py::dict d;
+  for (const auto& [key, array] : obs) d[py::str(key)] = ArrayOf(array);
+  for (const auto& [key, array] : images) d[py::str(key)] = ArrayOf(array);
+  return d;
+}
+
+py::dict LoadHdf5(const std::string& path) {
+  const robomimic::Dataset dataset = WithoutGil([&] { return robomimic::ReadDataset(path); });
+  py::list demos;
+  for (const robomimic::Demo& demo : dataset.demos) {
+    py::dict d;
+    d["name"] = demo.name;
+    d["obs"] = ObservationsDict(demo.obs, demo.images);
+    d["next_obs"] = demo.next_obs.empty() && demo.next_images.empty()
+                        ? py::object(py::none())
+                        : py::object(ObservationsDict(demo.next_obs, demo.next_images));
+    d["actions"] = ArrayOf(demo.actions);
+    robomimic::FloatArray rewards;
+    rewards.shape = {demo.rewards.size()};
+    rewards.values = demo.rewards;
+    d["rewards"] = demo.rewards.empty() ? py::object(py::none()) : py::object(ArrayOf(rewards));
+    if (demo.dones.empty()) {
+      d["dones"] = py::none();
+    } else {
+      py::array_t<std::int64_t> dones(static_cast<py::ssize_t>(demo.dones.size()));
+      std::copy(demo.dones.begin(), demo.dones.end(), dones.mutable_data());
+      d["dones"] = dones;
+    }
+    d["states"] = demo.states.values.empty() && demo.states.shape.empty()
+                      ? py::object(py::none())
+                      : py::object(ArrayOf(demo.states));
+    py::dict attributes;
+    for (const auto& [key, value] : demo.attributes) attributes[py::str(key)] = value;
+    d["attributes"] = attributes;
+    demos.append(d);
+  }
+  py::dict result;
+  result["env_args"] = dataset.env_args;
+  result["demos"] = demos;
+  result["train"] = dataset.train;
+  result["valid"] = dataset.valid;
+  return result;
+}
+
+// The file's demonstrations for a scene (what the robot kind's `demonstrations` setting trains
+// on): [(name, layout_seed, poses (T, 6), duration_s)].
+py::list Hdf5Demonstrations(const std::string& path, const std::string& scene_path) {
+  const std::vector<experiments::DatasetDemonstration> demos = WithoutGil([&] {
+    const sim::SceneSpec spec = experiments::robot::LoadSceneConfig(scene_path);
+    return experiments::DemonstrationsOf(robomimic::ReadDataset(path), spec, path);
+  });
+  py::list out;
+  for (const experiments::DatasetDemonstration& demo : demos) {
+    out.append(py::make_tuple(demo.name, demo.layout_seed, ArrayOf(demo.trajectory.poses),
+                              demo.trajectory.duration_s));
+  }
+  return out;
+}
+
 }  // namespace
 
 void BindSim(py::module_& m) {
@@ -372,6 +557,14 @@ void BindSim(py::module_& m) {
   m.def("_write_trajectory_csv", &WriteCsv, py::arg("path"), py::arg("poses"),
         py::arg("duration_s"));
   m.def("_read_trajectory_csv", &ReadCsv, py::arg("path"));
+  m.def("_export_hdf5", &ExportHdf5, py::arg("path"), py::arg("env_args"), py::arg("episodes"),
+        py::arg("valid_fraction"), py::arg("overwrite"),
+        "Writes episodes as a robomimic HDF5 file (robomimic/dataset.h). Use "
+        "ltldmp.sim.export_hdf5.");
+  m.def("_load_hdf5", &LoadHdf5, py::arg("path"),
+        "Reads a robomimic HDF5 file. Use ltldmp.sim.load_hdf5.");
+  m.def("_hdf5_demonstrations", &Hdf5Demonstrations, py::arg("path"), py::arg("scene"),
+        "The demonstrations the robot kind trains on from a robomimic HDF5 file.");
 
   py::class_<PyEpisode>(m, "_Episode",
                         "The step-wise episode (sim/tasks/stepped_episode.h) behind PourEnv and "
@@ -382,6 +575,8 @@ void BindSim(py::module_& m) {
       .def("reset", &PyEpisode::Reset, py::arg("seed") = py::none())
       .def("step", &PyEpisode::Step, py::arg("target"))
       .def("tool_pose", &PyEpisode::ToolPose)
+      .def("state", &PyEpisode::State)
+      .def("state_layout", &PyEpisode::StateLayout)
       .def("metrics", &PyEpisode::Metrics)
       .def("layout", &PyEpisode::Layout)
       .def("balls_in_flight", &PyEpisode::BallsInFlight)

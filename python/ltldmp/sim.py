@@ -40,7 +40,8 @@ from .spaces import Box, Closing, EnvBase
 
 __all__ = ["run_episode", "render_episode", "demonstration", "scene_info",
            "read_trajectory_csv", "write_trajectory_csv", "data_dir", "PourEnv", "ReachEnv",
-           "check_env", "check_seed", "make_vec", "WORKSPACE_LOW", "WORKSPACE_HIGH"]
+           "check_env", "check_seed", "make_vec", "WORKSPACE_LOW", "WORKSPACE_HIGH",
+           "RecordEpisode", "export_hdf5", "load_hdf5", "load_demonstrations"]
 
 
 def data_dir():
@@ -411,6 +412,17 @@ class _SceneEnv(Closing, EnvBase):
             self._over = f"truncated after max_steps={self.max_steps} steps"
         return obs, reward, terminated, truncated, info
 
+    def state(self):
+        """The simulator state now, as robomimic's datasets store it (`states`): one float64
+        vector of MuJoCo's time, qpos, qvel, act, mocap_pos and mocap_quat (state_layout()
+        gives the sizes). The PR-2's controller state (its setpoint) is not part of it."""
+        return self._open().state()
+
+    def state_layout(self):
+        """{"time": 1, "qpos": nq, "qvel": nv, "act": na, "mocap_pos": 3 nmocap, "mocap_quat":
+        4 nmocap}: the parts of state(), in order."""
+        return dict(self._open().state_layout())
+
     def render(self):
         """render_mode "rgb_array": the current state from `camera` as a (H, W, 3) uint8 RGB
         array (off-screen OSMesa rendering; H, W = render_size). render_mode None: None (as
@@ -633,6 +645,9 @@ class PourEnv(_SceneEnv):
 
     _task = "pour"
     observation_shape = (15,)
+    # The observation's parts by name (robomimic's obs/<key>; ltldmp record writes the same).
+    observation_keys = (("tool_pose", 6), ("tool_velocity", 3), ("container", 3),
+                        ("ball_fractions", 3))
 
     def __init__(self, scene="scenes/pour.yaml", seed=0, carrier="pr2", max_steps=None,
                  control_period_s=None, settle_s=0.2, render_size=(480, 640),
@@ -714,6 +729,8 @@ class ReachEnv(_SceneEnv):
 
     _task = "reach"
     observation_shape = (18,)
+    observation_keys = (("tool_pose", 6), ("tool_velocity", 3), ("red_cube", 3), ("bowl", 3),
+                        ("green_cube", 3))
 
     def __init__(self, scene="scenes/reach.yaml", seed=0, carrier="pr2", max_steps=None,
                  control_period_s=None, settle_s=0.2, render_size=(480, 640),
@@ -777,3 +794,6 @@ def make_vec(task, n, *, vectorization="sync", seed=None, context="spawn", **env
     if vectorization == "sync":
         return vector.SyncVectorEnv(makers)
     return vector.SubprocVectorEnv(makers, context=context)
+
+
+from .hdf5 import RecordEpisode, export_hdf5, load_demonstrations, load_hdf5  # noqa: E402
