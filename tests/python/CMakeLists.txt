@@ -4,7 +4,13 @@ execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest"
 if(ltldmp_no_pytest)
   message(FATAL_ERROR "the Python tests need pytest; on Debian 12: apt-get install python3-pytest")
 endif()
-foreach(suite formula dmp torch sim env env_failures gym vector run locale)
+# test_hdf5.py checks ltldmp's HDF5 files against an independent reader and writer.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import h5py"
+                RESULT_VARIABLE ltldmp_no_h5py OUTPUT_QUIET ERROR_QUIET)
+if(ltldmp_no_h5py)
+  message(FATAL_ERROR "the Python tests need h5py; on Debian 12: apt-get install python3-h5py")
+endif()
+foreach(suite formula dmp torch sim env env_failures gym vector run locale hdf5)
   add_test(NAME python.${suite}
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_${suite}.py)
