@@ -10,6 +10,7 @@ add_executable(ltldmp_experiments_test
   learning_settings_test.cc
   learning_wiring_test.cc
   let_constant_test.cc
+  record_command_test.cc
   sim_command_test.cc
   trace_csv_test.cc
   two_d/two_d_run_test.cc
