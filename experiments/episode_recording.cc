@@ -27,7 +27,9 @@ struct Observer {
     auto put = [&](std::size_t key, std::initializer_list<double> values) {
       (*out)[key].insert((*out)[key].end(), values);
     };
-    auto put_vector = [&](std::size_t key, const Eigen::Vector3d& v) { put(key, {v(0), v(1), v(2)}); };
+    auto put_vector = [&](std::size_t key, const Eigen::Vector3d& v) {
+      put(key, {v(0), v(1), v(2)});
+    };
     put(0, {tool(0), tool(1), tool(2), tool(3), tool(4), tool(5)});
     const Eigen::Vector3d velocity = (tool.head<3>() - previous.head<3>()) / period_s;
     put_vector(1, velocity);
@@ -35,8 +37,8 @@ struct Observer {
       put_vector(2, layout.container);
       const sim::PourMetrics pour = episode.Pour();
       const double total = pour.balls_total;
-      put(3, {pour.balls_in_cup / total, pour.balls_in_container / total,
-              pour.balls_spilled / total});
+      put(3,
+          {pour.balls_in_cup / total, pour.balls_in_container / total, pour.balls_spilled / total});
     } else {
       put_vector(2, layout.red_cube);
       put_vector(3, layout.bowl);
@@ -215,22 +217,24 @@ std::string EnvArgsJson(const sim::SceneSpec& spec, const std::string& scene_pat
   for (const auto& [key, size] : ObservationKeys(spec.task)) {
     observation.push_back(JsonObject{{"key", key}, {"size", size}});
   }
-  const JsonObject state = {{"time", 1},           {"qpos", model.nq},
-                            {"qvel", model.nv},     {"act", model.na},
-                            {"mocap_pos", 3 * model.nmocap}, {"mocap_quat", 4 * model.nmocap}};
-  const JsonObject env_kwargs = {{"scene", scene_path},
-                                 {"carrier", std::string(base::NameOf(sim::kCarrierNames, carrier))},
-                                 {"control_period_s", episode.control_period_s()},
-                                 {"settle_s", options.stepping.settle_s}};
-  const JsonObject env_args = {
-      {"env_name", sim::TaskName(spec.task)},
-      {"type", 2},
-      {"env_kwargs", env_kwargs},
-      {"ltldmp",
-       JsonObject{{"version", base::ThisBuild().version},
-                  {"observation", observation},
-                  {"state", state},
-                  {"hold_s", options.hold_s}}}};
+  const JsonObject state = {{"time", 1},
+                            {"qpos", model.nq},
+                            {"qvel", model.nv},
+                            {"act", model.na},
+                            {"mocap_pos", 3 * model.nmocap},
+                            {"mocap_quat", 4 * model.nmocap}};
+  const JsonObject env_kwargs = {
+      {"scene", scene_path},
+      {"carrier", std::string(base::NameOf(sim::kCarrierNames, carrier))},
+      {"control_period_s", episode.control_period_s()},
+      {"settle_s", options.stepping.settle_s}};
+  const JsonObject env_args = {{"env_name", sim::TaskName(spec.task)},
+                               {"type", 2},
+                               {"env_kwargs", env_kwargs},
+                               {"ltldmp", JsonObject{{"version", base::ThisBuild().version},
+                                                     {"observation", observation},
+                                                     {"state", state},
+                                                     {"hold_s", options.hold_s}}}};
   return FormatJson(env_args);
 }
 
@@ -250,13 +254,15 @@ std::vector<DatasetDemonstration> DemonstrationsOf(const robomimic::Dataset& dat
                              " task, but the scene is a " + sim::TaskName(spec.task) + " scene");
     }
     if (demo.actions.shape.size() != 2 || demo.actions.shape[1] != 6) {
-      throw base::InputError(where + "/actions: expected N x 6 tool poses (x, y, z, roll, pitch, "
-                             "yaw, torso frame), got " + std::to_string(demo.actions.shape[1]) +
-                             " columns");
+      throw base::InputError(where +
+                             "/actions: expected N x 6 tool poses (x, y, z, roll, pitch, "
+                             "yaw, torso frame), got " +
+                             std::to_string(demo.actions.shape[1]) + " columns");
     }
     const auto seed = demo.attributes.find("layout_seed");
     if (seed == demo.attributes.end() || seed->second < 0) {
-      throw base::InputError(where + ": expected the attribute layout_seed (the scene layout's "
+      throw base::InputError(where +
+                             ": expected the attribute layout_seed (the scene layout's "
                              "seed, an integer >= 0; ltldmp record writes it)");
     }
     std::size_t samples = demo.samples();

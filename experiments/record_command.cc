@@ -50,10 +50,9 @@ int RunRecord(const RecordArgs& args, std::ostream& out, std::ostream& err) {
   options.hold_s = args.hold_s;
   options.camera = args.camera;
   if (!ParseImageSize(args.image_size, &options.image_width, &options.image_height)) {
-    return ReportError(err,
-                       "--image-size: expected WIDTHxHEIGHT (1 to 4096 each), got '" +
-                           args.image_size + "'",
-                       kExitUsageError);
+    return ReportError(
+        err, "--image-size: expected WIDTHxHEIGHT (1 to 4096 each), got '" + args.image_size + "'",
+        kExitUsageError);
   }
   try {
     options.Validate();
@@ -87,8 +86,7 @@ int RunRecord(const RecordArgs& args, std::ostream& out, std::ostream& err) {
       double total = 0;
       for (double r : recorded.rewards) total += r;
       out << robomimic::DemoName(dataset.demos.size() - 1) << ": seed " << seed << ", "
-          << recorded.samples() << " steps, return " << base::FormatSignificant(total, 6)
-          << "\n";
+          << recorded.samples() << " steps, return " << base::FormatSignificant(total, 6) << "\n";
     }
     robomimic::SplitTrainValid(args.valid_fraction, &dataset);
     robomimic::WriteDataset(args.out_path, dataset, args.overwrite);

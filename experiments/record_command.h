@@ -28,11 +28,11 @@ struct RecordArgs {
   int count = 1;           // >= 1
   sim::Carrier carrier = sim::Carrier::kPr2;
   sim::PourStyle style = sim::PourStyle::kTipEarly;
-  double hold_s = 1.0;           // the last pose held after the demonstration (s)
-  std::string camera;            // non-empty: frames of this camera as obs/<camera>_image
+  double hold_s = 1.0;               // the last pose held after the demonstration (s)
+  std::string camera;                // non-empty: frames of this camera as obs/<camera>_image
   std::string image_size = "84x84";  // WIDTHxHEIGHT of the frames
-  double valid_fraction = 0;     // share of the demos in mask/valid (the last ones)
-  bool overwrite = false;        // replace an existing file
+  double valid_fraction = 0;         // share of the demos in mask/valid (the last ones)
+  bool overwrite = false;            // replace an existing file
 };
 
 // Records and writes the dataset. Returns kExitSuccess after writing; kExitUsageError for a bad

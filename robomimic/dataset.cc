@@ -8,8 +8,8 @@
 #include <utility>
 
 #include "base/atomic_file.h"
-#include "base/input_error.h"
 #include "base/format_number.h"
+#include "base/input_error.h"
 #include "base/parse_number.h"
 #include "base/quote.h"
 #include "robomimic/hdf5_io.h"
@@ -36,8 +36,8 @@ std::string ShapeText(const std::vector<std::size_t>& shape) {
 bool IsPlainName(const std::string& key) {
   if (key.empty()) return false;
   return std::all_of(key.begin(), key.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '.' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '-';
   });
 }
 
@@ -249,13 +249,12 @@ void ReadObservations(const Reader& reader, hid_t demo_group, const std::string&
     const std::string at = group_where + "/" + key;
     Handle dataset = reader.OpenDataset(group.get(), key, at);
     const DatasetInfo info = reader.Info(dataset.get(), at);
-    const bool image = info.kind == DatasetInfo::Kind::kUnsigned8 && info.shape.size() == 4 &&
-                       info.shape[3] == 3;
+    const bool image =
+        info.kind == DatasetInfo::Kind::kUnsigned8 && info.shape.size() == 4 && info.shape[3] == 3;
     if (image) {
       if (info.shape[0] != rows) {
         throw base::InputError(reader.path() + ": " + at + ": expected shape (" + n +
-                               ", H, W, 3) (one image per action), got " +
-                               ShapeText(info.shape));
+                               ", H, W, 3) (one image per action), got " + ShapeText(info.shape));
       }
       ByteArray array;
       array.shape = info.shape;
@@ -304,8 +303,8 @@ Demo ReadDemo(const Reader& reader, hid_t data, const std::string& name) {
     Handle dataset = reader.OpenDataset(group.get(), "dones", at);
     const DatasetInfo info = reader.Info(dataset.get(), at);
     if (info.shape.size() != 1 || info.shape[0] != n) {
-      throw base::InputError(reader.path() + ": " + at + ": expected shape (" + rows +
-                             ",), got " + ShapeText(info.shape));
+      throw base::InputError(reader.path() + ": " + at + ": expected shape (" + rows + ",), got " +
+                             ShapeText(info.shape));
     }
     if (info.kind == DatasetInfo::Kind::kBoolean) {
       demo.dones = reader.ReadBooleans(dataset.get(), n, at);
@@ -330,8 +329,7 @@ Demo ReadDemo(const Reader& reader, hid_t data, const std::string& name) {
     ReadObservations(reader, group.get(), "obs", n, where, &demo.obs, &demo.images);
   }
   if (reader.Has(group.get(), "next_obs")) {
-    ReadObservations(reader, group.get(), "next_obs", n, where, &demo.next_obs,
-                     &demo.next_images);
+    ReadObservations(reader, group.get(), "next_obs", n, where, &demo.next_obs, &demo.next_images);
   }
   return demo;
 }
@@ -361,7 +359,8 @@ void SplitTrainValid(double valid_fraction, Dataset* dataset) {
                            base::FormatShortest(valid_fraction));
   }
   const std::size_t n = dataset->demos.size();
-  std::size_t valid = static_cast<std::size_t>(std::llround(valid_fraction * static_cast<double>(n)));
+  std::size_t valid =
+      static_cast<std::size_t>(std::llround(valid_fraction * static_cast<double>(n)));
   if (valid_fraction > 0 && n >= 2) valid = std::clamp<std::size_t>(valid, 1, n - 1);
   if (n < 2) valid = 0;
   dataset->train.clear();
@@ -441,7 +440,8 @@ Dataset ReadDataset(const std::filesystem::path& path) {
     if (index >= 0 && reader.IsGroup(data.get(), member)) members.emplace_back(index, member);
   }
   if (members.empty()) {
-    throw base::InputError(reader.path() + ": data: no demo (groups data/demo_0, data/demo_1, ...)");
+    throw base::InputError(reader.path() +
+                           ": data: no demo (groups data/demo_0, data/demo_1, ...)");
   }
   std::sort(members.begin(), members.end());
   std::set<std::string> names;

@@ -59,10 +59,10 @@ struct Demo {
   /// next_obs/<key>: the observation after each action; both empty: no next_obs group.
   std::map<std::string, FloatArray> next_obs;
   std::map<std::string, ByteArray> next_images;
-  FloatArray actions;                // N x A
-  std::vector<double> rewards;       // N
-  std::vector<std::int64_t> dones;   // N, 0 or 1
-  FloatArray states;                 // N x S (the reader leaves it empty when absent)
+  FloatArray actions;               // N x A
+  std::vector<double> rewards;      // N
+  std::vector<std::int64_t> dones;  // N, 0 or 1
+  FloatArray states;                // N x S (the reader leaves it empty when absent)
   /// Integer attributes of data/demo_<i> besides num_samples (the reader returns the scalar
   /// integer ones it finds).
   std::map<std::string, std::int64_t> attributes;

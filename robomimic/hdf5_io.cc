@@ -103,8 +103,7 @@ void Writer::Fail(const std::string& what, const std::string& where) const {
 }
 
 Handle Writer::CreateGroup(hid_t parent, const std::string& name, const std::string& where) {
-  Handle group(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-               H5Gclose);
+  Handle group(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
   if (!group.valid()) Fail("cannot create the group", where);
   return group;
 }
@@ -115,8 +114,8 @@ void Writer::WriteArray(hid_t parent, const std::string& name,
   const std::vector<hsize_t> dims = Dims(shape);
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
   if (!space.valid()) Fail("cannot make the dataspace", where);
-  Handle dataset(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                            H5P_DEFAULT, H5P_DEFAULT),
+  Handle dataset(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                            H5P_DEFAULT),
                  H5Dclose);
   if (!dataset.valid()) Fail("cannot create the dataset", where);
   // HDF5 reads nothing for an empty dataset, but wants a buffer all the same.
@@ -152,7 +151,8 @@ void Writer::WriteStrings(hid_t parent, const std::string& name,
   Handle type = StringType(width);
   H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
   std::string buffer(values.size() * width, '\0');
-  for (std::size_t i = 0; i < values.size(); ++i) buffer.replace(i * width, values[i].size(), values[i]);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    buffer.replace(i * width, values[i].size(), values[i]);
   WriteArray(parent, name, {values.size()}, type.get(), type.get(), buffer.data(), where);
 }
 
@@ -167,8 +167,8 @@ void Writer::WriteInt64Attribute(hid_t object, const std::string& name, std::int
   }
 }
 
-void Writer::WriteStringAttribute(hid_t object, const std::string& name,
-                                  const std::string& value, const std::string& where) {
+void Writer::WriteStringAttribute(hid_t object, const std::string& name, const std::string& value,
+                                  const std::string& where) {
   Handle type = StringType(H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
@@ -233,8 +233,8 @@ std::vector<std::string> Reader::Members(hid_t group, const std::string& where) 
   if (H5Gget_info(group, &info) < 0) Fail(where, "cannot list the group");
   std::vector<std::string> names;
   for (hsize_t i = 0; i < info.nlinks; ++i) {
-    const ssize_t size = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0,
-                                            H5P_DEFAULT);
+    const ssize_t size =
+        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
     if (size < 0) Fail(where, "cannot list the group");
     std::string name(static_cast<std::size_t>(size) + 1, '\0');
     H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(),
@@ -274,8 +274,8 @@ DatasetInfo Reader::Info(hid_t dataset, const std::string& where) const {
       break;
     case H5T_INTEGER: {
       const bool is_unsigned = H5Tget_sign(type.get()) == H5T_SGN_NONE;
-      info.kind = is_unsigned && bits == 8 ? DatasetInfo::Kind::kUnsigned8
-                                           : DatasetInfo::Kind::kInteger;
+      info.kind =
+          is_unsigned && bits == 8 ? DatasetInfo::Kind::kUnsigned8 : DatasetInfo::Kind::kInteger;
       info.type_text = (is_unsigned ? "uint" : "int") + std::to_string(bits);
       break;
     }
@@ -395,8 +395,8 @@ bool Reader::IsIntegerAttribute(hid_t object, const std::string& name) const {
   if (!attribute.valid()) return false;
   Handle type(H5Aget_type(attribute.get()), H5Tclose);
   Handle space(H5Aget_space(attribute.get()), H5Sclose);
-  const bool integer = H5Tget_class(type.get()) == H5T_INTEGER &&
-                       H5Sget_simple_extent_npoints(space.get()) == 1;
+  const bool integer =
+      H5Tget_class(type.get()) == H5T_INTEGER && H5Sget_simple_extent_npoints(space.get()) == 1;
   TakeHdf5Error();
   return integer;
 }
@@ -427,8 +427,7 @@ std::optional<std::string> Reader::StringAttribute(hid_t object, const std::stri
   Handle attribute(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose);
   Handle type(H5Aget_type(attribute.get()), H5Tclose);
   Handle space(H5Aget_space(attribute.get()), H5Sclose);
-  if (H5Tget_class(type.get()) != H5T_STRING ||
-      H5Sget_simple_extent_npoints(space.get()) != 1) {
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Sget_simple_extent_npoints(space.get()) != 1) {
     Fail(where, "attribute " + name + ": expected a string");
   }
   if (H5Tis_variable_str(type.get()) > 0) {

@@ -92,8 +92,7 @@ class Writer {
 
  private:
   void WriteArray(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape,
-                  hid_t file_type, hid_t memory_type, const void* values,
-                  const std::string& where);
+                  hid_t file_type, hid_t memory_type, const void* values, const std::string& where);
   [[noreturn]] void Fail(const std::string& what, const std::string& where) const;
 
   std::string path_;

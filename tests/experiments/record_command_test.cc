@@ -24,10 +24,10 @@
 namespace ltldmp::experiments {
 namespace {
 
-using test::CliResult;
-using test::RunCli;
 using ::ltldmp::test::ScratchDir;
 using ::ltldmp::test::ThrowMessage;
+using test::CliResult;
+using test::RunCli;
 using ::testing::HasSubstr;
 
 const std::string kReachScene = LTLDMP_SCENES_DIR "/reach.yaml";
@@ -48,7 +48,8 @@ TEST(RecordCommand, WritesTheScriptedDemonstrationsAsARobomimicDataset) {
               "--carrier", "floating_hands", "--hold", "0.5", "--valid-fraction", "0.5"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_THAT(result.out, HasSubstr("demo_1: seed 5, 110 steps"));
-  EXPECT_THAT(result.out, HasSubstr("wrote " + out + ": 2 reach demonstrations (1 train, 1 valid)"));
+  EXPECT_THAT(result.out,
+              HasSubstr("wrote " + out + ": 2 reach demonstrations (1 train, 1 valid)"));
   const robomimic::Dataset dataset = robomimic::ReadDataset(out);
   ASSERT_EQ(dataset.demos.size(), 2u);
   EXPECT_THAT(dataset.env_args, HasSubstr("\"env_name\":\"reach\""));
@@ -71,8 +72,8 @@ TEST(RecordCommand, WritesTheScriptedDemonstrationsAsARobomimicDataset) {
     EXPECT_EQ(demo.dones.back(), 1);
   }
   // The demonstrations for training are the scripted ones again.
-  const std::vector<DatasetDemonstration> demos = DemonstrationsOf(
-      robomimic::Dataset{dataset.env_args, dataset.demos, {}, {}}, spec, out);
+  const std::vector<DatasetDemonstration> demos =
+      DemonstrationsOf(robomimic::Dataset{dataset.env_args, dataset.demos, {}, {}}, spec, out);
   ASSERT_EQ(demos.size(), 2u);
   EXPECT_EQ(demos[1].layout_seed, 5u);
   EXPECT_EQ(demos[1].trajectory.poses,
@@ -106,8 +107,8 @@ TEST(RecordCommand, RefusesBadOptionsAndAnExistingFile) {
   ScratchDir dir;
   const std::string out = dir.File("a.hdf5");
   auto run = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args = {"record", "--scene", kReachScene, "--out", out,
-                                     "--carrier", "floating_hands"};
+    std::vector<std::string> args = {"record", "--scene",   kReachScene,     "--out",
+                                     out,      "--carrier", "floating_hands"};
     args.insert(args.end(), extra.begin(), extra.end());
     return RunCli(args);
   };

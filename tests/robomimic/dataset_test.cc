@@ -168,15 +168,21 @@ TEST(RobomimicDataset, WriterRefusesMalformedDemosNamingThem) {
             "demo_1/rewards: expected 3 values (one per action), got 2");
   EXPECT_EQ(message([](Dataset& d) { d.demos[0].dones[2] = 2; }),
             "demo_0/dones: expected 0 or 1, got 2 at index 2");
-  EXPECT_EQ(message([](Dataset& d) { d.demos[2].states = Numbers({2, 4}, 0); }),
+  EXPECT_EQ(message([](Dataset& d) {
+              d.demos[2].states = Numbers({2, 4}, 0);
+            }),
             "demo_2/states: expected shape (1, S) with S >= 1, got (2, 4)");
-  EXPECT_EQ(message([](Dataset& d) { d.demos[1].obs["tool_pose"] = Numbers({4, 6}, 0); }),
+  EXPECT_EQ(message([](Dataset& d) {
+              d.demos[1].obs["tool_pose"] = Numbers({4, 6}, 0);
+            }),
             "demo_1/obs/tool_pose: expected 3 rows (one per action), got shape (4, 6)");
   EXPECT_EQ(message([](Dataset& d) {
               d.demos[0].actions.values[3] = std::numeric_limits<double>::quiet_NaN();
             }),
             "demo_0/actions: expected finite numbers, got NaN at flat index 3");
-  EXPECT_EQ(message([](Dataset& d) { d.demos[0].images["overview_image"].shape = {5, 4, 15, 1}; }),
+  EXPECT_EQ(message([](Dataset& d) {
+              d.demos[0].images["overview_image"].shape = {5, 4, 15, 1};
+            }),
             "demo_0/obs/overview_image: expected an image stack of shape (5, H, W, 3), got (5, 4, "
             "15, 1)");
   EXPECT_EQ(message([](Dataset& d) { d.demos[1].next_obs.erase("balls"); }),
