@@ -14,7 +14,8 @@ Contents:
     torch          ltl_loss: the loss as a torch.autograd.Function (needs PyTorch)
     sim            the MuJoCo pour and reach scenes: run_episode, render_episode,
                    demonstration, the environments PourEnv / ReachEnv (Gymnasium's
-                   interface) and check_env, Gymnasium's environment checker rules
+                   interface) and check_env, Gymnasium's environment checker rules;
+                   RecordEpisode, export_hdf5, load_hdf5: episodes as robomimic HDF5 files
     run            run(experiment_yaml, out=..., jobs=...): `ltldmp run`, returns results.csv rows
     spaces         Box, Gymnasium's box space (gymnasium.spaces.Box when it is installed)
     build_info     build_info(): version, commit, build flags and CPU, as `ltldmp --version`

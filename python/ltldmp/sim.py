@@ -18,6 +18,13 @@ importable; it is not needed), and check_env, Gymnasium's checker rules:
         image = env.render()                                       # (H, W, 3) uint8
         env.reset()                                                # the next layout
 
+Episodes as robomimic HDF5 datasets (docs/hdf5.md; ltldmp.hdf5's docstring):
+
+    env = sim.RecordEpisode(sim.ReachEnv(carrier="floating_hands"))
+    ...reset and step it...
+    sim.export_hdf5("reach.hdf5", env)                            # data/demo_i/{obs, actions, ...}
+    sim.load_hdf5("reach.hdf5"), sim.load_demonstrations("reach.hdf5", "scenes/reach.yaml")
+
 Poses are 6-D tool poses of the left tool frame in the PR-2's torso frame: x, y, z in metres,
 roll, pitch, yaw in radians, R = Rz(yaw) Ry(pitch) Rx(roll) (sim/tasks/scene_spec.h). Arrays are
 float64 (the environments' actions may be of any float or integer dtype, arrays or tensors);
