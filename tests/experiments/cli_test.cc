@@ -45,8 +45,8 @@ TEST(RunCommandLine, NoSubcommandIsAUsageError) {
   EXPECT_EQ(result.exit_code, kExitUsageError);
   EXPECT_EQ(result.out, "");
   EXPECT_EQ(result.err,
-            "error: expected a subcommand (check, sim, demo, run, slurm, figures), got none\nRun "
-            "'ltldmp --help' for the usage.\n");
+            "error: expected a subcommand (check, sim, demo, record, run, slurm, figures), got "
+            "none\nRun 'ltldmp --help' for the usage.\n");
 }
 
 TEST(RunCommandLine, UnknownSubcommandIsAUsageError) {
