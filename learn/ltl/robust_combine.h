@@ -165,6 +165,15 @@ S DgmsrConjunction(const S* x, int n, const RobustnessParameters& parameters, do
     some_nonpositive = some_nonpositive || !(x[i] > S(0.0));
   }
   if (finite == 0) return S(kInfinity);
+  if (finite == 1) {
+    // With +inf dropped one argument is left, and a combination of one argument is that
+    // argument (the D-GMSR formula of one value x is not x: about x -/+ sqrt(eps)).
+    for (int i = 0; i < n; ++i) {
+      if (x[i] == S(kInfinity)) continue;
+      if (partials != nullptr) partials[i] = 1.0;
+      return x[i];
+    }
+  }
   const double log_n = std::log(static_cast<double>(finite));
   if (some_nonpositive) {
     // ln M_p = (1/p) ln(eps^p + sum_{x_i < 0} exp(2p ln|x_i| - ln n')).
