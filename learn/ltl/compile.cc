@@ -121,9 +121,10 @@ class Compiler {
     return Push(&program_->semantic, std::move(node));
   }
 
-  // Negation normal form of `formula` (negated when `negate`), appended to program_->nnf.
+  // Negation normal form of `formula` (negated when `negate`), appended to program_->nnf, or
+  // with `for_robustness` to program_->robustness (see program.h: only a negated W differs).
   int Lower(const Formula& formula, bool negate) {
-    NodeList* list = &program_->nnf;
+    NodeList* list = target();
     auto make = [&](NodeKind kind, std::vector<int> children, Window window = {}) {
       FormulaNode node;
       node.kind = kind;
@@ -183,6 +184,14 @@ class Compiler {
           const int until = make(NodeKind::kUntil, {Lower(f, false), Lower(g, false)});
           const int always = make(NodeKind::kAlways, {Lower(f, false)});
           return make(NodeKind::kOr, {until, always});
+        }
+        negated_weak_until_ = true;
+        if (for_robustness_) {
+          // !(f W g) = !((f U g) | G f) = (!f R !g) & F !f: the dual of the expansion above
+          // node for node, so that a signed robustness gives rho(!(f W g)) = -rho(f W g).
+          const int release = make(NodeKind::kRelease, {Lower(f, true), Lower(g, true)});
+          const int eventually = make(NodeKind::kEventually, {Lower(f, true)});
+          return make(NodeKind::kAnd, {release, eventually});
         }
         // !(f W g) = (f & !g) U (!f & !g)
         const int left = make(NodeKind::kAnd, {Lower(f, false), Lower(g, true)});
@@ -257,7 +266,7 @@ class Compiler {
       node.kind = atom_kind;
       node.lhs = a;
       node.rhs = b;
-      return Push(&program_->nnf, std::move(node));
+      return Push(target(), std::move(node));
     };
     if (!negate) return atom(kind, lhs, rhs);
     NodeKind negated;
@@ -280,7 +289,7 @@ class Compiler {
     FormulaNode any;
     any.kind = NodeKind::kOr;
     any.children = std::move(disjuncts);
-    return Push(&program_->nnf, std::move(any));
+    return Push(target(), std::move(any));
   }
 
   // Component k of term `id`, or the term itself when it is a scalar (broadcast).
@@ -410,6 +419,21 @@ class Compiler {
   std::string_view text_;
   Program* program_;
   std::map<const Formula*, std::pair<int, int>> atom_terms_;
+  bool for_robustness_ = false;      // Lower appends to program_->robustness
+  bool negated_weak_until_ = false;  // Lower met a negated W
+
+ public:
+  // Lower `formula` into program_->robustness too if the negation normal form has a negated W
+  // (otherwise the robustness runs program_->nnf).
+  void LowerForRobustnessIfNeeded(const Formula& formula) {
+    if (!negated_weak_until_) return;
+    for_robustness_ = true;
+    Lower(formula, /*negate=*/false);
+    for_robustness_ = false;
+  }
+
+ private:
+  NodeList* target() { return for_robustness_ ? &program_->robustness : &program_->nnf; }
 };
 
 // Back from the flat program to a parse tree, for printing.
@@ -485,6 +509,7 @@ std::shared_ptr<const CompiledFormula> CompiledFormula::Compile(FormulaPtr formu
   Compiler compiler(compiled->signature_, text, &compiled->program_);
   compiler.CompileSemantic(*compiled->formula_);
   compiler.Lower(*compiled->formula_, /*negate=*/false);
+  compiler.LowerForRobustnessIfNeeded(*compiled->formula_);
   return compiled;
 }
 

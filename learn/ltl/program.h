@@ -1,10 +1,11 @@
 #pragma once
 // The compiled, flat form of a formula that the evaluators run (internal to learn/ltl):
 // terms and formula nodes in arrays, children before parents, names resolved to slots and
-// every term's dimension known. One term array serves two formula programs: `semantic`, the
+// every term's dimension known. One term array serves the formula programs: `semantic`, the
 // formula as written (for the Boolean verdict), and `nnf`, its negation normal form (for the
 // losses), in which only kTrue/kFalse, comparisons, kAnd/kOr and the temporal operators
-// kNext, kWeakNext, kAlways, kEventually, kUntil, kRelease occur.
+// kNext, kWeakNext, kAlways, kEventually, kUntil, kRelease occur; `robustness`, a negation
+// normal form for the signed robustness semantics, is built only where it differs from nnf.
 
 #include <string>
 #include <vector>
@@ -64,7 +65,17 @@ struct Program {
   std::vector<TermNode> terms;  // args before users
   NodeList semantic;            // as written
   NodeList nnf;                 // negation normal form
+  // The negation normal form the signed robustness semantics run: nnf, except that a negated
+  // f W g is (!f R !g) & F !f, the dual of its expansion (f U g) | G f, where nnf has the
+  // Boolean equivalent (f & !g) U (!f & !g) (kept for the loss, docs/ltl.md). Only the dual
+  // keeps rho(!f) = -rho(f). Empty when the two would be equal (no negated W): use
+  // RobustnessNodes().
+  NodeList robustness;
 };
+
+inline const NodeList& RobustnessNodes(const Program& program) {
+  return program.robustness.nodes.empty() ? program.nnf : program.robustness;
+}
 
 bool IsComparison(NodeKind kind);
 

@@ -177,7 +177,7 @@ class NodeBackward {
 void RobustnessBackward(const Program& program, const SemanticsSpec& spec,
                         const RobustnessState<double>& forward, int at, double seed,
                         RobustnessAdjoint* state, Trace* gradient) {
-  const NodeList& list = program.nnf;
+  const NodeList& list = RobustnessNodes(program);
   const int length = forward.length;
   state->nodes.resize(list.nodes.size());
   for (auto& bar : state->nodes) bar.assign(length, 0.0);

@@ -74,7 +74,7 @@ S ForwardRobustness(const Program& program, const TraceT<S>& trace, const Semant
   const int length = trace.length();
   state->length = length;
   EvaluateTerms(program, trace, length, &state->terms);
-  const NodeList& list = program.nnf;
+  const NodeList& list = RobustnessNodes(program);
   const int count = static_cast<int>(list.nodes.size());
   ComputeRanges(list, length, at, &state->ranges);
   state->values.resize(count);
