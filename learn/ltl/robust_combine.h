@@ -30,6 +30,7 @@ struct SemanticsSpec {
 };
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+inline constexpr double kSmallest = std::numeric_limits<double>::denorm_min();
 
 // The real part of a scalar (the value of a ceres::Jet), for partials and tests of finiteness.
 inline double Real(double x) { return x; }
@@ -107,11 +108,12 @@ S LseMin(const S* x, int n, double tau, double* partials) {
 }
 
 // AGM conjunction of values in [-1, 1] (Mehdipour et al. 2019, eq. 8): the mean of the
-// negative parts if some argument is <= 0, else the geometric mean of (1 + x_i), minus 1.
+// negative parts if some argument is <= 0, else the geometric mean of (1 + x_i), minus 1
+// (with log1p and expm1, so that tiny positive arguments give a tiny positive value, not 0).
 template <typename S>
 S AgmConjunction(const S* x, int n, double* partials) {
-  using std::exp;
-  using std::log;
+  using std::expm1;
+  using std::log1p;
   bool some_nonpositive = false;
   for (int i = 0; i < n; ++i) some_nonpositive = some_nonpositive || !(x[i] > S(0.0));
   if (some_nonpositive) {
@@ -125,33 +127,30 @@ S AgmConjunction(const S* x, int n, double* partials) {
     return sum / double(n);
   }
   S log_sum(0.0);
-  for (int i = 0; i < n; ++i) log_sum += log(S(1.0) + x[i]);
-  const S result = exp(log_sum / double(n)) - 1.0;
+  for (int i = 0; i < n; ++i) log_sum += log1p(x[i]);
+  const S result = expm1(log_sum / double(n));
   if (partials != nullptr) {
     for (int i = 0; i < n; ++i) partials[i] = (Real(result) + 1.0) / (n * (1.0 + Real(x[i])));
   }
   return result;
 }
 
-// ln(exp(a) + exp(b)) without overflow.
-template <typename S>
-S LogAddExp(const S& a, const S& b) {
-  using std::exp;
-  using std::log;
-  const S& m = a > b ? a : b;
-  const S& other = a > b ? b : a;
-  return m + log(S(1.0) + exp(other - m));
-}
-
 // D-GMSR conjunction (Uzun et al. 2024, eq. 11-12) with equal weights w over the n' finite
 // arguments (+inf dropped): with some x_i <= 0, sqrt(eps) - M_p^(1/2), where
 // M_p = (eps^p + (1/n') sum_{x_i < 0} |x_i|^(2p))^(1/p); else M_0^(1/2) - sqrt(eps), where
-// M_0 = (eps^(n' w) + prod x_i^(2w))^(1/(n' w)). Both means are taken in log space, so products
-// of hundreds of factors neither underflow nor overflow.
+// M_0 = (eps^(n' w) + prod x_i^(2w))^(1/(n' w)). Both means are taken in log space relative to
+// eps, so products of hundreds of factors neither underflow nor overflow, and the differences
+// with sqrt(eps) are sqrt(eps) expm1(.) of a log1p(.): no cancellation, so arguments far below
+// sqrt(eps) still give a value of the right sign. D-GMSR shrinks such values fast (roughly
+// x^(2w n') / eps^(...) per level), so nested operators can take them below the smallest double;
+// there the value is rounded away from zero to +-kSmallest (an error below 5e-324) so that
+// its sign, which soundness rests on, survives.
 template <typename S>
 S DgmsrConjunction(const S* x, int n, const RobustnessParameters& parameters, double* partials) {
   using std::exp;
+  using std::expm1;
   using std::log;
+  using std::log1p;
   const double eps = parameters.dgmsr_eps;
   const int p = parameters.dgmsr_p;
   const double w = parameters.dgmsr_weight;
@@ -175,13 +174,26 @@ S DgmsrConjunction(const S* x, int n, const RobustnessParameters& parameters, do
     }
   }
   const double log_n = std::log(static_cast<double>(finite));
+  const double log_eps = std::log(eps);
+  const double root_eps = std::sqrt(eps);
   if (some_nonpositive) {
-    // ln M_p = (1/p) ln(eps^p + sum_{x_i < 0} exp(2p ln|x_i| - ln n')).
-    S log_mean(p * std::log(eps));
+    // e = p ln(M_p / eps) = ln(1 + sum_{x_i < 0} exp(d_i)), d_i = 2p ln|x_i| - ln n' - p ln eps,
+    // shifted by top = max(0, d_i); the result is -sqrt(eps) expm1(e / (2p)).
+    auto d = [&](int i) { return S(2.0 * p * log(-x[i]) - log_n - p * log_eps); };
+    S top(0.0);
+    bool some_negative = false;
     for (int i = 0; i < n; ++i) {
-      if (x[i] < S(0.0)) log_mean = LogAddExp(log_mean, S(2.0 * p * log(-x[i]) - log_n));
+      if (!(x[i] < S(0.0))) continue;
+      some_negative = true;
+      const S di = d(i);
+      if (di > top) top = di;
     }
-    const S log_mp = log_mean / double(p);
+    S sum(0.0);
+    for (int i = 0; i < n; ++i) {
+      if (x[i] < S(0.0)) sum += exp(d(i) - top);
+    }
+    const S e = top > S(0.0) ? S(top + log(exp(-top) + sum)) : S(log1p(sum));
+    const S log_mp = log_eps + e / double(p);
     if (partials != nullptr) {
       // d/dx_i = M_p^(1/2 - p) |x_i|^(2p - 1) / n'
       for (int i = 0; i < n; ++i) {
@@ -190,15 +202,20 @@ S DgmsrConjunction(const S* x, int n, const RobustnessParameters& parameters, do
             std::exp((0.5 - p) * Real(log_mp) + (2.0 * p - 1.0) * std::log(-Real(x[i])) - log_n);
       }
     }
-    return std::sqrt(eps) - exp(0.5 * log_mp);
+    const S result = -root_eps * expm1(e / (2.0 * p));
+    // Some x_i < 0: the value is < 0 even where it underflows (see above).
+    return some_negative && !(result < S(0.0)) ? S(-kSmallest) : result;
   }
-  // ln M_0 = (1/W) ln(eps^W + exp(2w sum ln x_i)), W = n' w.
+  // e = W ln(M_0 / eps) = ln(1 + exp(d)), d = 2w sum ln x_i - W ln eps, W = n' w; the result
+  // is sqrt(eps) expm1(e / (2W)).
   const double total_weight = finite * w;
   S log_product(0.0);
   for (int i = 0; i < n; ++i) {
     if (x[i] != S(kInfinity)) log_product += 2.0 * w * log(x[i]);
   }
-  const S log_sum = LogAddExp(S(total_weight * std::log(eps)), log_product);
+  const S d = log_product - total_weight * log_eps;
+  const S e = d > S(0.0) ? S(d + log1p(exp(-d))) : S(log1p(exp(d)));
+  const S log_sum = total_weight * log_eps + e;  // ln(eps^W + prod x_i^(2w))
   const S log_m0 = log_sum / total_weight;
   if (partials != nullptr) {
     // d/dx_i = M_0^(1/2) * exp(2w sum ln x - W ln M_0) / (n' x_i)
@@ -207,7 +224,9 @@ S DgmsrConjunction(const S* x, int n, const RobustnessParameters& parameters, do
       if (x[i] != S(kInfinity)) partials[i] = common / (finite * Real(x[i]));
     }
   }
-  return exp(0.5 * log_m0) - std::sqrt(eps);
+  const S result = root_eps * expm1(e / (2.0 * total_weight));
+  // Every x_i > 0: the value is > 0 even where it underflows (see above).
+  return result > S(0.0) ? result : S(kSmallest);
 }
 
 // The conjunction (sign +1) or disjunction (sign -1) of x[0..n) under `spec`. The disjunction
