@@ -8,6 +8,20 @@
 #include "learn/ltl/robustness_impl.h"
 
 namespace ltldmp::learn::ltl {
+namespace internal {
+
+// The loss semantics' soft loss alone. Code whose loss numbers must not move calls this one
+// (learn/train/refine.cc): with the robustness pass instantiated beside it in the same file,
+// the compiler lays the loss pass out differently (inlining, FMA contraction) and the refined
+// weights change in their last bits.
+template <typename Scalar>
+Scalar PaperSoftLoss(const CompiledFormula& formula, const TraceT<Scalar>& trace,
+                     const LossOptions& options, int at) {
+  ForwardState<Scalar> state;
+  return ForwardLoss(formula.program(), trace, options, options.gamma, options.margin, at, &state);
+}
+
+}  // namespace internal
 
 template <typename Scalar>
 Scalar SoftLoss(const CompiledFormula& formula, const TraceT<Scalar>& trace,
@@ -15,9 +29,7 @@ Scalar SoftLoss(const CompiledFormula& formula, const TraceT<Scalar>& trace,
   if (options.semantics != Semantics::kLoss) {
     return internal::RobustnessLoss(formula.program(), trace, options, at);
   }
-  internal::ForwardState<Scalar> state;
-  return internal::ForwardLoss(formula.program(), trace, options, options.gamma, options.margin, at,
-                               &state);
+  return internal::PaperSoftLoss(formula, trace, options, at);
 }
 
 }  // namespace ltldmp::learn::ltl

@@ -3,5 +3,6 @@ target_sources(ltldmp_learn PRIVATE
   model.cc
   motion_loss.cc
   refine.cc
+  refine_signed.cc
   trainer.cc
 )

@@ -7,73 +7,11 @@
 #include <stdexcept>
 
 #include "base/input_error.h"
-#include "learn/ltl/soft_loss_impl.h"
 #include "learn/train/motion_loss.h"
+#include "learn/train/refine_objective.h"
 
 namespace ltldmp::learn::train {
 namespace {
-
-using Jet = ceres::Jet<double, kRefineJetWidth>;
-
-// imitation + eta * constraint as a function of the flat weights (column-major N x D).
-class RefineObjective : public ceres::FirstOrderFunction {
- public:
-  RefineObjective(const dmp::Dmp& dmp, const InputLayout& layout,
-                  const ltl::CompiledFormula& formula, const Eigen::VectorXd& inputs,
-                  const Eigen::MatrixXd& demonstration, const RefineOptions& options, double eta)
-      : dmp_(dmp), layout_(layout), formula_(formula), inputs_(inputs),
-        demonstration_(demonstration), options_(options), eta_(eta),
-        y0_(inputs.segment(layout.start().offset, layout.dims())),
-        g_(inputs.segment(layout.goal().offset, layout.dims())) {}
-
-  int NumParameters() const override { return dmp_.basis() * layout_.dims(); }
-
-  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
-    const int n = NumParameters();
-    if (gradient == nullptr) {
-      const Eigen::Map<const Eigen::MatrixXd> weights(parameters, dmp_.basis(), layout_.dims());
-      *cost = Loss<double>(weights);
-      return std::isfinite(*cost);
-    }
-    // One forward pass per chunk of kRefineJetWidth weights.
-    for (int chunk = 0; chunk < n; chunk += kRefineJetWidth) {
-      Eigen::Matrix<Jet, Eigen::Dynamic, Eigen::Dynamic> weights(dmp_.basis(), layout_.dims());
-      for (int i = 0; i < n; ++i) {
-        weights.data()[i] = Jet(parameters[i]);
-        if (i >= chunk && i < chunk + kRefineJetWidth) weights.data()[i].v[i - chunk] = 1.0;
-      }
-      const Jet loss = Loss<Jet>(weights);
-      *cost = loss.a;
-      for (int k = 0; k < kRefineJetWidth && chunk + k < n; ++k) gradient[chunk + k] = loss.v[k];
-    }
-    return std::isfinite(*cost);
-  }
-
-  template <typename T, typename Weights>
-  T Loss(const Weights& weights) const {
-    using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
-    using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
-    const Matrix w = weights.template cast<T>();
-    const Matrix rollout = dmp_.Rollout<T>(y0_.cast<T>(), g_.cast<T>(), w);
-    ltl::TraceT<T> trace;
-    trace.signals.push_back(rollout);
-    for (const InputSlice& slice : layout_.slices()) {
-      trace.constants.push_back(Vector(inputs_.segment(slice.offset, slice.size).template cast<T>()));
-    }
-    return Imitation<T>(rollout, demonstration_, options_.imitation) +
-           eta_ * ltl::SoftLoss<T>(formula_, trace, options_.ltl, 0);
-  }
-
- private:
-  const dmp::Dmp& dmp_;
-  const InputLayout& layout_;
-  const ltl::CompiledFormula& formula_;
-  const Eigen::VectorXd& inputs_;
-  const Eigen::MatrixXd& demonstration_;
-  const RefineOptions& options_;
-  double eta_;
-  Eigen::VectorXd y0_, g_;
-};
 
 // The same objective with the analytic gradient of MotionLoss.
 class AdjointObjective : public ceres::FirstOrderFunction {
@@ -194,8 +132,11 @@ ceres::GradientProblemSolver::Summary SolveRound(
     const RefineOptions& solve_options, double eta, Eigen::VectorXd& parameters) {
   ceres::FirstOrderFunction* objective =
       options.gradient == RefineGradient::kAutodiff
-          ? static_cast<ceres::FirstOrderFunction*>(new RefineObjective(
-                dmp, layout, *formula, inputs, demonstration, solve_options, eta))
+          ? (options.ltl.semantics == ltl::Semantics::kLoss
+                 ? static_cast<ceres::FirstOrderFunction*>(new internal::RefineObjective<false>(
+                       dmp, layout, *formula, inputs, demonstration, solve_options, eta))
+                 : internal::NewSignedRefineObjective(dmp, layout, *formula, inputs, demonstration,
+                                                      solve_options, eta))
           : new AdjointObjective(dmp, layout, formula, inputs, demonstration, solve_options, eta);
   ceres::GradientProblem problem(objective);  // takes ownership
   ceres::GradientProblemSolver::Options solver_options;
