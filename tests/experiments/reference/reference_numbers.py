@@ -11,7 +11,8 @@ from this build, after a change that is meant to change numbers.
 
 Cases: the first shard of quick_one_shot and of Table I (training: DMP, network, LTL loss,
 Adam, adversary, Ceres refinement; Table I's patrol run is sensitive to fused multiply-adds and
-vector code, so a change of flags shows there first); the scripted pour demonstration executed
+vector code, so a change of flags shows there first); Table I's third shard, whose refined
+steady run is the first to move when the compiler lays out the Jet loss pass differently; the scripted pour demonstration executed
 by the PR-2 (MuJoCo, controller, ball counts); the reach demonstration executed by the floating
 hands. Compared: every column or key except wall-clock time and the
 provenance columns (commit, build, cpu), which differ between builds by design.
@@ -64,7 +65,8 @@ def episode_json(text):
 
 def cases(ltldmp, source, work):
     """(file name, text) of every case."""
-    for name, shard in (("quick_one_shot", "1/12"), ("table1_one_shot", "1/80")):
+    for name, shard in (("quick_one_shot", "1/12"), ("table1_one_shot", "1/80"),
+                        ("table1_one_shot", "3/80")):
         out = os.path.join(work, name)
         shutil.rmtree(out, ignore_errors=True)
         run([ltldmp, "run", os.path.join(source, "experiments/paper", name + ".yaml"),
