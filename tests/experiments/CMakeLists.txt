@@ -78,11 +78,23 @@ ltldmp_smoke_run(table2_generalized experiments/paper/table2_generalized.yaml 1/
 ltldmp_smoke_run(table3_robot experiments/robot/table3_robot.yaml 1/640)
 ltldmp_smoke_run(quick_pour experiments/robot/quick_pour.yaml 1/3)
 ltldmp_smoke_run(retiming_limits experiments/robot/retiming_limits.yaml 1/240)
+# The semantics sweeps: shards chosen to run each signed semantics once. Table I's 21/140 is
+# avoid constrained classical, avoid refined lse, patrol constrained agm, patrol refined dgmsr,
+# steady constrained cumulative, slow constrained loss and slow refined classical; Table II's
+# 49/288 is avoid adversarial lse; the robot's 201/240 is reach refined lse on the PR-2.
+ltldmp_smoke_run(table1_semantics experiments/paper/table1_semantics.yaml 21/140)
+ltldmp_smoke_run(table2_semantics experiments/paper/table2_semantics.yaml 49/288)
+ltldmp_smoke_run(semantics_robot experiments/robot/semantics_robot.yaml 201/240)
 add_test(NAME experiments.smoke.pour_generalized
   COMMAND ltldmp run ${PROJECT_SOURCE_DIR}/experiments/robot/pour_generalized.yaml --list
     --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/pour_generalized)
 set_tests_properties(experiments.smoke.pour_generalized PROPERTIES
   PASS_REGULAR_EXPRESSION "mode=adversarial,seed=2")
+add_test(NAME experiments.smoke.table2_semantics_limits
+  COMMAND ltldmp run ${PROJECT_SOURCE_DIR}/experiments/paper/table2_semantics_limits.yaml --list
+    --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/table2_semantics_limits)
+set_tests_properties(experiments.smoke.table2_semantics_limits PROPERTIES
+  PASS_REGULAR_EXPRESSION "semantics=lse,eta=100,seed=2")
 
 # The default (portable) build reproduces the numbers it recorded in reference/ for fixed seeds;
 # other builds skip (their numbers may differ legitimately).
