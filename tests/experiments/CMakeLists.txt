@@ -95,6 +95,11 @@ add_test(NAME experiments.smoke.table2_semantics_limits
     --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/table2_semantics_limits)
 set_tests_properties(experiments.smoke.table2_semantics_limits PROPERTIES
   PASS_REGULAR_EXPRESSION "semantics=lse,eta=100,seed=2")
+add_test(NAME experiments.smoke.table2_semantics_means
+  COMMAND ltldmp run ${PROJECT_SOURCE_DIR}/experiments/paper/table2_semantics_means.yaml --list
+    --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/table2_semantics_means)
+set_tests_properties(experiments.smoke.table2_semantics_means PROPERTIES
+  PASS_REGULAR_EXPRESSION "task=steady,semantics=dgmsr,eta=100,seed=2")
 
 # The default (portable) build reproduces the numbers it recorded in reference/ for fixed seeds;
 # other builds skip (their numbers may differ legitimately).
