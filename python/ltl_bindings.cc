@@ -265,8 +265,12 @@ class Formula {
           throw py::value_error("dgmsr_p: expected an integer in [1, 64], got " +
                                 py::repr(value).cast<std::string>());
         }
-        const long long p = value.cast<long long>();
-        call.options.robustness.dgmsr_p = p < 1 || p > 64 ? 0 : static_cast<int>(p);
+        const py::int_ p = py::reinterpret_borrow<py::int_>(value);
+        if (p < py::int_(1) || p > py::int_(64)) {
+          throw py::value_error("dgmsr_p: expected an integer in [1, 64], got " +
+                                py::repr(value).cast<std::string>());
+        }
+        call.options.robustness.dgmsr_p = p.cast<int>();
       } else if (name == "dgmsr_weight") {
         call.options.robustness.dgmsr_weight = Number(value, name);
       } else if (name == "grad") {

@@ -115,7 +115,7 @@ class NodeBackward {
     }
     for (int i = 0; i < count; ++i) args[i] = inner[i];
     Partials(count, sign > 0 ? 0 : 1);
-    std::vector<double>& outer_partials = state_->inner_partials;
+    std::vector<double>& outer_partials = state_->outer_partials;
     outer_partials.assign(state_->partials.begin(), state_->partials.begin() + count);
     for (int k = static_cast<int>(from); k <= to; ++k) {
       const double weight = bar * outer_partials[k - from];

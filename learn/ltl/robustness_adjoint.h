@@ -14,7 +14,7 @@ namespace ltldmp::learn::ltl::internal {
 struct RobustnessAdjoint {
   std::vector<std::vector<double>> nodes;  // d rho / d node value, per nnf node and sample
   std::vector<Values<double>> terms;       // d rho / d term value
-  std::vector<double> args, partials, inner_partials, components, slopes;
+  std::vector<double> args, partials, outer_partials, slopes;
   std::vector<double> inner_values;
 };
 

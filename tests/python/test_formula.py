@@ -342,6 +342,9 @@ def test_loss_semantics_has_no_robustness_and_bad_semantics_are_refused():
         f.evaluate(p=p, semantics="lse", temperature=0.0)
     with pytest.raises(ValueError, match=r"dgmsr_p: expected an integer in \[1, 64\], got 1.5"):
         f.evaluate(p=p, semantics="dgmsr", dgmsr_p=1.5)
+    for big in (65, 2**70):
+        with pytest.raises(ValueError, match=rf"dgmsr_p: expected an integer in \[1, 64\], got {big}$"):
+            f.evaluate(p=p, semantics="dgmsr", dgmsr_p=big)
     # A batch: one robustness per trace, as the one-by-one calls give.
     batch = np.stack([np.full((3, 2), v) for v in (0.0, 0.5, 2.0)])
     r = f.evaluate(p=batch, semantics="agm")
